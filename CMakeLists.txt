@@ -1,0 +1,90 @@
+cmake_minimum_required(VERSION 3.22)
+project(plv VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PLV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PLV_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
+option(PLV_BUILD_APPS "Build the command-line programs" ON)
+option(PLV_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+set(PLV_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined or thread")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+# Warnings are errors in the project's own code; third-party headers are included as SYSTEM.
+function(plv_set_warnings target)
+  target_compile_options(${target} PRIVATE
+    -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough
+    -Werror)
+endfunction()
+
+if(PLV_NATIVE AND NOT CMAKE_CROSSCOMPILING)
+  add_compile_options(-march=native)
+  # GCC 12.0-12.2 (Debian 12 has 12.2) false positive in its own AVX-512 headers (fixed in 12.3):
+  # "'__Y' may be used uninitialized" in avx512fintrin.h, reached through Eigen's GEMM kernels on
+  # AVX-512 machines, which -Werror turns into a build failure.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
+if(PLV_SANITIZE)
+  add_compile_options(-fsanitize=${PLV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${PLV_SANITIZE})
+endif()
+
+# Eigen is header-only: the host's headers serve the cross build too.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+if(PLV_BUILD_TESTS)
+  enable_testing()
+# GoogleTest: the host uses Debian's installed libgtest; a cross build compiles the sources that
+  # Debian's googletest package ships in /usr/src/googletest with the cross compiler.
+  if(CMAKE_CROSSCOMPILING)
+    set(PLV_GTEST_SRC /usr/src/googletest CACHE PATH "GoogleTest sources for cross builds")
+    if(NOT EXISTS ${PLV_GTEST_SRC}/CMakeLists.txt)
+      message(FATAL_ERROR "Cross build needs GoogleTest sources at ${PLV_GTEST_SRC} (Debian package googletest)")
+    endif()
+    set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+    set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+    add_subdirectory(${PLV_GTEST_SRC} ${CMAKE_BINARY_DIR}/_deps/googletest EXCLUDE_FROM_ALL)
+    # GoogleTest >= 1.11 defines these aliases itself (Debian 12 ships 1.12); older sources do not.
+    if(NOT TARGET GTest::gtest)
+      add_library(GTest::gtest ALIAS gtest)
+    endif()
+    if(NOT TARGET GTest::gtest_main)
+      add_library(GTest::gtest_main ALIAS gtest_main)
+    endif()
+  else()
+    find_package(GTest REQUIRED)
+  endif()
+  include(GoogleTest)
+  
+  # plv_add_test(NAME SOURCES... LIBS ...): one GoogleTest executable, registered test by test.
+  function(plv_add_test name)
+    cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    plv_set_warnings(${name})
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+    if(NOT ARG_TIMEOUT)
+      set(ARG_TIMEOUT 600)
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  endfunction()
+endif()
+
+add_subdirectory(core)
+add_subdirectory(platform)
+add_subdirectory(drivers)
+if(PLV_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(PLV_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

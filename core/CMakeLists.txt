@@ -1,0 +1,9 @@
+# core/: the estimator (Eigen only) and, later, the vision front end (OpenCV), which the estimator
+# never includes.
+add_subdirectory(estimator)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+  add_subdirectory(sim)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/frontend/CMakeLists.txt)
+  add_subdirectory(frontend)
+endif()

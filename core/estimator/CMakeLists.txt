@@ -1,0 +1,15 @@
+# The estimator: Eigen only, no heap after construction.
+add_library(plv_estimator STATIC
+  src/gemm.cpp
+  src/dense_kernels.cpp
+  src/imu_propagator.cpp
+  src/chi2.cpp
+  src/nullspace.cpp
+)
+add_library(plv::estimator ALIAS plv_estimator)
+target_include_directories(plv_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(plv_estimator PUBLIC Eigen3::Eigen)
+# Eigen must never allocate behind our back in debug builds (EIGEN_RUNTIME_NO_MALLOC lets tests
+# forbid it at run time); large fixed-size objects must not be created on the stack.
+target_compile_definitions(plv_estimator PUBLIC EIGEN_MPL2_ONLY)
+plv_set_warnings(plv_estimator)

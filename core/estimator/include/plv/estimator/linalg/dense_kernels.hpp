@@ -1,0 +1,30 @@
+#pragma once
+// Small in-place dense kernels on column-major storage that never allocate and use no large stack
+// temporaries: Cholesky, triangular solves and pivoted Cholesky (for measurement compression).
+#include "plv/estimator/linalg/gemm.hpp"
+
+namespace plv::linalg {
+
+/// In-place lower Cholesky A = L L^T of the leading n x n block (only the lower triangle is read and
+/// written). Returns false if A is not numerically positive definite.
+bool cholesky_lower(MatMap A);
+
+/// Solve L y = b in place (b overwritten by y), L lower triangular n x n.
+void solve_lower(const ConstMatMap& L, double* b);
+
+/// X <- X L^{-T} in place for X (m x n): solves W L^T = X column by column (contiguous axpys).
+void right_solve_lower_transpose(const ConstMatMap& L, MatMap X);
+
+/// Diagonally pivoted Cholesky of a symmetric PSD n x n matrix A (full storage; destroyed):
+/// P^T A P = L L^T with L n x rank. On return the first `rank` columns of A hold L (lower part),
+/// perm[k] is the original index of pivot k. Stops when the remaining diagonal falls below
+/// rel_tol * max(diag(A)). Returns the rank.
+int pivoted_cholesky(MatMap A, int* perm, double rel_tol);
+
+/// Copies the lower triangle onto the upper one.
+void symmetrize_from_lower(MatMap A);
+
+/// A <- (A + A^T) / 2.
+void symmetrize(MatMap A);
+
+}  // namespace plv::linalg

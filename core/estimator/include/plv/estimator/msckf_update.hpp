@@ -1,0 +1,227 @@
+#pragma once
+// MSCKF point update (paper eqs. 6-7, Proposition 1) with fixed-size workspaces.
+//
+// Per track: triangulate from all views, whiten residual and Jacobians by the pixel sigma, project
+// onto the left null space of H_f with three Householder reflections, gate with a chi-square test
+// (95 %), and accumulate the projected rows into the normal equations (Lambda = H^T H, eta = H^T r)
+// over the clone block. compress() factors Lambda by pivoted Cholesky: H_c = L^T P^T has R^T R = H^T H
+// and H_c^T r_c = H^T r, i.e. it is the R factor of a QR of the stacked rows (Cholesky-QR), so the
+// update with (H_c, r_c, I) equals the update with all stacked rows, at a cost that grows with the
+// number of tracks instead of the number of rows. apply() runs the EKF update.
+#include <array>
+#include <cstdint>
+
+#include "plv/estimator/chi2.hpp"
+#include "plv/estimator/config.hpp"
+#include "plv/estimator/linalg/buffer.hpp"
+#include "plv/estimator/linalg/dense_kernels.hpp"
+#include "plv/estimator/linalg/gemm.hpp"
+#include "plv/estimator/point_model.hpp"
+#include "plv/estimator/point_tracks.hpp"
+#include "plv/estimator/triangulation.hpp"
+
+namespace plv {
+
+/// Project the rows of [Hf | Hx | r] (m rows, column-major with leading dimension ld) onto the left
+/// null space of Hf (m x 3) by Householder reflections. Afterwards rows 3..m-1 of Hx and r are the
+/// projected system A^T Hx, A^T r with A orthonormal (A^T Hf = 0). Returns false if Hf is rank deficient.
+bool nullspace_project(double* Hf, double* Hx, int hx_cols, double* r, int m, int ld);
+
+template <int N, int kDim>
+class MsckfUpdate {
+ public:
+  static constexpr int kC = 6 * N;       ///< clone block size
+  static constexpr int kMaxRows = 2 * N;  ///< rows of one track
+
+  enum class TrackStatus : std::uint8_t { kUsed, kChi2, kGeometry };
+  struct TrackResult {
+    TrackStatus status = TrackStatus::kGeometry;
+    TriangulationStatus geometry = TriangulationStatus::kOk;
+    int rows = 0;
+  };
+
+  explicit MsckfUpdate(const FilterConfig& cfg) : inv_sigma_(1.0 / cfg.pixel_sigma_norm) {
+    tri_.min_parallax_rad = cfg.min_parallax_rad;
+    tri_.min_depth_m = cfg.min_depth_m;
+    tri_.max_depth_m = cfg.max_depth_m;
+    tri_.max_rms_residual = cfg.max_reprojection_norm * cfg.pixel_sigma_norm;
+    chi2_[0] = 0.0;
+    for (int d = 1; d <= kMaxRows; ++d) chi2_[d] = chi2_quantile(cfg.chi2_probability, d);
+  }
+
+  void begin() {
+    lambda_.m().setZero();
+    eta_.setZero();
+    rank_ = 0;
+  }
+
+  double chi2_threshold(int dof) const { return chi2_[dof]; }
+
+  /// Triangulate, linearise, project, gate and accumulate one track.
+  template <typename PMap>
+  TrackResult add_track(ErrorForm form, const PointTrack<N>& tr, const std::array<CameraClone, N>& clones,
+                        const PMap& P, linalg::GemmWorkspace& ws) {
+    TrackResult res;
+    int n = 0;
+    for (int s = 0; s < N; ++s) {
+      if ((tr.slot_mask >> s) & 1U) {
+        slots_[n] = s;
+        views_[n] = TriangulationView{&clones[s], tr.uv[s]};
+        ++n;
+      }
+    }
+    Vec3 p_f;
+    res.geometry = triangulate_point(views_.data(), n, tri_, p_f);
+    if (res.geometry != TriangulationStatus::kOk) return res;
+
+    const int m = 2 * n;
+    const int cols = 6 * n;
+    auto Hx = hx();
+    Hx.topLeftCorner(m, cols).setZero();
+    for (int i = 0; i < n; ++i) {
+      Vec2 r;
+      Mat<2, 6> Hc;
+      Mat<2, 3> Hf;
+      if (!point_residual(form, clones[slots_[i]], p_f, views_[i].uv, r, &Hc, &Hf)) {
+        res.geometry = TriangulationStatus::kBehindCamera;
+        return res;
+      }
+      r_.template segment<2>(2 * i) = inv_sigma_ * r;
+      Hx.template block<2, 6>(2 * i, 6 * i) = inv_sigma_ * Hc;
+      hf_.template block<2, 3>(2 * i, 0) = inv_sigma_ * Hf;
+    }
+    if (!nullspace_project(hf_.data(), Hx.data(), cols, r_.data(), m, kMaxRows)) {
+      res.geometry = TriangulationStatus::kIllConditioned;
+      return res;
+    }
+    const int mo = m - 3;
+    const auto Ho = Hx.block(3, 0, mo, cols);
+    const auto ro = r_.segment(3, mo);
+
+    // Chi-square gate. gamma = r^T (Ho P Ho^T + I)^-1 r <= |r|^2, so a small residual passes without
+    // forming the innovation covariance.
+    const double thresh = chi2_[mo];
+    const double r2 = ro.squaredNorm();
+    if (r2 > thresh) {
+      for (int a = 0; a < n; ++a) {
+        for (int b = 0; b < n; ++b) {
+          psub_.m().template block<6, 6>(6 * a, 6 * b) =
+              P.template block<6, 6>(idx::clone(slots_[a]), idx::clone(slots_[b]));
+        }
+      }
+      // T = Ho Psub (mo x cols), S = T Ho^T + I (mo x mo).
+      linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kNone, mo, cols, cols, 1.0, Ho.data(), kMaxRows, psub_.data(),
+                   kC, 0.0, t_.data(), kMaxRows);
+      linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kTranspose, mo, mo, cols, 1.0, t_.data(), kMaxRows, Ho.data(),
+                   kMaxRows, 0.0, st_.data(), kMaxRows);
+      auto S = linalg::MatMap(st_.data(), mo, mo, Eigen::OuterStride<>(kMaxRows));
+      S.diagonal().array() += 1.0;
+      if (!linalg::cholesky_lower(S)) {
+        res.status = TrackStatus::kChi2;
+        return res;
+      }
+      y_.head(mo) = ro;
+      linalg::solve_lower(linalg::ConstMatMap(st_.data(), mo, mo, Eigen::OuterStride<>(kMaxRows)), y_.data());
+      if (!(y_.head(mo).squaredNorm() <= thresh)) {
+        res.status = TrackStatus::kChi2;
+        return res;
+      }
+    }
+
+    // Accumulate Ho^T Ho and Ho^T r into the clone-block normal equations.
+    linalg::gemm(ws, linalg::Op::kTranspose, linalg::Op::kNone, cols, cols, mo, 1.0, Ho.data(), kMaxRows, Ho.data(),
+                 kMaxRows, 0.0, psub_.data(), kC);
+    for (int a = 0; a < n; ++a) {
+      const int ca = 6 * slots_[a];
+      eta_.template segment<6>(ca).noalias() += Ho.middleCols(6 * a, 6).transpose() * ro;
+      for (int b = 0; b < n; ++b) {
+        lambda_.m().template block<6, 6>(ca, 6 * slots_[b]) += psub_.m().template block<6, 6>(6 * a, 6 * b);
+      }
+    }
+    res.status = TrackStatus::kUsed;
+    res.rows = mo;
+    return res;
+  }
+
+  /// Compress the accumulated rows; returns the number of compressed rows (the rank).
+  int compress() {
+    lfac_.m() = lambda_.m();
+    auto L = linalg::MatMap(lfac_.data(), kC, kC, Eigen::OuterStride<>(kC));
+    rank_ = linalg::pivoted_cholesky(L, perm_.data(), 1e-12);
+    hc_.m().setZero();
+    for (int k = 0; k < rank_; ++k) {
+      for (int i = k; i < kC; ++i) hc_(k, perm_[i]) = lfac_(i, k);
+      rc_(k) = eta_(perm_[k]);
+    }
+    if (rank_ > 0) {
+      linalg::solve_lower(linalg::ConstMatMap(lfac_.data(), rank_, rank_, Eigen::OuterStride<>(kC)), rc_.data());
+    }
+    return rank_;
+  }
+
+  int rank() const { return rank_; }
+  typename linalg::Buffer<kC, kC>::ConstMapT compressed_H() const { return hc_.m(); }
+  const Vec<kC>& compressed_r() const { return rc_; }
+  typename linalg::Buffer<kC, kC>::ConstMapT normal_matrix() const { return lambda_.m(); }
+  const Vec<kC>& normal_vector() const { return eta_; }
+
+  /// EKF update with the compressed measurement (whitened: noise covariance I). H_c acts on the
+  /// clone block only. P <- P - W W^T with W = P H^T L^-T, S = L L^T; dx = W L^-1 r.
+  template <typename PMap>
+  bool apply(PMap&& P, linalg::GemmWorkspace& ws, Vec<kDim>& dx) {
+    const int r = rank_;
+    double* Pd = P.data();
+    const double* P_cols = Pd + static_cast<std::ptrdiff_t>(15) * kDim;  // P(:, clone block)
+    // PHt (kDim x r) = P(:, C) Hc^T
+    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kTranspose, kDim, r, kC, 1.0, P_cols, kDim, hc_.data(), kC, 0.0,
+                 pht_.data(), kDim);
+    // S (r x r) = Hc PHt(C, :) + I
+    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kNone, r, r, kC, 1.0, hc_.data(), kC, pht_.data() + 15, kDim,
+                 0.0, s_.data(), kC);
+    auto S = linalg::MatMap(s_.data(), r, r, Eigen::OuterStride<>(kC));
+    S.diagonal().array() += 1.0;
+    if (!linalg::cholesky_lower(S)) return false;
+    const linalg::ConstMatMap L(s_.data(), r, r, Eigen::OuterStride<>(kC));
+    y_full_.head(r) = rc_.head(r);
+    linalg::solve_lower(L, y_full_.data());
+    auto W = linalg::MatMap(pht_.data(), kDim, r, Eigen::OuterStride<>(kDim));
+    linalg::right_solve_lower_transpose(L, W);
+    dx.setZero();
+    for (int j = 0; j < r; ++j) dx += y_full_(j) * W.col(j);
+    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kTranspose, kDim, kDim, r, -1.0, pht_.data(), kDim, pht_.data(),
+                 kDim, 1.0, Pd, kDim);
+    linalg::symmetrize(linalg::MatMap(Pd, kDim, kDim, Eigen::OuterStride<>(kDim)));
+    return dx.allFinite();
+  }
+
+ private:
+  linalg::MatMap hx() { return linalg::MatMap(hx_.data(), kMaxRows, kC, Eigen::OuterStride<>(kMaxRows)); }
+
+  double inv_sigma_;
+  TriangulationOptions tri_;
+  std::array<double, kMaxRows + 1> chi2_;
+
+  std::array<int, N> slots_;
+  std::array<TriangulationView, N> views_;
+  Mat<kMaxRows, kC> hx_;
+  Mat<kMaxRows, 3> hf_;
+  Vec<kMaxRows> r_;
+  Vec<kMaxRows> y_;
+  linalg::Buffer<kC, kC> psub_;
+  Mat<kMaxRows, kC> t_;
+  Mat<kMaxRows, kMaxRows> st_;
+
+  linalg::Buffer<kC, kC> lambda_;
+  Vec<kC> eta_;
+  linalg::Buffer<kC, kC> lfac_;
+  std::array<int, kC> perm_;
+  linalg::Buffer<kC, kC> hc_;
+  Vec<kC> rc_;
+  int rank_ = 0;
+
+  linalg::Buffer<kDim, kC> pht_;
+  linalg::Buffer<kC, kC> s_;
+  Vec<kC> y_full_;
+};
+
+}  // namespace plv

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# PLV's one entry script.
+#   ./plv.sh setup   install the Debian packages PLV needs (idempotent)
+#   ./plv.sh demo    setup, build (host preset) and run the main job on the bundled default
+#   ./plv.sh test    setup, then build and run the whole test suite: host, host-debug (sanitizers), aarch64
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PKGS=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev
+  libopencv-dev libopencv-contrib-dev
+  libgtest-dev googletest libbenchmark-dev
+  g++-aarch64-linux-gnu qemu-user
+  clang-format clang-tidy
+)
+
+setup() {
+  local missing=()
+  for p in "${PKGS[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ "${#missing[@]}" -eq 0 ]; then
+    echo "setup: all ${#PKGS[@]} packages already installed"
+    return 0
+  fi
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+jobs() { nproc 2>/dev/null || echo 2; }
+
+build() {  # build PRESET
+  cmake --preset "$1" >/dev/null
+  cmake --build --preset "$1" -j "$(jobs)"
+}
+
+cmd="${1:-}"
+shift || true
+case "$cmd" in
+  setup) setup ;;
+  demo)
+    setup
+    build host
+    ./build/host/apps/plv_sim "$@"
+    ;;
+  test)
+    setup
+    for preset in host host-debug aarch64; do
+      echo "=== $preset: build"
+      build "$preset"
+      echo "=== $preset: test"
+      ctest --preset "$preset"
+    done
+    ;;
+  *)
+    sed -n '2,6p' "$0"
+    exit 2
+    ;;
+esac

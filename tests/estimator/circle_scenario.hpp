@@ -1,0 +1,123 @@
+#pragma once
+// A small closed-form scenario for functional filter tests (the consistency study uses the
+// measurement-level simulator in core/sim): the IMU drives a circle of radius v/w at constant speed
+// and yaw rate, with a forward-looking camera and points on a cylinder wall around the circle.
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "plv/estimator/filter.hpp"
+
+namespace plv::test {
+
+struct CircleScenario {
+  double speed = 1.0;     // m/s
+  double yaw_rate = 0.3;  // rad/s
+  double wall_radius = 7.0;
+  int num_points = 300;
+  double imu_rate = 200.0;
+  double cam_rate = 20.0;
+  double pixel_sigma = 1.0 / 458.0;
+  ImuNoise noise;
+  Vec3 g = Vec3(0, 0, -9.81);
+  Extrinsics T_I_C;
+  std::vector<Vec3> points;
+
+  explicit CircleScenario(unsigned seed = 1) {
+    // Camera optical axis z along body x, camera x along -body y, camera y along -body z.
+    T_I_C.R_I_C << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    T_I_C.p_C_in_I = Vec3(0.05, -0.02, 0.01);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> ang(0.0, 2 * M_PI), h(-1.5, 2.5);
+    const Vec3 c = center();
+    for (int i = 0; i < num_points; ++i) {
+      const double a = ang(rng);
+      points.push_back(c + Vec3(wall_radius * std::cos(a), wall_radius * std::sin(a), h(rng)));
+    }
+  }
+
+  double radius() const { return speed / yaw_rate; }
+  Vec3 center() const { return Vec3(0, radius(), 0); }
+
+  ImuState truth(double t) const {
+    ImuState x;
+    x.t_ns = s_to_ns(t);
+    const double psi = yaw_rate * t;
+    x.R_G_I = so3::Exp(Vec3(0, 0, psi));
+    x.p_I_in_G = Vec3(radius() * std::sin(psi), radius() * (1 - std::cos(psi)), 0);
+    x.v_I_in_G = speed * Vec3(std::cos(psi), std::sin(psi), 0);
+    return x;
+  }
+
+  ImuSample imu(double t, std::mt19937_64* rng) const {
+    ImuSample s;
+    s.t_ns = s_to_ns(t);
+    s.gyro_rad_s = Vec3(0, 0, yaw_rate);
+    s.accel_m_s2 = Vec3(0, speed * yaw_rate, 9.81);  // centripetal minus gravity, body frame
+    if (rng != nullptr) {
+      std::normal_distribution<double> n(0.0, 1.0);
+      const double sg = noise.gyro_noise_density * std::sqrt(imu_rate);
+      const double sa = noise.accel_noise_density * std::sqrt(imu_rate);
+      s.gyro_rad_s += sg * Vec3(n(*rng), n(*rng), n(*rng));
+      s.accel_m_s2 += sa * Vec3(n(*rng), n(*rng), n(*rng));
+    }
+    return s;
+  }
+
+  /// Observations of the points visible from the truth at time t.
+  int observe(double t, std::mt19937_64* rng, std::vector<PointObservation>& out) const {
+    out.clear();
+    const ImuState x = truth(t);
+    const Mat3 R_G_C = x.R_G_I * T_I_C.R_I_C;
+    const Vec3 p_C = x.p_I_in_G + x.R_G_I * T_I_C.p_C_in_I;
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+      const Vec3 pc = R_G_C.transpose() * (points[i] - p_C);
+      if (pc.z() < 0.3 || pc.z() > 20.0) continue;
+      Vec2 uv = pc.head<2>() / pc.z();
+      if (std::abs(uv.x()) > 0.8 || std::abs(uv.y()) > 0.5) continue;
+      if (rng != nullptr) uv += pixel_sigma * Vec2(n(*rng), n(*rng));
+      out.push_back(PointObservation{static_cast<std::uint64_t>(i), uv});
+    }
+    return static_cast<int>(out.size());
+  }
+
+  FilterConfig config(ErrorForm form) const {
+    FilterConfig cfg;
+    cfg.error_form = form;
+    cfg.imu_noise = noise;
+    cfg.gravity_in_G = g;
+    cfg.T_I_C = T_I_C;
+    cfg.pixel_sigma_norm = pixel_sigma;
+    return cfg;
+  }
+
+  static Mat<15, 15> initial_covariance() {
+    Mat<15, 15> P0 = Mat<15, 15>::Zero();
+    P0.diagonal() << Vec3::Constant(1e-6), Vec3::Constant(1e-6), Vec3::Constant(1e-10), Vec3::Constant(1e-6),
+        Vec3::Constant(1e-4);
+    return P0;
+  }
+};
+
+/// Drive a filter through the scenario for `seconds`; calls on_frame(filter, t) after each frame.
+template <typename FilterT, typename OnFrame>
+void run_circle(const CircleScenario& sc, FilterT& f, double seconds, unsigned seed, OnFrame&& on_frame) {
+  std::mt19937_64 rng(seed);
+  f.initialize(sc.truth(0.0), CircleScenario::initial_covariance());
+  const int imu_per_cam = static_cast<int>(std::lround(sc.imu_rate / sc.cam_rate));
+  const int steps = static_cast<int>(seconds * sc.imu_rate);
+  std::vector<PointObservation> obs;
+  obs.reserve(sc.points.size());
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k / sc.imu_rate;
+    f.add_imu(sc.imu(t, &rng));
+    if (k > 0 && k % imu_per_cam == 0) {
+      const int n = sc.observe(t, &rng, obs);
+      f.add_frame(s_to_ns(t), obs.data(), n);
+      on_frame(f, t);
+    }
+  }
+}
+
+}  // namespace plv::test

@@ -1,0 +1,124 @@
+// Filter-level functional tests on the closed-form circle scenario: accuracy, covariance health,
+// bad input handling, and both error forms on the same code path.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <memory>
+
+#include "circle_scenario.hpp"
+
+namespace plv {
+namespace {
+
+using F10 = Filter<10, 512>;
+
+class FilterForms : public ::testing::TestWithParam<ErrorForm> {};
+
+TEST_P(FilterForms, TracksTheCircleWithAHealthyCovariance) {
+  const test::CircleScenario sc;
+  auto f = std::make_unique<F10>(sc.config(GetParam()));
+  double max_pos_err = 0.0;
+  double final_err = 0.0, final_sigma = 0.0;
+  int frames = 0;
+  test::run_circle(sc, *f, 20.0, 7, [&](F10& filt, double t) {
+    ++frames;
+    const ImuState truth = sc.truth(t);
+    final_err = (filt.imu().p_I_in_G - truth.p_I_in_G).norm();
+    final_sigma = std::sqrt(filt.pose_covariance().template bottomRightCorner<3, 3>().trace());
+    max_pos_err = std::max(max_pos_err, final_err);
+    if (frames % 25 == 0) {
+      const auto P = filt.covariance();
+      EXPECT_LT((P - P.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(P);
+      EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-10) << "frame " << frames;
+    }
+  });
+  EXPECT_EQ(frames, 400);
+  // 20 m of travel along a weakly textured wall: a few decimetres of drift at most, and the error
+  // stays inside the filter's own 3-sigma.
+  EXPECT_LT(max_pos_err, 0.5);
+  EXPECT_LT(final_err, 3.0 * final_sigma);
+  EXPECT_GT(f->stats().tracks_used, 1000u);
+  EXPECT_EQ(f->stats().update_failures, 0u);
+  EXPECT_EQ(f->stats().imu_rejected_total(), 0u);
+  EXPECT_EQ(f->num_clones(), 10);
+}
+
+TEST_P(FilterForms, RejectsBadImuSamplesAndKeepsAValidState) {
+  const test::CircleScenario sc;
+  auto f = std::make_unique<F10>(sc.config(GetParam()));
+  f->initialize(sc.truth(0.0), test::CircleScenario::initial_covariance());
+  ImuSample s = sc.imu(0.0, nullptr);
+  EXPECT_TRUE(f->add_imu(s));
+  ImuSample nan = sc.imu(0.005, nullptr);
+  nan.gyro_rad_s.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(f->add_imu(nan));
+  ImuSample inf = sc.imu(0.005, nullptr);
+  inf.accel_m_s2.z() = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(f->add_imu(inf));
+  EXPECT_TRUE(f->add_imu(sc.imu(0.005, nullptr)));
+  EXPECT_FALSE(f->add_imu(sc.imu(0.004, nullptr)));  // backwards
+  EXPECT_FALSE(f->add_imu(sc.imu(0.005, nullptr)));  // duplicate
+  ImuSample big = sc.imu(0.010, nullptr);
+  big.accel_m_s2.x() = 1e6;
+  EXPECT_FALSE(f->add_imu(big));
+  EXPECT_FALSE(f->add_imu(sc.imu(1.0, nullptr)));  // gap over 50 ms
+  EXPECT_TRUE(f->add_imu(sc.imu(1.005, nullptr)));  // resumes after the reported gap
+  const auto& st = f->stats();
+  EXPECT_EQ(st.imu_rejected[static_cast<int>(ImuReject::kNonFinite)], 2u);
+  EXPECT_EQ(st.imu_rejected[static_cast<int>(ImuReject::kNonMonotonic)], 2u);
+  EXPECT_EQ(st.imu_rejected[static_cast<int>(ImuReject::kOutOfRange)], 1u);
+  EXPECT_EQ(st.imu_rejected[static_cast<int>(ImuReject::kGap)], 1u);
+  f->propagate_to(s_to_ns(1.005));
+  EXPECT_TRUE(f->imu().p_I_in_G.allFinite());
+  EXPECT_TRUE(f->imu_covariance().allFinite());
+}
+
+TEST_P(FilterForms, RejectsBadFramesAndObservations) {
+  const test::CircleScenario sc;
+  auto f = std::make_unique<F10>(sc.config(GetParam()));
+  std::vector<PointObservation> obs;
+  EXPECT_FALSE(f->add_frame(0, obs.data(), 0).accepted);  // not initialised
+  f->initialize(sc.truth(0.0), test::CircleScenario::initial_covariance());
+  for (int k = 0; k <= 20; ++k) f->add_imu(sc.imu(k / 200.0, nullptr));
+  sc.observe(0.1, nullptr, obs);
+  ASSERT_GT(obs.size(), 5u);
+  obs[0].uv.x() = std::numeric_limits<double>::quiet_NaN();
+  obs.push_back(obs[1]);  // duplicate id in one frame
+  EXPECT_TRUE(f->add_frame(s_to_ns(0.1), obs.data(), static_cast<int>(obs.size())).accepted);
+  EXPECT_FALSE(f->add_frame(s_to_ns(0.05), obs.data(), 0).accepted);  // time backwards
+  EXPECT_FALSE(f->add_frame(s_to_ns(0.1), obs.data(), 0).accepted);   // same time again
+  const auto& st = f->stats();
+  EXPECT_EQ(st.obs_rejected[static_cast<int>(ObsReject::kNonFinite)], 1u);
+  EXPECT_EQ(st.obs_rejected[static_cast<int>(ObsReject::kDuplicate)], 1u);
+  EXPECT_EQ(st.frames_rejected[static_cast<int>(FrameReject::kTimeBackwards)], 2u);
+  EXPECT_EQ(st.frames_rejected[static_cast<int>(FrameReject::kNotInitialized)], 1u);
+}
+
+TEST_P(FilterForms, DegenerateTracksAreRejectedWithAReason) {
+  // A standing camera cannot triangulate: every finished track is rejected for low parallax.
+  test::CircleScenario sc;
+  sc.speed = 0.0;
+  sc.yaw_rate = 1e-9;
+  auto f = std::make_unique<F10>(sc.config(GetParam()));
+  f->initialize(sc.truth(0.0), test::CircleScenario::initial_covariance());
+  std::vector<PointObservation> obs;
+  for (int k = 0; k <= 400; ++k) {
+    ImuSample s = sc.imu(k / 200.0, nullptr);
+    s.accel_m_s2 = Vec3(0, 0, 9.81);
+    f->add_imu(s);
+    if (k > 0 && k % 10 == 0) {
+      sc.observe(k / 200.0, nullptr, obs);
+      f->add_frame(s_to_ns(k / 200.0), obs.data(), static_cast<int>(obs.size()));
+    }
+  }
+  const auto& st = f->stats();
+  EXPECT_EQ(st.tracks_used, 0u);
+  EXPECT_GT(st.tracks_geometry[static_cast<int>(TriangulationStatus::kLowParallax)], 0u);
+  EXPECT_TRUE(f->imu().p_I_in_G.allFinite());
+}
+
+INSTANTIATE_TEST_SUITE_P(BothForms, FilterForms, ::testing::Values(ErrorForm::kRightInvariant, ErrorForm::kStandard));
+
+}  // namespace
+}  // namespace plv
