@@ -100,15 +100,19 @@ struct CircleScenario {
   }
 };
 
-/// Drive a filter through the scenario for `seconds`; calls on_frame(filter, t) after each frame.
-template <typename FilterT, typename OnFrame>
-void run_circle(const CircleScenario& sc, FilterT& f, double seconds, unsigned seed, OnFrame&& on_frame) {
+/// Drive a filter through the scenario for `seconds`; calls on_start() once the harness has set
+/// itself up (nothing in the loop allocates except the filter, if it did) and on_frame(filter, t)
+/// after each frame.
+template <typename FilterT, typename OnFrame, typename OnStart>
+void run_circle(const CircleScenario& sc, FilterT& f, double seconds, unsigned seed, OnFrame&& on_frame,
+                OnStart&& on_start) {
   std::mt19937_64 rng(seed);
   f.initialize(sc.truth(0.0), CircleScenario::initial_covariance());
   const int imu_per_cam = static_cast<int>(std::lround(sc.imu_rate / sc.cam_rate));
   const int steps = static_cast<int>(seconds * sc.imu_rate);
   std::vector<PointObservation> obs;
   obs.reserve(sc.points.size());
+  on_start();
   for (int k = 0; k <= steps; ++k) {
     const double t = k / sc.imu_rate;
     f.add_imu(sc.imu(t, &rng));
@@ -118,6 +122,11 @@ void run_circle(const CircleScenario& sc, FilterT& f, double seconds, unsigned s
       on_frame(f, t);
     }
   }
+}
+
+template <typename FilterT, typename OnFrame>
+void run_circle(const CircleScenario& sc, FilterT& f, double seconds, unsigned seed, OnFrame&& on_frame) {
+  run_circle(sc, f, seconds, seed, on_frame, [] {});
 }
 
 }  // namespace plv::test

@@ -128,19 +128,26 @@ class MsckfUpdate {
       }
     }
 
-    // Accumulate Ho^T Ho and Ho^T r into the clone-block normal equations.
-    linalg::gemm(ws, linalg::Op::kTranspose, linalg::Op::kNone, cols, cols, mo, 1.0, Ho.data(), kMaxRows, Ho.data(),
-                 kMaxRows, 0.0, psub_.data(), kC);
-    for (int a = 0; a < n; ++a) {
-      const int ca = 6 * slots_[a];
-      eta_.template segment<6>(ca).noalias() += Ho.middleCols(6 * a, 6).transpose() * ro;
-      for (int b = 0; b < n; ++b) {
-        lambda_.m().template block<6, 6>(ca, 6 * slots_[b]) += psub_.m().template block<6, 6>(6 * a, 6 * b);
-      }
-    }
+    accumulate(slots_.data(), n, Ho.data(), kMaxRows, ro.data(), mo, ws);
     res.status = TrackStatus::kUsed;
     res.rows = mo;
     return res;
+  }
+
+  /// Add whitened rows H (m x 6n, column-major, leading dimension ld; column block a acts on clone
+  /// slot slots[a]) and residual r to the normal equations.
+  void accumulate(const int* slots, int n, const double* H, int ld, const double* r, int m, linalg::GemmWorkspace& ws) {
+    const int cols = 6 * n;
+    linalg::gemm(ws, linalg::Op::kTranspose, linalg::Op::kNone, cols, cols, m, 1.0, H, ld, H, ld, 0.0, psub_.data(), kC);
+    const linalg::ConstMatMap Hm(H, m, cols, Eigen::OuterStride<>(ld));
+    const Eigen::Map<const Eigen::VectorXd> rm(r, m);
+    for (int a = 0; a < n; ++a) {
+      const int ca = 6 * slots[a];
+      for (int c = 0; c < 6; ++c) eta_(ca + c) += Hm.col(6 * a + c).dot(rm);
+      for (int b = 0; b < n; ++b) {
+        lambda_.m().template block<6, 6>(ca, 6 * slots[b]) += psub_.m().template block<6, 6>(6 * a, 6 * b);
+      }
+    }
   }
 
   /// Compress the accumulated rows; returns the number of compressed rows (the rank).

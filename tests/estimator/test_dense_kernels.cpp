@@ -1,0 +1,131 @@
+// Allocation-free kernels against Eigen's reference implementations, and the measurement
+// compression against an explicit Householder QR of the stacked rows.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <random>
+
+#include "plv/estimator/linalg/dense_kernels.hpp"
+#include "plv/estimator/linalg/gemm.hpp"
+#include "plv/estimator/msckf_update.hpp"
+
+namespace plv {
+namespace {
+
+using linalg::Op;
+
+Eigen::MatrixXd random_matrix(int r, int c, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n;
+  Eigen::MatrixXd m(r, c);
+  for (int j = 0; j < c; ++j)
+    for (int i = 0; i < r; ++i) m(i, j) = n(rng);
+  return m;
+}
+
+TEST(Gemm, MatchesEigenForAllTransposesAndBlockingBoundaries) {
+  linalg::GemmWorkspace ws;
+  // Sizes straddle the packing block sizes (kc = 128, mc = nc = 256).
+  for (const auto& [m, n, k] : {std::tuple{7, 5, 3}, std::tuple{135, 120, 135}, std::tuple{300, 270, 260}}) {
+    for (const bool ta : {false, true}) {
+      for (const bool tb : {false, true}) {
+        const Eigen::MatrixXd A = ta ? random_matrix(k, m, 1) : random_matrix(m, k, 1);
+        const Eigen::MatrixXd B = tb ? random_matrix(n, k, 2) : random_matrix(k, n, 2);
+        Eigen::MatrixXd C = random_matrix(m, n, 3);
+        const Eigen::MatrixXd opA = ta ? Eigen::MatrixXd(A.transpose()) : A;
+        const Eigen::MatrixXd opB = tb ? Eigen::MatrixXd(B.transpose()) : B;
+        const Eigen::MatrixXd expected = 0.5 * C - 2.0 * opA * opB;
+        linalg::gemm(ws, ta ? Op::kTranspose : Op::kNone, tb ? Op::kTranspose : Op::kNone, m, n, k, -2.0, A.data(),
+                     static_cast<int>(A.rows()), B.data(), static_cast<int>(B.rows()), 0.5, C.data(), m);
+        EXPECT_LT((C - expected).cwiseAbs().maxCoeff(), 1e-10 * k) << m << "x" << n << "x" << k << " " << ta << tb;
+      }
+    }
+  }
+}
+
+TEST(DenseKernels, CholeskyAndSolves) {
+  const int n = 40;
+  const Eigen::MatrixXd M = random_matrix(n, n, 4);
+  Eigen::MatrixXd S = M * M.transpose() + Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd S0 = S;
+  ASSERT_TRUE(linalg::cholesky_lower(linalg::MatMap(S.data(), n, n, Eigen::OuterStride<>(n))));
+  const Eigen::MatrixXd L = S.triangularView<Eigen::Lower>();
+  EXPECT_LT((L * L.transpose() - S0).norm(), 1e-10 * S0.norm());
+  Eigen::VectorXd b = random_matrix(n, 1, 5);
+  const Eigen::VectorXd b0 = b;
+  linalg::solve_lower(linalg::ConstMatMap(L.data(), n, n, Eigen::OuterStride<>(n)), b.data());
+  EXPECT_LT((L * b - b0).norm(), 1e-10);
+  Eigen::MatrixXd X = random_matrix(17, n, 6);
+  const Eigen::MatrixXd X0 = X;
+  linalg::right_solve_lower_transpose(linalg::ConstMatMap(L.data(), n, n, Eigen::OuterStride<>(n)),
+                                      linalg::MatMap(X.data(), 17, n, Eigen::OuterStride<>(17)));
+  EXPECT_LT((X * L.transpose() - X0).norm(), 1e-10 * X0.norm());
+  Eigen::MatrixXd notpd = -Eigen::MatrixXd::Identity(3, 3);
+  EXPECT_FALSE(linalg::cholesky_lower(linalg::MatMap(notpd.data(), 3, 3, Eigen::OuterStride<>(3))));
+}
+
+TEST(DenseKernels, PivotedCholeskyFindsTheRank) {
+  const int n = 30, rank = 22;
+  const Eigen::MatrixXd H = random_matrix(rank, n, 7);
+  Eigen::MatrixXd A = H.transpose() * H;
+  const Eigen::MatrixXd A0 = A;
+  std::vector<int> perm(n);
+  const int r = linalg::pivoted_cholesky(linalg::MatMap(A.data(), n, n, Eigen::OuterStride<>(n)), perm.data(), 1e-12);
+  EXPECT_EQ(r, rank);
+  Eigen::MatrixXd Hc = Eigen::MatrixXd::Zero(r, n);
+  for (int k = 0; k < r; ++k)
+    for (int i = k; i < n; ++i) Hc(k, perm[i]) = A(i, k);
+  EXPECT_LT((Hc.transpose() * Hc - A0).norm(), 1e-9 * A0.norm());
+}
+
+// Cholesky-QR compression equals Householder QR compression: same R^T R and R^T r, hence the same
+// EKF update. Checked through MsckfUpdate's own compress() on a random accumulated system.
+TEST(Compression, EqualsHouseholderQrOfTheStackedRows) {
+  constexpr int N = 5;
+  constexpr int kC = 6 * N;
+  const int rows = 70;
+  Eigen::MatrixXd H = random_matrix(rows, kC, 8);
+  H.rightCols(4).setZero();  // a rank-deficient stack, like the gauge directions of real tracks
+  const Eigen::VectorXd r = random_matrix(rows, 1, 9);
+
+  FilterConfig cfg;
+  auto up = std::make_unique<MsckfUpdate<N, 15 + kC>>(cfg);
+  linalg::GemmWorkspace ws;
+  up->begin();
+  std::array<int, N> slots;
+  for (int i = 0; i < N; ++i) slots[i] = i;
+  // In two chunks, as tracks arrive one by one.
+  up->accumulate(slots.data(), N, H.data(), rows, r.data(), 40, ws);
+  up->accumulate(slots.data(), N, H.data() + 40, rows, r.data() + 40, rows - 40, ws);
+  const int rank = up->compress();
+  EXPECT_EQ(rank, kC - 4);
+
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(H);
+  const Eigen::MatrixXd R = qr.matrixQR().topRows(kC).triangularView<Eigen::Upper>();
+  const Eigen::VectorXd qtr = (qr.householderQ().transpose() * r).head(kC);
+  const Eigen::MatrixXd Hc = up->compressed_H().topRows(rank);
+  const Eigen::VectorXd rc = up->compressed_r().head(rank);
+  EXPECT_LT((Hc.transpose() * Hc - R.transpose() * R).norm(), 1e-9 * (R.transpose() * R).norm());
+  EXPECT_LT((Hc.transpose() * rc - R.transpose() * qtr).norm(), 1e-9 * (R.transpose() * qtr).norm());
+
+  // The EKF update with the compressed rows equals the update with every stacked row.
+  constexpr int D = 15 + kC;
+  const Eigen::MatrixXd M = random_matrix(D, D, 10);
+  Eigen::MatrixXd P = 0.01 * (M * M.transpose()) + 1e-3 * Eigen::MatrixXd::Identity(D, D);
+  Eigen::MatrixXd Hfull = Eigen::MatrixXd::Zero(rows, D);
+  Hfull.rightCols(kC) = H;
+  const Eigen::MatrixXd S = Hfull * P * Hfull.transpose() + Eigen::MatrixXd::Identity(rows, rows);
+  const Eigen::MatrixXd K = P * Hfull.transpose() * S.inverse();
+  const Eigen::VectorXd dx_ref = K * r;
+  const Eigen::MatrixXd P_ref = P - K * S * K.transpose();
+  Vec<D> dx;
+  linalg::Buffer<D, D> Pbuf;
+  Pbuf.m() = P;
+  ASSERT_TRUE(up->apply(Pbuf.m(), ws, dx));
+  EXPECT_LT((dx - dx_ref).norm(), 1e-8 * dx_ref.norm());
+  EXPECT_LT((Eigen::MatrixXd(Pbuf.m()) - P_ref).norm(), 1e-8 * P_ref.norm());
+}
+
+}  // namespace
+}  // namespace plv
