@@ -45,7 +45,7 @@ TEST(Gemm, MatchesEigenForAllTransposesAndBlockingBoundaries) {
 }
 
 TEST(DenseKernels, CholeskyAndSolves) {
-  const int n = 40;
+  const int n = 75;  // spans several solve blocks
   const Eigen::MatrixXd M = random_matrix(n, n, 4);
   Eigen::MatrixXd S = M * M.transpose() + Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd S0 = S;
@@ -58,9 +58,17 @@ TEST(DenseKernels, CholeskyAndSolves) {
   EXPECT_LT((L * b - b0).norm(), 1e-10);
   Eigen::MatrixXd X = random_matrix(17, n, 6);
   const Eigen::MatrixXd X0 = X;
-  linalg::right_solve_lower_transpose(linalg::ConstMatMap(L.data(), n, n, Eigen::OuterStride<>(n)),
+  linalg::GemmWorkspace ws;
+  linalg::right_solve_lower_transpose(ws, linalg::ConstMatMap(L.data(), n, n, Eigen::OuterStride<>(n)),
                                       linalg::MatMap(X.data(), 17, n, Eigen::OuterStride<>(17)));
   EXPECT_LT((X * L.transpose() - X0).norm(), 1e-10 * X0.norm());
+  // Lower-triangle rank update.
+  Eigen::MatrixXd C = S0;
+  const Eigen::MatrixXd Wr = random_matrix(n, 9, 11);
+  linalg::rank_update_lower(ws, linalg::MatMap(C.data(), n, n, Eigen::OuterStride<>(n)),
+                            linalg::ConstMatMap(Wr.data(), n, 9, Eigen::OuterStride<>(n)), -0.5);
+  linalg::symmetrize_from_lower(linalg::MatMap(C.data(), n, n, Eigen::OuterStride<>(n)));
+  EXPECT_LT((C - (S0 - 0.5 * Wr * Wr.transpose())).norm(), 1e-10 * S0.norm());
   Eigen::MatrixXd notpd = -Eigen::MatrixXd::Identity(3, 3);
   EXPECT_FALSE(linalg::cholesky_lower(linalg::MatMap(notpd.data(), 3, 3, Eigen::OuterStride<>(3))));
 }

@@ -1,9 +1,14 @@
 #include "plv/estimator/linalg/dense_kernels.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
 namespace plv::linalg {
+
+namespace {
+constexpr int kTrsmBlock = 32;
+}  // namespace
 
 bool cholesky_lower(MatMap A) {
   const Eigen::Index n = A.rows();
@@ -33,50 +38,89 @@ void solve_lower(const ConstMatMap& L, double* b) {
   }
 }
 
-void right_solve_lower_transpose(const ConstMatMap& L, MatMap X) {
-  // W L^T = X  =>  column j of W: (X_j - sum_{k<j} W_k L(j,k)) / L(j,j).
-  const Eigen::Index n = L.rows();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    for (Eigen::Index k = 0; k < j; ++k) {
-      const double ljk = L(j, k);
-      if (ljk != 0.0) X.col(j) -= ljk * X.col(k);
+void right_solve_lower_transpose(GemmWorkspace& ws, const ConstMatMap& L, MatMap X) {
+  // W L^T = X, column j of W: (X_j - sum_{k<j} W_k L(j,k)) / L(j,j). Blocked: the coupling to
+  // earlier blocks is one gemm per block, the rest contiguous column axpys.
+  const int n = static_cast<int>(L.rows());
+  const int m = static_cast<int>(X.rows());
+  for (int j0 = 0; j0 < n; j0 += kTrsmBlock) {
+    const int nb = std::min(kTrsmBlock, n - j0);
+    if (j0 > 0) {
+      gemm(ws, Op::kNone, Op::kTranspose, m, nb, j0, -1.0, X.data(), static_cast<int>(X.outerStride()),
+           L.data() + j0, static_cast<int>(L.outerStride()), 1.0, X.data() + static_cast<std::ptrdiff_t>(j0) * X.outerStride(),
+           static_cast<int>(X.outerStride()));
     }
-    X.col(j) /= L(j, j);
+    for (int j = j0; j < j0 + nb; ++j) {
+      for (int k = j0; k < j; ++k) {
+        const double ljk = L(j, k);
+        if (ljk != 0.0) X.col(j) -= ljk * X.col(k);
+      }
+      X.col(j) /= L(j, j);
+    }
   }
 }
 
 int pivoted_cholesky(MatMap A, int* perm, double rel_tol) {
+  // Left-looking, lower storage, diagonal pivoting (the LAPACK dpstf2 scheme): the running squared
+  // norms of the computed rows give each candidate's remaining diagonal; only the lower triangle is
+  // read or written, and every inner operation is a contiguous column axpy.
   const Eigen::Index n = A.rows();
-  for (Eigen::Index i = 0; i < n; ++i) perm[i] = static_cast<int>(i);
+  constexpr Eigen::Index kMax = 512;
+  if (n > kMax) return -1;
+  double work[kMax];
   double max_diag = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) max_diag = std::max(max_diag, A(i, i));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    perm[i] = static_cast<int>(i);
+    work[i] = 0.0;
+    max_diag = std::max(max_diag, A(i, i));
+  }
   if (!(max_diag > 0.0)) return 0;
   const double tol = rel_tol * max_diag;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    Eigen::Index p = k;
-    for (Eigen::Index i = k + 1; i < n; ++i) {
-      if (A(i, i) > A(p, p)) p = i;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Eigen::Index p = j;
+    double best = -1.0;
+    for (Eigen::Index i = j; i < n; ++i) {
+      if (j > 0) work[i] += A(i, j - 1) * A(i, j - 1);
+      const double d = A(i, i) - work[i];
+      if (d > best) {
+        best = d;
+        p = i;
+      }
     }
-    if (!(A(p, p) > tol)) return static_cast<int>(k);
-    if (p != k) {
-      // Symmetric swap of rows/columns k and p in full storage.
-      A.row(k).swap(A.row(p));
-      A.col(k).swap(A.col(p));
-      std::swap(perm[k], perm[p]);
+    if (!(best > tol)) return static_cast<int>(j);
+    if (p != j) {
+      // Symmetric interchange of j and p in lower storage.
+      A(p, p) = A(j, j);
+      for (Eigen::Index k = 0; k < j; ++k) std::swap(A(j, k), A(p, k));
+      for (Eigen::Index k = j + 1; k < p; ++k) std::swap(A(k, j), A(p, k));
+      for (Eigen::Index k = p + 1; k < n; ++k) std::swap(A(k, j), A(k, p));
+      std::swap(work[j], work[p]);
+      std::swap(perm[j], perm[p]);
     }
-    const double l = std::sqrt(A(k, k));
-    A(k, k) = l;
-    const Eigen::Index m = n - k - 1;
+    const double ajj = std::sqrt(best);
+    A(j, j) = ajj;
+    const Eigen::Index m = n - j - 1;
     if (m == 0) return static_cast<int>(n);
-    A.col(k).tail(m) /= l;
-    // Trailing update (full storage, kept symmetric so later row/column swaps stay valid).
-    for (Eigen::Index j = k + 1; j < n; ++j) {
-      const double a = A(j, k);
-      if (a != 0.0) A.col(j).tail(m) -= a * A.col(k).tail(m);
+    auto col = A.col(j).tail(m);
+    for (Eigen::Index k = 0; k < j; ++k) {
+      const double ljk = A(j, k);
+      if (ljk != 0.0) col -= ljk * A.col(k).tail(m);
     }
-    A.row(k).tail(m) = A.col(k).tail(m).transpose();
+    col /= ajj;
   }
   return static_cast<int>(n);
+}
+
+void rank_update_lower(GemmWorkspace& ws, MatMap C, const ConstMatMap& W, double alpha) {
+  const int n = static_cast<int>(C.rows());
+  const int k = static_cast<int>(W.cols());
+  const int ldw = static_cast<int>(W.outerStride());
+  const int ldc = static_cast<int>(C.outerStride());
+  for (int j0 = 0; j0 < n; j0 += kTrsmBlock) {
+    const int nb = std::min(kTrsmBlock, n - j0);
+    gemm(ws, Op::kNone, Op::kTranspose, n - j0, nb, k, alpha, W.data() + j0, ldw, W.data() + j0, ldw, 1.0,
+         C.data() + static_cast<std::ptrdiff_t>(j0) * ldc + j0, ldc);
+  }
 }
 
 void symmetrize_from_lower(MatMap A) {

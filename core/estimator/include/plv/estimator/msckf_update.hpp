@@ -2,8 +2,9 @@
 // MSCKF point update (paper eqs. 6-7, Proposition 1) with fixed-size workspaces.
 //
 // Per track: triangulate from all views, whiten residual and Jacobians by the pixel sigma, project
-// onto the left null space of H_f with three Householder reflections, gate with a chi-square test
-// (95 %), and accumulate the projected rows into the normal equations (Lambda = H^T H, eta = H^T r)
+// onto the left null space of H_f (through the projector I - Q Q^T, Q an orthonormal basis of
+// range(H_f), which equals the Householder projection A A^T), gate with a chi-square test (95 %),
+// and accumulate the projected rows into the normal equations (Lambda = H^T H, eta = H^T r)
 // over the clone block. compress() factors Lambda by pivoted Cholesky: H_c = L^T P^T has R^T R = H^T H
 // and H_c^T r_c = H^T r, i.e. it is the R factor of a QR of the stacked rows (Cholesky-QR), so the
 // update with (H_c, r_c, I) equals the update with all stacked rows, at a cost that grows with the
@@ -74,10 +75,6 @@ class MsckfUpdate {
     res.geometry = triangulate_point(views_.data(), n, tri_, p_f);
     if (res.geometry != TriangulationStatus::kOk) return res;
 
-    const int m = 2 * n;
-    const int cols = 6 * n;
-    auto Hx = hx();
-    Hx.topLeftCorner(m, cols).setZero();
     for (int i = 0; i < n; ++i) {
       Vec2 r;
       Mat<2, 6> Hc;
@@ -87,48 +84,73 @@ class MsckfUpdate {
         return res;
       }
       r_.template segment<2>(2 * i) = inv_sigma_ * r;
-      Hx.template block<2, 6>(2 * i, 6 * i) = inv_sigma_ * Hc;
+      hc_blk_[i] = inv_sigma_ * Hc;
       hf_.template block<2, 3>(2 * i, 0) = inv_sigma_ * Hf;
     }
-    if (!nullspace_project(hf_.data(), Hx.data(), cols, r_.data(), m, kMaxRows)) {
+    const int m = 2 * n;
+    const int mo = m - 3;
+    // Left null space of H_f through the orthogonal projector A A^T = I - Q Q^T, with Q an
+    // orthonormal basis of range(H_f): exactly the Householder projection's rows, without forming
+    // them (docs/estimator.md).
+    if (!orthonormalize3(m)) {
       res.geometry = TriangulationStatus::kIllConditioned;
       return res;
     }
-    const int mo = m - 3;
-    const auto Ho = Hx.block(3, 0, mo, cols);
-    const auto ro = r_.segment(3, mo);
+    const auto Q = hf_.topRows(m);
+    const auto r = r_.head(m);
+    const Vec3 qr = Q.transpose() * r;
+    const double ro2 = r.squaredNorm() - qr.squaredNorm();
 
-    // Chi-square gate. gamma = r^T (Ho P Ho^T + I)^-1 r <= |r|^2, so a small residual passes without
-    // forming the innovation covariance.
+    // Chi-square gate on gamma = r_o^T (H_o P H_o^T + I)^-1 r_o. gamma <= |r_o|^2, so a small residual
+    // passes without forming the innovation covariance. Otherwise, with M = H_x P H_x^T + I:
+    // gamma = r^T M^-1 r - (Q^T M^-1 r)^T (Q^T M^-1 Q)^-1 (Q^T M^-1 r).
     const double thresh = chi2_[mo];
-    const double r2 = ro.squaredNorm();
-    if (r2 > thresh) {
-      for (int a = 0; a < n; ++a) {
-        for (int b = 0; b < n; ++b) {
-          psub_.m().template block<6, 6>(6 * a, 6 * b) =
-              P.template block<6, 6>(idx::clone(slots_[a]), idx::clone(slots_[b]));
+    if (ro2 > thresh) {
+      auto M = linalg::MatMap(st_.data(), m, m, Eigen::OuterStride<>(kMaxRows));
+      for (int b = 0; b < n; ++b) {
+        for (int a = b; a < n; ++a) {
+          const Mat<2, 6> HP = hc_blk_[a] * P.template block<6, 6>(idx::clone(slots_[a]), idx::clone(slots_[b]));
+          M.template block<2, 2>(2 * a, 2 * b) = HP * hc_blk_[b].transpose();
         }
       }
-      // T = Ho Psub (mo x cols), S = T Ho^T + I (mo x mo).
-      linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kNone, mo, cols, cols, 1.0, Ho.data(), kMaxRows, psub_.data(),
-                   kC, 0.0, t_.data(), kMaxRows);
-      linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kTranspose, mo, mo, cols, 1.0, t_.data(), kMaxRows, Ho.data(),
-                   kMaxRows, 0.0, st_.data(), kMaxRows);
-      auto S = linalg::MatMap(st_.data(), mo, mo, Eigen::OuterStride<>(kMaxRows));
-      S.diagonal().array() += 1.0;
-      if (!linalg::cholesky_lower(S)) {
+      M.diagonal().array() += 1.0;
+      if (!linalg::cholesky_lower(M)) {
         res.status = TrackStatus::kChi2;
         return res;
       }
-      y_.head(mo) = ro;
-      linalg::solve_lower(linalg::ConstMatMap(st_.data(), mo, mo, Eigen::OuterStride<>(kMaxRows)), y_.data());
-      if (!(y_.head(mo).squaredNorm() <= thresh)) {
+      const linalg::ConstMatMap L(st_.data(), m, m, Eigen::OuterStride<>(kMaxRows));
+      y_.head(m) = r;
+      linalg::solve_lower(L, y_.data());
+      for (int c = 0; c < 3; ++c) {
+        z_.col(c).head(m) = Q.col(c);
+        linalg::solve_lower(L, z_.col(c).data());
+      }
+      const auto Z = z_.topRows(m);
+      const Vec3 zy = Z.transpose() * y_.head(m);
+      const Mat3 ZtZ = Z.transpose() * Z;
+      const double gamma = y_.head(m).squaredNorm() - zy.dot(ZtZ.ldlt().solve(zy));
+      if (!(gamma <= thresh)) {
         res.status = TrackStatus::kChi2;
         return res;
       }
     }
 
-    accumulate(slots_.data(), n, Ho.data(), kMaxRows, ro.data(), mo, ws);
+    // Normal equations of the projected rows: H_o^T H_o = H_x^T H_x - B B^T, H_o^T r_o = H_x^T r - B Q^T r,
+    // with B = H_x^T Q (6n x 3), block by block (H_x is block diagonal before the projection).
+    for (int a = 0; a < n; ++a) b_blk_[a] = hc_blk_[a].transpose() * Q.template middleRows<2>(2 * a);
+    for (int a = 0; a < n; ++a) {
+      const int ca = 6 * slots_[a];
+      eta_.template segment<6>(ca) += hc_blk_[a].transpose() * r.template segment<2>(2 * a) - b_blk_[a] * qr;
+      auto lam = lambda_.m();
+      lam.template block<6, 6>(ca, ca) += hc_blk_[a].transpose() * hc_blk_[a] - b_blk_[a] * b_blk_[a].transpose();
+      for (int b = a + 1; b < n; ++b) {
+        const int cb = 6 * slots_[b];
+        const Mat6 X = b_blk_[a] * b_blk_[b].transpose();
+        lam.template block<6, 6>(ca, cb) -= X;
+        lam.template block<6, 6>(cb, ca) -= X.transpose();
+      }
+    }
+    (void)ws;
     res.status = TrackStatus::kUsed;
     res.rows = mo;
     return res;
@@ -192,17 +214,32 @@ class MsckfUpdate {
     y_full_.head(r) = rc_.head(r);
     linalg::solve_lower(L, y_full_.data());
     auto W = linalg::MatMap(pht_.data(), kDim, r, Eigen::OuterStride<>(kDim));
-    linalg::right_solve_lower_transpose(L, W);
+    linalg::right_solve_lower_transpose(ws, L, W);
     dx.setZero();
     for (int j = 0; j < r; ++j) dx += y_full_(j) * W.col(j);
-    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kTranspose, kDim, kDim, r, -1.0, pht_.data(), kDim, pht_.data(),
-                 kDim, 1.0, Pd, kDim);
-    linalg::symmetrize(linalg::MatMap(Pd, kDim, kDim, Eigen::OuterStride<>(kDim)));
+    const linalg::MatMap Pm(Pd, kDim, kDim, Eigen::OuterStride<>(kDim));
+    linalg::rank_update_lower(ws, Pm, linalg::ConstMatMap(pht_.data(), kDim, r, Eigen::OuterStride<>(kDim)), -1.0);
+    linalg::symmetrize_from_lower(Pm);
     return dx.allFinite();
   }
 
  private:
-  linalg::MatMap hx() { return linalg::MatMap(hx_.data(), kMaxRows, kC, Eigen::OuterStride<>(kMaxRows)); }
+  /// Modified Gram-Schmidt, twice, on the m x 3 block of hf_ in place. False if rank < 3.
+  bool orthonormalize3(int m) {
+    auto Q = hf_.topRows(m);
+    const double scale = Q.cwiseAbs().maxCoeff();
+    if (!(scale > 0.0)) return false;
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int c = 0; c < 3; ++c) {
+        for (int k = 0; k < c; ++k) Q.col(c) -= Q.col(k).dot(Q.col(c)) * Q.col(k);
+        const double nrm = Q.col(c).norm();
+        if (!(nrm > 1e-9 * (pass == 0 ? scale : 1.0))) return false;
+        Q.col(c) /= nrm;
+      }
+    }
+    return true;
+  }
+
 
   double inv_sigma_;
   TriangulationOptions tri_;
@@ -210,12 +247,13 @@ class MsckfUpdate {
 
   std::array<int, N> slots_;
   std::array<TriangulationView, N> views_;
-  Mat<kMaxRows, kC> hx_;
   Mat<kMaxRows, 3> hf_;
+  Mat<kMaxRows, 3> z_;
+  std::array<Mat<2, 6>, N> hc_blk_;
+  std::array<Mat<6, 3>, N> b_blk_;
   Vec<kMaxRows> r_;
   Vec<kMaxRows> y_;
   linalg::Buffer<kC, kC> psub_;
-  Mat<kMaxRows, kC> t_;
   Mat<kMaxRows, kMaxRows> st_;
 
   linalg::Buffer<kC, kC> lambda_;

@@ -47,29 +47,24 @@ struct TriangulationView {
 inline TriangulationStatus triangulate_point(const TriangulationView* views, int n, const TriangulationOptions& opt,
                                              Vec3& p_f_in_G) {
   if (n < 2) return TriangulationStatus::kTooFewViews;
-  // Linear: the point minimising the sum of squared distances to the viewing rays.
+  // Linear: the point minimising the sum of squared distances to the viewing rays. Parallax: the
+  // largest angle between the first or the last ray and any other (the views are in time order, so
+  // these are the extremes of the motion).
   Mat3 A = Mat3::Zero();
   Vec3 b = Vec3::Zero();
-  Vec3 bearing0 = Vec3::Zero();
-  double max_parallax_cos = 1.0;
+  const Vec3 first = (views[0].clone->R_G_C * Vec3(views[0].uv.x(), views[0].uv.y(), 1.0)).normalized();
+  const Vec3 last = (views[n - 1].clone->R_G_C * Vec3(views[n - 1].uv.x(), views[n - 1].uv.y(), 1.0)).normalized();
+  double min_cos = 1.0;
   for (int i = 0; i < n; ++i) {
     const Vec3 dir = (views[i].clone->R_G_C * Vec3(views[i].uv.x(), views[i].uv.y(), 1.0)).normalized();
-    if (i == 0) bearing0 = dir;
-    max_parallax_cos = std::min(max_parallax_cos, dir.dot(bearing0));
+    min_cos = std::min(min_cos, std::min(dir.dot(first), dir.dot(last)));
     const Mat3 Q = Mat3::Identity() - dir * dir.transpose();
     A += Q;
     b += Q * views[i].clone->p_C_in_G;
   }
-  // Parallax measured against the first view and also between all pairs via the spread of rays.
-  for (int i = 1; i < n && std::acos(std::min(1.0, max_parallax_cos)) < opt.min_parallax_rad; ++i) {
-    const Vec3 di = (views[i].clone->R_G_C * Vec3(views[i].uv.x(), views[i].uv.y(), 1.0)).normalized();
-    for (int j = i + 1; j < n; ++j) {
-      const Vec3 dj = (views[j].clone->R_G_C * Vec3(views[j].uv.x(), views[j].uv.y(), 1.0)).normalized();
-      max_parallax_cos = std::min(max_parallax_cos, di.dot(dj));
-    }
-  }
-  if (std::acos(std::min(1.0, max_parallax_cos)) < opt.min_parallax_rad) return TriangulationStatus::kLowParallax;
-  Eigen::SelfAdjointEigenSolver<Mat3> eig(A);
+  if (min_cos > std::cos(opt.min_parallax_rad)) return TriangulationStatus::kLowParallax;
+  Eigen::SelfAdjointEigenSolver<Mat3> eig;
+  eig.computeDirect(A, Eigen::EigenvaluesOnly);
   const Vec3 ev = eig.eigenvalues();
   if (!(ev(0) > 1e-9 * ev(2))) return TriangulationStatus::kIllConditioned;
   Vec3 p = A.ldlt().solve(b);
@@ -90,7 +85,7 @@ inline TriangulationStatus triangulate_point(const TriangulationView* views, int
     const Vec3 dp = JtJ.ldlt().solve(Jtr);
     if (!dp.allFinite()) return TriangulationStatus::kIllConditioned;
     p += dp;
-    if (dp.norm() < 1e-9 * (1.0 + p.norm())) break;
+    if (dp.squaredNorm() < 1e-12 * p.squaredNorm()) break;  // converged to 1e-6 of the range
   }
 
   double sq = 0.0;

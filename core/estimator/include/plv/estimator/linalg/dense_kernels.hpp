@@ -12,13 +12,18 @@ bool cholesky_lower(MatMap A);
 /// Solve L y = b in place (b overwritten by y), L lower triangular n x n.
 void solve_lower(const ConstMatMap& L, double* b);
 
-/// X <- X L^{-T} in place for X (m x n): solves W L^T = X column by column (contiguous axpys).
-void right_solve_lower_transpose(const ConstMatMap& L, MatMap X);
+/// X <- X L^{-T} in place for X (m x n): solves W L^T = X, blocked (gemm between blocks,
+/// contiguous column axpys inside them).
+void right_solve_lower_transpose(GemmWorkspace& ws, const ConstMatMap& L, MatMap X);
 
-/// Diagonally pivoted Cholesky of a symmetric PSD n x n matrix A (full storage; destroyed):
-/// P^T A P = L L^T with L n x rank. On return the first `rank` columns of A hold L (lower part),
-/// perm[k] is the original index of pivot k. Stops when the remaining diagonal falls below
-/// rel_tol * max(diag(A)). Returns the rank.
+/// Lower triangle of C (n x n) += alpha * W W^T (W n x k), in column panels; the upper triangle is
+/// not touched (mirror it with symmetrize_from_lower).
+void rank_update_lower(GemmWorkspace& ws, MatMap C, const ConstMatMap& W, double alpha);
+
+/// Diagonally pivoted Cholesky of a symmetric PSD n x n matrix A (n <= 512; only the lower triangle
+/// is read; destroyed): P^T A P = L L^T with L n x rank. On return the lower part of the first `rank`
+/// columns of A holds L, perm[k] is the original index of pivot k. Stops when the remaining diagonal
+/// falls below rel_tol * max(diag(A)). Returns the rank.
 int pivoted_cholesky(MatMap A, int* perm, double rel_tol);
 
 /// Copies the lower triangle onto the upper one.
