@@ -11,30 +11,38 @@ constexpr int kTrsmBlock = 32;
 }  // namespace
 
 bool cholesky_lower(MatMap A) {
-  const Eigen::Index n = A.rows();
-  // Right-looking, column-oriented: every inner operation is a contiguous column axpy.
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const double d = A(k, k);
+  // Right-looking on raw columns: every inner loop is a contiguous, vectorisable axpy; no Eigen
+  // expression overhead for the small (2n x 2n) gates.
+  const int n = static_cast<int>(A.rows());
+  const std::ptrdiff_t ld = A.outerStride();
+  double* a = A.data();
+  for (int k = 0; k < n; ++k) {
+    double* ck = a + k * ld;
+    const double d = ck[k];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double l = std::sqrt(d);
-    A(k, k) = l;
-    const Eigen::Index m = n - k - 1;
-    if (m == 0) break;
-    A.col(k).tail(m) /= l;
-    for (Eigen::Index j = k + 1; j < n; ++j) {
-      A.col(j).segment(j, n - j) -= A(j, k) * A.col(k).segment(j, n - j);
+    ck[k] = l;
+    const double inv = 1.0 / l;
+    for (int i = k + 1; i < n; ++i) ck[i] *= inv;
+    for (int j = k + 1; j < n; ++j) {
+      double* cj = a + j * ld;
+      const double f = ck[j];
+      if (f == 0.0) continue;
+      for (int i = j; i < n; ++i) cj[i] -= f * ck[i];
     }
   }
   return true;
 }
 
 void solve_lower(const ConstMatMap& L, double* b) {
-  const Eigen::Index n = L.rows();
-  Eigen::Map<Eigen::VectorXd> y(b, n);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    y(k) /= L(k, k);
-    const Eigen::Index m = n - k - 1;
-    if (m > 0) y.tail(m) -= y(k) * L.col(k).tail(m);
+  const int n = static_cast<int>(L.rows());
+  const std::ptrdiff_t ld = L.outerStride();
+  const double* l = L.data();
+  for (int k = 0; k < n; ++k) {
+    const double* ck = l + k * ld;
+    const double yk = b[k] / ck[k];
+    b[k] = yk;
+    for (int i = k + 1; i < n; ++i) b[i] -= yk * ck[i];
   }
 }
 

@@ -67,7 +67,7 @@ inline TriangulationStatus triangulate_point(const TriangulationView* views, int
   eig.computeDirect(A, Eigen::EigenvaluesOnly);
   const Vec3 ev = eig.eigenvalues();
   if (!(ev(0) > 1e-9 * ev(2))) return TriangulationStatus::kIllConditioned;
-  Vec3 p = A.ldlt().solve(b);
+  Vec3 p = A.inverse() * b;  // 3x3: closed form
 
   // Gauss-Newton on the normalised-plane reprojection error.
   for (int it = 0; it < opt.gauss_newton_iterations; ++it) {
@@ -82,7 +82,7 @@ inline TriangulationStatus triangulate_point(const TriangulationView* views, int
       JtJ.noalias() += Hf.transpose() * Hf;
       Jtr.noalias() += Hf.transpose() * r;
     }
-    const Vec3 dp = JtJ.ldlt().solve(Jtr);
+    const Vec3 dp = JtJ.inverse() * Jtr;
     if (!dp.allFinite()) return TriangulationStatus::kIllConditioned;
     p += dp;
     if (dp.squaredNorm() < 1e-12 * p.squaredNorm()) break;  // converged to 1e-6 of the range
