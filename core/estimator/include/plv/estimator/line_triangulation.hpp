@@ -1,0 +1,195 @@
+#pragma once
+// Line triangulation from two or more views by intersecting the back-projected planes (the dual
+// Plücker matrix method generalised to many views), then Gauss-Newton refinement of the orthonormal
+// parameters on the line residual (eq. 10) over all observations (eq. 23), with the VP residual
+// (eq. 13) added for structural lines (eq. 24). Degenerate geometry is rejected with a reason.
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "plv/estimator/line_model.hpp"
+#include "plv/estimator/vp_model.hpp"
+
+namespace plv {
+
+enum class LineTriangulationStatus : std::uint8_t {
+  kOk,
+  kTooFewViews,
+  kSmallParallax,        ///< the back-projected planes are (nearly) the same plane
+  kThroughCameraCentre,  ///< the line (nearly) passes through a camera centre: its image is a point
+  kBehindCamera,
+  kOutOfRange,
+  kLargeResidual,
+};
+
+inline const char* to_string(LineTriangulationStatus s) {
+  switch (s) {
+    case LineTriangulationStatus::kOk: return "ok";
+    case LineTriangulationStatus::kTooFewViews: return "too few views";
+    case LineTriangulationStatus::kSmallParallax: return "small parallax (or motion along the line)";
+    case LineTriangulationStatus::kThroughCameraCentre: return "line through a camera centre";
+    case LineTriangulationStatus::kBehindCamera: return "behind camera";
+    case LineTriangulationStatus::kOutOfRange: return "out of range";
+    case LineTriangulationStatus::kLargeResidual: return "large residual";
+  }
+  return "?";
+}
+
+struct LineView {
+  const CameraClone* clone;
+  Vec2 uv_s, uv_e;       ///< segment endpoints, normalised plane
+  bool has_vp = false;
+  Vec2 vp = Vec2::Zero();  ///< vanishing point of the line's direction in this view, if structural
+};
+
+struct LineTriangulationOptions {
+  double min_plane_angle_rad = 1.0 * M_PI / 180.0;
+  double min_centre_distance_m = 0.1;
+  double max_distance_m = 60.0;
+  double max_rms_residual = 8.0 / 458.0;  ///< normalised-plane RMS endpoint distance
+  double vp_sigma_ratio = 1.0;            ///< VP residual weight relative to the line residual
+  int iterations = 8;
+};
+
+/// Back-projected plane of a segment in G: normal a (unit), offset b, a^T x + b = 0.
+inline void segment_plane(const LineView& v, Vec3& a, double& b) {
+  const Vec3 ps(v.uv_s.x(), v.uv_s.y(), 1.0), pe(v.uv_e.x(), v.uv_e.y(), 1.0);
+  a = (v.clone->R_G_C * ps.cross(pe)).normalized();
+  b = -a.dot(v.clone->p_C_in_G);
+}
+
+/// Linear estimate and degeneracy checks.
+inline LineTriangulationStatus triangulate_line_linear(const LineView* views, int n, const LineTriangulationOptions& opt,
+                                                       PluckerLine& L) {
+  if (n < 2) return LineTriangulationStatus::kTooFewViews;
+  // The planes' normals must spread by a minimum angle (this also catches motion along the line).
+  Mat<64, 4> A;
+  if (n > 64) n = 64;
+  double max_sin = 0.0;
+  Vec3 a0;
+  double b0;
+  segment_plane(views[0], a0, b0);
+  for (int i = 0; i < n; ++i) {
+    Vec3 a;
+    double b;
+    segment_plane(views[i], a, b);
+    A.row(i) << a.transpose(), b;
+    max_sin = std::max(max_sin, a.cross(a0).norm());
+  }
+  if (max_sin < std::sin(opt.min_plane_angle_rad)) return LineTriangulationStatus::kSmallParallax;
+  // The line is the 2-D null space of the stacked planes (homogeneous points X with A X = 0).
+  const Mat4 AtA = A.topRows(n).transpose() * A.topRows(n);
+  Eigen::SelfAdjointEigenSolver<Mat<4, 4>> eig(AtA);
+  const Vec4 X1 = eig.eigenvectors().col(0), X2 = eig.eigenvectors().col(1);
+  // Plücker from two homogeneous points (x1, w1), (x2, w2): d = w1 x2 - w2 x1, n = x1 × x2.
+  L.d = X1(3) * X2.head<3>() - X2(3) * X1.head<3>();
+  L.n = X1.head<3>().cross(X2.head<3>());
+  if (!(L.d.norm() > 1e-12)) return LineTriangulationStatus::kSmallParallax;
+  for (int i = 0; i < n; ++i) {
+    const PluckerLine Lc = line_to_camera(L, views[i].clone->R_G_C, views[i].clone->p_C_in_G);
+    if (Lc.n.norm() / Lc.d.norm() < opt.min_centre_distance_m) return LineTriangulationStatus::kThroughCameraCentre;
+  }
+  return LineTriangulationStatus::kOk;
+}
+
+/// Normal equations of the line (+ VP) residuals at o; returns the cost (sum of squared, weighted
+/// residuals) and the sum of squared line residuals in line_sq.
+inline double line_normal_equations(const LineView* views, int n, const LineTriangulationOptions& opt,
+                                    const OrthonormalLine& o, Mat4* JtJ, Vec4* Jtr, double* line_sq) {
+  const double w = 1.0 / (opt.vp_sigma_ratio * opt.vp_sigma_ratio);
+  double cost = 0.0, lsq = 0.0;
+  if (JtJ != nullptr) JtJ->setZero();
+  if (Jtr != nullptr) Jtr->setZero();
+  for (int i = 0; i < n; ++i) {
+    Vec2 r;
+    Mat<2, 4> H;
+    Mat<2, 4>* Hp = JtJ != nullptr ? &H : nullptr;
+    if (line_residual(ErrorForm::kRightInvariant, LineErrorForm::kGlobal, *views[i].clone, o, views[i].uv_s,
+                      views[i].uv_e, r, nullptr, Hp)) {
+      lsq += r.squaredNorm();
+      if (JtJ != nullptr) {
+        JtJ->noalias() += H.transpose() * H;
+        Jtr->noalias() += H.transpose() * r;
+      }
+    } else {
+      lsq += 1e6;  // degenerate image: a large penalty keeps LM away
+    }
+    if (views[i].has_vp && vp_residual(LineErrorForm::kGlobal, *views[i].clone, o, views[i].vp, r, nullptr, Hp)) {
+      cost += w * r.squaredNorm();
+      if (JtJ != nullptr) {
+        JtJ->noalias() += w * H.transpose() * H;
+        Jtr->noalias() += w * H.transpose() * r;
+      }
+    }
+  }
+  if (line_sq != nullptr) *line_sq = lsq;
+  return cost + lsq;
+}
+
+/// Refine o by Levenberg-Marquardt (globally-defined line error, eq. 31) on the line residuals of
+/// all views (eq. 23), plus the VP residuals of the views that have one (eq. 24). A step is taken
+/// only if it lowers the cost. Returns the RMS line residual.
+inline double refine_line(const LineView* views, int n, const LineTriangulationOptions& opt, OrthonormalLine& o) {
+  Mat4 JtJ;
+  Vec4 Jtr;
+  double lsq = 0.0;
+  double cost = line_normal_equations(views, n, opt, o, &JtJ, &Jtr, &lsq);
+  double lambda = 1e-4 * JtJ.trace() / 4.0;
+  for (int it = 0; it < opt.iterations; ++it) {
+    Mat4 A = JtJ;
+    A.diagonal().array() += lambda;
+    Vec4 delta = A.ldlt().solve(Jtr);
+    if (!delta.allFinite()) break;
+    // Trust region on the rotation: the line residual is blind to the line's mirror image through a
+    // camera centre, and a large step can land on it.
+    const double rot = delta.head<3>().norm();
+    if (rot > 0.1) delta *= 0.1 / rot;
+    OrthonormalLine cand = retract_line(LineErrorForm::kGlobal, o, delta);
+    cand.phi = std::clamp(cand.phi, 1e-9, M_PI / 2.0);
+    double cand_lsq = 0.0;
+    const double cand_cost = line_normal_equations(views, n, opt, cand, nullptr, nullptr, &cand_lsq);
+    if (cand_cost < cost) {
+      o = cand;
+      lambda = std::max(lambda / 3.0, 1e-12);
+      const bool converged = cost - cand_cost < 1e-12 * cost || delta.squaredNorm() < 1e-16;
+      cost = line_normal_equations(views, n, opt, o, &JtJ, &Jtr, &lsq);
+      if (converged) break;
+    } else {
+      lambda *= 4.0;
+    }
+  }
+  return std::sqrt(lsq / (2.0 * n));
+}
+
+/// Linear triangulation, refinement and final checks.
+inline LineTriangulationStatus triangulate_line(const LineView* views, int n, const LineTriangulationOptions& opt,
+                                                OrthonormalLine& o) {
+  PluckerLine L;
+  const LineTriangulationStatus s = triangulate_line_linear(views, n, opt, L);
+  if (s != LineTriangulationStatus::kOk) return s;
+  o = to_orthonormal(L);
+  const double rms = refine_line(views, n, opt, o);
+  const PluckerLine Lr = to_plucker(o);
+  for (int i = 0; i < n; ++i) {
+    // The segment's endpoints back-projected onto the line must lie in front of the camera.
+    const PluckerLine Lc = line_to_camera(Lr, views[i].clone->R_G_C, views[i].clone->p_C_in_G);
+    const double dist = Lc.n.norm() / Lc.d.norm();
+    if (dist < opt.min_centre_distance_m) return LineTriangulationStatus::kThroughCameraCentre;
+    if (dist > opt.max_distance_m) return LineTriangulationStatus::kOutOfRange;
+    for (const Vec2& uv : {views[i].uv_s, views[i].uv_e}) {
+      // Point on the line seen along ray t*(u,v,1): intersect the ray with the line (closest point).
+      const Vec3 ray(uv.x(), uv.y(), 1.0);
+      const Vec3 dl = Lc.d / Lc.d.norm();
+      const Vec3 p0 = line_closest_point(Lc);
+      // min over t,s |t ray - (p0 + s dl)|^2
+      const Mat2 M = (Mat2() << ray.dot(ray), -ray.dot(dl), -ray.dot(dl), 1.0).finished();
+      const Vec2 rhs(ray.dot(p0), -dl.dot(p0));
+      const Vec2 ts = M.inverse() * rhs;
+      if (!(ts(0) > 0.0)) return LineTriangulationStatus::kBehindCamera;
+    }
+  }
+  if (!(rms <= opt.max_rms_residual)) return LineTriangulationStatus::kLargeResidual;
+  return LineTriangulationStatus::kOk;
+}
+
+}  // namespace plv
