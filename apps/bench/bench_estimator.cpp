@@ -46,7 +46,7 @@ struct UpdateFixture {
       tr.id = static_cast<std::uint64_t>(t);
       for (int s = N - len; s < N; ++s) {
         const Vec3 pc = truth[s].R_G_C.transpose() * (p_f - truth[s].p_C_in_G);
-        tr.uv[s] = pc.head<2>() / pc.z() + cfg.pixel_sigma_norm * Vec2(n(rng), n(rng));
+        tr.obs[s] = pc.head<2>() / pc.z() + cfg.pixel_sigma_norm * Vec2(n(rng), n(rng));
         tr.slot_mask |= std::uint64_t{1} << s;
       }
       tracks.push_back(tr);

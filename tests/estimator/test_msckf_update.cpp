@@ -30,7 +30,7 @@ struct TrackSetup {
     track.id = 1;
     for (int s = 1; s < N; s += 1) {  // 7 views, slot 0 unused
       const Vec3 pc = clones[s].R_G_C.transpose() * (p_f - clones[s].p_C_in_G);
-      track.uv[s] = pc.head<2>() / pc.z() + cfg.pixel_sigma_norm * Vec2(n(rng), n(rng));
+      track.obs[s] = pc.head<2>() / pc.z() + cfg.pixel_sigma_norm * Vec2(n(rng), n(rng));
       track.slot_mask |= std::uint64_t{1} << s;
     }
     Eigen::MatrixXd J = Eigen::MatrixXd::Random(kDim, kDim);
@@ -55,7 +55,7 @@ TEST_P(UpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
   std::vector<int> slots;
   for (int s = 0; s < N; ++s)
     if ((su.track.slot_mask >> s) & 1U) {
-      views.push_back(TriangulationView{&su.clones[s], su.track.uv[s]});
+      views.push_back(TriangulationView{&su.clones[s], su.track.obs[s]});
       slots.push_back(s);
     }
   TriangulationOptions opt;
@@ -87,7 +87,7 @@ TEST_P(UpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
 TEST_P(UpdateForms, GateRejectsAnOutlierTrack) {
   const ErrorForm form = GetParam();
   TrackSetup su(form);
-  su.track.uv[4] += Vec2(9.0, -6.0) * su.cfg.pixel_sigma_norm;  // an 11 px mismatch in one view
+  su.track.obs[4] += Vec2(9.0, -6.0) * su.cfg.pixel_sigma_norm;  // an 11 px mismatch in one view
   su.cfg.max_reprojection_norm = 50.0;                          // let it through triangulation
   su.P.m() *= 0.01;                                             // clones known to ~0.5 mm / mrad
   auto up = std::make_unique<MsckfUpdate<N, kDim>>(su.cfg);

@@ -1,6 +1,7 @@
 #pragma once
 // Filter configuration.
 #include "plv/estimator/imu.hpp"
+#include "plv/estimator/line_geometry.hpp"
 #include "plv/estimator/state.hpp"
 
 namespace plv {
@@ -11,6 +12,11 @@ struct FilterConfig {
   Vec3 gravity_in_G = Vec3(0.0, 0.0, -9.81);
   Extrinsics T_I_C;                    ///< camera-to-IMU extrinsics from calibration
   double pixel_sigma_norm = 1.0 / 458.0;  ///< feature noise on the normalised image plane (1 px / focal)
+  double line_sigma_norm = 1.0 / 458.0;   ///< endpoint-to-line distance noise, normalised plane
+  double vp_sigma_norm = 2.0 / 458.0;     ///< vanishing-point noise, normalised plane
+  bool use_lines = false;                 ///< line measurements (PL- and PLV- variants)
+  bool use_vps = false;                   ///< vanishing-point measurements of structural lines (PLV-)
+  LineErrorForm line_error_form = LineErrorForm::kGlobal;  ///< eq. 31 (equivalent, Proposition 2)
   int min_track_length = 5;            ///< tracks need at least this many views (paper: 5)
   double chi2_probability = 0.95;      ///< per-track Mahalanobis gate
   TimeNs max_imu_gap_ns = 50'000'000;  ///< a larger gap between IMU samples is rejected and counted

@@ -257,7 +257,7 @@ class Filter {
         ++stats_.obs_rejected[static_cast<int>(ObsReject::kDuplicate)];
         continue;
       }
-      tr.pending_uv = o.uv;
+      tr.pending = o.uv;
       tr.has_pending = true;
     }
   }
@@ -401,7 +401,7 @@ class Filter {
       if (!tracks_.active(t)) continue;
       PointTrack<N>& tr = tracks_[t];
       if (!tr.has_pending) continue;
-      tr.uv[new_slot_] = tr.pending_uv;
+      tr.obs[new_slot_] = tr.pending;
       tr.slot_mask |= bit;
       tr.has_pending = false;
     }

@@ -19,6 +19,8 @@
 #include "plv/estimator/linalg/gemm.hpp"
 #include "plv/estimator/point_model.hpp"
 #include "plv/estimator/point_tracks.hpp"
+#include "plv/estimator/line_triangulation.hpp"
+#include "plv/estimator/line_tracks.hpp"
 #include "plv/estimator/triangulation.hpp"
 
 namespace plv {
@@ -32,7 +34,8 @@ template <int N, int kDim>
 class MsckfUpdate {
  public:
   static constexpr int kC = 6 * N;       ///< clone block size
-  static constexpr int kMaxRows = 2 * N;  ///< rows of one track
+  static constexpr int kMaxBlocks = 2 * N;          ///< 2-row blocks of one feature (line + VP per view)
+  static constexpr int kMaxRows = 2 * kMaxBlocks;  ///< rows of one feature
 
   enum class TrackStatus : std::uint8_t { kUsed, kChi2, kGeometry };
   struct TrackResult {
@@ -40,8 +43,21 @@ class MsckfUpdate {
     TriangulationStatus geometry = TriangulationStatus::kOk;
     int rows = 0;
   };
+  struct LineTrackResult {
+    TrackStatus status = TrackStatus::kGeometry;
+    LineTriangulationStatus geometry = LineTriangulationStatus::kOk;
+    int rows = 0;     ///< projected rows (line and VP)
+    int vp_rows = 0;  ///< VP rows before projection
+  };
 
-  explicit MsckfUpdate(const FilterConfig& cfg) : inv_sigma_(1.0 / cfg.pixel_sigma_norm) {
+  explicit MsckfUpdate(const FilterConfig& cfg)
+      : inv_sigma_(1.0 / cfg.pixel_sigma_norm),
+        inv_sigma_line_(1.0 / cfg.line_sigma_norm),
+        inv_sigma_vp_(1.0 / cfg.vp_sigma_norm) {
+    line_tri_.max_rms_residual = cfg.max_reprojection_norm * cfg.line_sigma_norm;
+    line_tri_.min_centre_distance_m = cfg.min_depth_m;
+    line_tri_.max_distance_m = cfg.max_depth_m;
+    line_tri_.vp_sigma_ratio = cfg.vp_sigma_norm / cfg.line_sigma_norm;
     tri_.min_parallax_rad = cfg.min_parallax_rad;
     tri_.min_depth_m = cfg.min_depth_m;
     tri_.max_depth_m = cfg.max_depth_m;
@@ -67,10 +83,11 @@ class MsckfUpdate {
     for (int s = 0; s < N; ++s) {
       if ((tr.slot_mask >> s) & 1U) {
         slots_[n] = s;
-        views_[n] = TriangulationView{&clones[s], tr.uv[s]};
+        views_[n] = TriangulationView{&clones[s], tr.obs[s]};
         ++n;
       }
     }
+    (void)ws;
     Vec3 p_f;
     res.geometry = triangulate_point(views_.data(), n, tri_, p_f);
     if (res.geometry != TriangulationStatus::kOk) return res;
@@ -83,22 +100,73 @@ class MsckfUpdate {
         res.geometry = TriangulationStatus::kBehindCamera;
         return res;
       }
-      r_.template segment<2>(2 * i) = inv_sigma_ * r;
-      hc_blk_[i] = inv_sigma_ * Hc;
-      hf_.template block<2, 3>(2 * i, 0) = inv_sigma_ * Hf;
+      set_block(i, slots_[i], inv_sigma_, r, Hc, Hf);
     }
-    const int m = 2 * n;
-    const int mo = m - 3;
+    return process_blocks<3>(n, P, res);
+  }
+
+  /// Triangulate and refine a line track (with its VPs when use_vp), linearise its line and VP
+  /// measurements, project onto the left null space of the 4 line-parameter columns, gate and
+  /// accumulate (paper eqs. 10, 13, 29, 14; section V-B).
+  template <typename PMap>
+  LineTrackResult add_line_track(ErrorForm form, LineErrorForm line_form, const LineTrack<N>& tr,
+                                 const std::array<CameraClone, N>& clones, const PMap& P, bool use_vp) {
+    LineTrackResult res;
+    int n = 0;
+    for (int s = 0; s < N; ++s) {
+      if ((tr.slot_mask >> s) & 1U) {
+        const LineMeasurement& ob = tr.obs[s];
+        slots_[n] = s;
+        line_views_[n] = LineView{&clones[s], ob.uv_s, ob.uv_e, use_vp && ob.has_vp, ob.vp_uv};
+        ++n;
+      }
+    }
+    OrthonormalLine o;
+    res.geometry = triangulate_line(line_views_.data(), n, line_tri_, o);
+    if (res.geometry != LineTriangulationStatus::kOk) return res;
+    int nb = 0;
+    for (int i = 0; i < n; ++i) {
+      Vec2 r;
+      Mat<2, 6> Hc;
+      Mat<2, 4> Hl;
+      const LineView& v = line_views_[i];
+      if (!line_residual(form, line_form, *v.clone, o, v.uv_s, v.uv_e, r, &Hc, &Hl)) {
+        res.geometry = LineTriangulationStatus::kThroughCameraCentre;
+        return res;
+      }
+      set_block(nb++, slots_[i], inv_sigma_line_, r, Hc, Hl);
+      if (v.has_vp && vp_residual(line_form, *v.clone, o, v.vp, r, &Hc, &Hl)) {
+        set_block(nb++, slots_[i], inv_sigma_vp_, r, Hc, Hl);
+        ++res.vp_rows;
+      }
+    }
+    res.vp_rows *= 2;
+    TrackResult tr_res;
+    tr_res = process_blocks<4>(nb, P, tr_res);
+    res.status = tr_res.status;
+    res.rows = tr_res.rows;
+    return res;
+  }
+
+  /// Gate and accumulate the nb whitened 2-row blocks set by set_block(); K landmark columns.
+  template <int K, typename PMap>
+  TrackResult process_blocks(int nb, const PMap& P, TrackResult res) {
+    const int m = 2 * nb;
+    const int mo = m - K;
+    if (mo <= 0) {
+      res.status = TrackStatus::kGeometry;
+      return res;
+    }
     // Left null space of H_f through the orthogonal projector A A^T = I - Q Q^T, with Q an
     // orthonormal basis of range(H_f): exactly the Householder projection's rows, without forming
     // them (docs/estimator.md).
-    if (!orthonormalize3(m)) {
-      res.geometry = TriangulationStatus::kIllConditioned;
+    if (!orthonormalize<K>(m)) {
+      res.status = TrackStatus::kGeometry;
       return res;
     }
-    const auto Q = hf_.topRows(m);
+    const auto Q = hf_.template topLeftCorner<Eigen::Dynamic, K>(m, K);
     const auto r = r_.head(m);
-    const Vec3 qr = Q.transpose() * r;
+    const Vec<K> qr = Q.transpose() * r;
     const double ro2 = r.squaredNorm() - qr.squaredNorm();
 
     // Chi-square gate on gamma = r_o^T (H_o P H_o^T + I)^-1 r_o. gamma <= |r_o|^2, so a small residual
@@ -107,9 +175,9 @@ class MsckfUpdate {
     const double thresh = chi2_[mo];
     if (ro2 > thresh) {
       auto M = linalg::MatMap(st_.data(), m, m, Eigen::OuterStride<>(kMaxRows));
-      for (int b = 0; b < n; ++b) {
-        for (int a = b; a < n; ++a) {
-          const Mat<2, 6> HP = hc_blk_[a] * P.template block<6, 6>(idx::clone(slots_[a]), idx::clone(slots_[b]));
+      for (int b = 0; b < nb; ++b) {
+        for (int a = b; a < nb; ++a) {
+          const Mat<2, 6> HP = hc_blk_[a] * P.template block<6, 6>(idx::clone(blk_slot_[a]), idx::clone(blk_slot_[b]));
           M.template block<2, 2>(2 * a, 2 * b) = HP * hc_blk_[b].transpose();
         }
       }
@@ -121,13 +189,13 @@ class MsckfUpdate {
       const linalg::ConstMatMap L(st_.data(), m, m, Eigen::OuterStride<>(kMaxRows));
       y_.head(m) = r;
       linalg::solve_lower(L, y_.data());
-      for (int c = 0; c < 3; ++c) {
+      for (int c = 0; c < K; ++c) {
         z_.col(c).head(m) = Q.col(c);
         linalg::solve_lower(L, z_.col(c).data());
       }
-      const auto Z = z_.topRows(m);
-      const Vec3 zy = Z.transpose() * y_.head(m);
-      const Mat3 ZtZ = Z.transpose() * Z;
+      const auto Z = z_.template topLeftCorner<Eigen::Dynamic, K>(m, K);
+      const Vec<K> zy = Z.transpose() * y_.head(m);
+      const Mat<K, K> ZtZ = Z.transpose() * Z;
       const double gamma = y_.head(m).squaredNorm() - zy.dot(ZtZ.ldlt().solve(zy));
       if (!(gamma <= thresh)) {
         res.status = TrackStatus::kChi2;
@@ -137,20 +205,22 @@ class MsckfUpdate {
 
     // Normal equations of the projected rows: H_o^T H_o = H_x^T H_x - B B^T, H_o^T r_o = H_x^T r - B Q^T r,
     // with B = H_x^T Q (6n x 3), block by block (H_x is block diagonal before the projection).
-    for (int a = 0; a < n; ++a) b_blk_[a] = hc_blk_[a].transpose() * Q.template middleRows<2>(2 * a);
-    for (int a = 0; a < n; ++a) {
-      const int ca = 6 * slots_[a];
-      eta_.template segment<6>(ca) += hc_blk_[a].transpose() * r.template segment<2>(2 * a) - b_blk_[a] * qr;
-      auto lam = lambda_.m();
-      lam.template block<6, 6>(ca, ca) += hc_blk_[a].transpose() * hc_blk_[a] - b_blk_[a] * b_blk_[a].transpose();
-      for (int b = a + 1; b < n; ++b) {
-        const int cb = 6 * slots_[b];
-        const Mat6 X = b_blk_[a] * b_blk_[b].transpose();
+    for (int a = 0; a < nb; ++a) {
+      b_blk_[a].template leftCols<K>() = hc_blk_[a].transpose() * Q.template middleRows<2>(2 * a);
+    }
+    auto lam = lambda_.m();
+    for (int a = 0; a < nb; ++a) {
+      const int ca = 6 * blk_slot_[a];
+      const auto Ba = b_blk_[a].template leftCols<K>();
+      eta_.template segment<6>(ca) += hc_blk_[a].transpose() * r.template segment<2>(2 * a) - Ba * qr;
+      lam.template block<6, 6>(ca, ca) += hc_blk_[a].transpose() * hc_blk_[a] - Ba * Ba.transpose();
+      for (int b = a + 1; b < nb; ++b) {
+        const int cb = 6 * blk_slot_[b];
+        const Mat6 X = Ba * b_blk_[b].template leftCols<K>().transpose();
         lam.template block<6, 6>(ca, cb) -= X;
         lam.template block<6, 6>(cb, ca) -= X.transpose();
       }
     }
-    (void)ws;
     res.status = TrackStatus::kUsed;
     res.rows = mo;
     return res;
@@ -224,13 +294,15 @@ class MsckfUpdate {
   }
 
  private:
-  /// Modified Gram-Schmidt, twice, on the m x 3 block of hf_ in place. False if rank < 3.
-  bool orthonormalize3(int m) {
+  /// Modified Gram-Schmidt, twice, on the first K columns of hf_'s top m rows, in place. False if
+  /// the rank is below K.
+  template <int K>
+  bool orthonormalize(int m) {
     auto Q = hf_.topRows(m);
-    const double scale = Q.cwiseAbs().maxCoeff();
+    const double scale = Q.leftCols(K).cwiseAbs().maxCoeff();
     if (!(scale > 0.0)) return false;
     for (int pass = 0; pass < 2; ++pass) {
-      for (int c = 0; c < 3; ++c) {
+      for (int c = 0; c < K; ++c) {
         for (int k = 0; k < c; ++k) Q.col(c) -= Q.col(k).dot(Q.col(c)) * Q.col(k);
         const double nrm = Q.col(c).norm();
         if (!(nrm > 1e-9 * (pass == 0 ? scale : 1.0))) return false;
@@ -240,21 +312,33 @@ class MsckfUpdate {
     return true;
   }
 
+  template <int K>
+  void set_block(int b, int slot, double w, const Vec2& r, const Mat<2, 6>& Hc, const Mat<2, K>& Hf) {
+    blk_slot_[b] = slot;
+    r_.template segment<2>(2 * b) = w * r;
+    hc_blk_[b] = w * Hc;
+    hf_.template block<2, K>(2 * b, 0) = w * Hf;
+  }
 
   double inv_sigma_;
+  double inv_sigma_line_;
+  double inv_sigma_vp_;
+  LineTriangulationOptions line_tri_;
   TriangulationOptions tri_;
   std::array<double, kMaxRows + 1> chi2_;
 
   std::array<int, N> slots_;
   std::array<TriangulationView, N> views_;
-  Mat<kMaxRows, 3> hf_;
-  Mat<kMaxRows, 3> z_;
-  std::array<Mat<2, 6>, N> hc_blk_;
-  std::array<Mat<6, 3>, N> b_blk_;
+  std::array<LineView, N> line_views_;
+  std::array<int, kMaxBlocks> blk_slot_;
+  Mat<kMaxRows, 4> hf_;
+  Mat<kMaxRows, 4> z_;
+  std::array<Mat<2, 6>, kMaxBlocks> hc_blk_;
+  std::array<Mat<6, 4>, kMaxBlocks> b_blk_;
   Vec<kMaxRows> r_;
   Vec<kMaxRows> y_;
   linalg::Buffer<kC, kC> psub_;
-  Mat<kMaxRows, kMaxRows> st_;
+  linalg::Buffer<kMaxRows, kMaxRows> st_;
 
   linalg::Buffer<kC, kC> lambda_;
   Vec<kC> eta_;

@@ -1,5 +1,5 @@
 #pragma once
-// Fixed-capacity store of point tracks over the clone window, keyed by the front end's track id.
+// Fixed-capacity store of tracks (points, lines) over the clone window, keyed by the front end's track id.
 // One observation per clone slot; a bit mask says which slots a track has.
 #include <array>
 #include <cstdint>
@@ -14,25 +14,29 @@ struct PointObservation {
   Vec2 uv = Vec2::Zero();
 };
 
-template <int N>
-struct PointTrack {
+/// A track over the clone window: one measurement per clone slot.
+template <typename Meas, int N>
+struct Track {
   static_assert(N <= 64, "slot masks are 64-bit");
   std::uint64_t id = 0;
   std::uint64_t slot_mask = 0;  ///< which clone slots hold an observation
-  std::array<Vec2, N> uv;       ///< observation per slot
-  Vec2 pending_uv = Vec2::Zero();  ///< observation in the frame being processed (no clone yet)
+  std::array<Meas, N> obs;      ///< measurement per slot
+  Meas pending{};               ///< measurement in the frame being processed (no clone yet)
   bool has_pending = false;
   int count() const { return __builtin_popcountll(slot_mask); }
 };
 
+template <int N>
+using PointTrack = Track<Vec2, N>;
+
 /// Open-addressing id -> index map plus the track array; nothing allocates after construction.
-template <int N, int MaxTracks>
-class PointTrackStore {
+template <typename TrackT, int MaxTracks>
+class TrackStore {
  public:
   static constexpr int kCapacity = MaxTracks;
   static constexpr int kTableSize = 2 * MaxTracks;  // load factor <= 0.5
 
-  PointTrackStore() { clear(); }
+  TrackStore() { clear(); }
 
   void clear() {
     table_.fill(kEmpty);
@@ -64,7 +68,7 @@ class PointTrackStore {
     if (num_free_ == 0) return -1;
     const int t = free_[--num_free_];
     table_[h] = t;
-    PointTrack<N>& tr = tracks_[t];
+    TrackT& tr = tracks_[t];
     tr.id = id;
     tr.slot_mask = 0;
     tr.has_pending = false;
@@ -98,8 +102,8 @@ class PointTrackStore {
   }
 
   bool active(int t) const { return active_[t]; }
-  PointTrack<N>& operator[](int t) { return tracks_[t]; }
-  const PointTrack<N>& operator[](int t) const { return tracks_[t]; }
+  TrackT& operator[](int t) { return tracks_[t]; }
+  const TrackT& operator[](int t) const { return tracks_[t]; }
   int num_active() const { return num_active_; }
 
  private:
@@ -111,12 +115,15 @@ class PointTrackStore {
     return static_cast<std::size_t>(id % kTableSize);
   }
 
-  std::array<PointTrack<N>, MaxTracks> tracks_;
+  std::array<TrackT, MaxTracks> tracks_;
   std::array<int, kTableSize> table_;
   std::array<int, MaxTracks> free_;
   std::array<bool, MaxTracks> active_;
   int num_free_ = 0;
   int num_active_ = 0;
 };
+
+template <int N, int MaxTracks>
+using PointTrackStore = TrackStore<PointTrack<N>, MaxTracks>;
 
 }  // namespace plv

@@ -1,0 +1,381 @@
+// plv_sim: Monte-Carlo consistency study of PLV's filter on the simulated scenario of paper Sec. VII-A
+// (ten loops around a 6 m circle, 200 point landmarks on two cylinder walls, 100 Hz IMU, 10 Hz camera).
+// See docs/simulation.md.
+//
+//   plv_sim [--runs M] [--variants msckf,iekf] [--seed S] [--loops L] [--threads T] [--out DIR]
+//
+// Prints a table per variant and writes to DIR: nees_<variant>.csv, rmse_<variant>.csv, summary.json,
+// and (when built with OpenCV) nees_rmse.png and trajectory.png.
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "plv/sim/filter_study.hpp"
+#ifdef PLV_HAVE_PLOT
+#include "plv/plot/plot.hpp"
+#endif
+
+namespace {
+
+using plv::sim::MonteCarloConfig;
+using plv::sim::StudyResult;
+using plv::sim::VariantResult;
+
+struct Options {
+  int runs = 30;
+  int loops = 10;
+  int threads = 2;
+  std::uint64_t seed = 1;
+  std::string variants = "msckf,iekf";
+  std::string out = "out/sim";
+  plv::sim::InitMode init = plv::sim::InitMode::kPerFilterForm;
+  bool quiet = false;
+};
+
+void usage(std::FILE* f) {
+  std::fprintf(f,
+               "usage: plv_sim [--runs M] [--variants msckf,iekf] [--seed S] [--loops L] [--threads T]\n"
+               "               [--init per-form|common] [--out DIR] [--quiet]\n"
+               "  --runs M       Monte-Carlo runs (default 30)\n"
+               "  --variants V   comma-separated: msckf (standard error), iekf (right-invariant); default both\n"
+               "  --seed S       study seed (default 1): run r uses streams seeded from (S, r)\n"
+               "  --loops L      loops around the circle (default 10, paper)\n"
+               "  --threads T    worker threads over runs (default 2; results do not depend on it)\n"
+               "  --init MODE    per-form (default): each filter's estimate is the truth perturbed in its own\n"
+               "                 error form, with P0 as given; common: one estimate for all variants\n"
+               "                 (standard-form error), P0 mapped into each filter's form\n"
+               "  --out DIR      output directory (default out/sim)\n"
+               "  --quiet        no progress output\n");
+}
+
+bool parse_int(const std::string& s, long long lo, long long hi, long long& out) {
+  try {
+    std::size_t pos = 0;
+    const long long v = std::stoll(s, &pos);
+    if (pos != s.size() || v < lo || v > hi) return false;
+    out = v;
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
+/// Returns 0 on success, 1 for --help, 2 on a usage error.
+int parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      usage(stdout);
+      return 1;
+    }
+    if (a == "--quiet") {
+      o.quiet = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "plv_sim: %s needs a value\n", a.c_str());
+      return 2;
+    }
+    const std::string v = argv[++i];
+    long long n = 0;
+    if (a == "--runs" && parse_int(v, 1, 100000, n)) {
+      o.runs = static_cast<int>(n);
+    } else if (a == "--loops" && parse_int(v, 1, 1000, n)) {
+      o.loops = static_cast<int>(n);
+    } else if (a == "--threads" && parse_int(v, 1, 256, n)) {
+      o.threads = static_cast<int>(n);
+    } else if (a == "--seed" && parse_int(v, 0, INT64_MAX, n)) {
+      o.seed = static_cast<std::uint64_t>(n);
+    } else if (a == "--variants") {
+      o.variants = v;
+    } else if (a == "--init" && (v == "per-form" || v == "common")) {
+      o.init = v == "common" ? plv::sim::InitMode::kCommonEstimate : plv::sim::InitMode::kPerFilterForm;
+    } else if (a == "--out") {
+      o.out = v;
+    } else {
+      std::fprintf(stderr, "plv_sim: bad option or value: %s %s\n", a.c_str(), v.c_str());
+      usage(stderr);
+      return 2;
+    }
+  }
+  return 0;
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.9g", v);
+  return buf;
+}
+
+bool write_csvs(const std::filesystem::path& dir, const VariantResult& v, std::string& err) {
+  const std::string name = v.variant.name;
+  std::ofstream nees(dir / ("nees_" + name + ".csv"));
+  std::ofstream rmse(dir / ("rmse_" + name + ".csv"));
+  if (!nees || !rmse) {
+    err = "cannot write CSV files in " + dir.string();
+    return false;
+  }
+  nees << "t,nees_pose,nees_ori,nees_pos\n";
+  rmse << "t,rmse_pos_m,rmse_ori_deg\n";
+  char buf[160];
+  for (const auto& s : v.steps) {
+    std::snprintf(buf, sizeof(buf), "%.3f,%.6g,%.6g,%.6g\n", s.t_s, s.anees_pose, s.anees_ori, s.anees_pos);
+    nees << buf;
+    std::snprintf(buf, sizeof(buf), "%.3f,%.6g,%.6g\n", s.t_s, s.rmse_pos_m, s.rmse_ori_deg);
+    rmse << buf;
+  }
+  return static_cast<bool>(nees) && static_cast<bool>(rmse);
+}
+
+bool write_summary(const std::filesystem::path& file, const MonteCarloConfig& cfg, const StudyResult& r,
+                   double frames_mean_obs, double wall_s) {
+  std::ofstream f(file);
+  if (!f) return false;
+  const auto& sim = cfg.sim;
+  f << "{\n";
+  f << "  \"scenario\": {\"loops\": " << sim.trajectory.loops
+    << ", \"radius_m\": " << json_number(sim.trajectory.radius_m)
+    << ", \"duration_s\": " << json_number(sim.trajectory.duration_s())
+    << ", \"speed_m_s\": " << json_number(sim.trajectory.speed_m_s())
+    << ", \"imu_rate_hz\": " << json_number(sim.imu.rate_hz)
+    << ", \"camera_rate_hz\": " << json_number(sim.imu.rate_hz / sim.imu_per_frame)
+    << ", \"landmarks\": " << r.landmarks.size()
+    << ", \"mean_observations_per_frame\": " << json_number(frames_mean_obs) << ", \"window\": " << plv::sim::kSimWindow
+    << "},\n";
+  f << "  \"runs\": " << cfg.runs << ",\n  \"seed\": " << cfg.seed << ",\n";
+  f << "  \"init_mode\": \"" << plv::sim::to_string(cfg.init_mode) << "\",\n";
+  f << "  \"wall_time_s\": " << json_number(wall_s) << ",\n";
+  f << "  \"variants\": {";
+  for (std::size_t i = 0; i < r.variants.size(); ++i) {
+    const VariantResult& v = r.variants[i];
+    f << (i ? ",\n" : "\n") << "    \"" << v.variant.name << "\": {\n";
+    f << "      \"error_form\": \"" << plv::to_string(v.variant.form) << "\",\n";
+    f << "      \"runs\": " << v.runs << ",\n      \"failed_runs\": " << v.failed_runs << ",\n";
+    f << "      \"anees_pose\": " << json_number(v.anees_pose) << ",\n";
+    f << "      \"anees_pose_min\": " << json_number(v.anees_pose_min) << ",\n";
+    f << "      \"anees_pose_max\": " << json_number(v.anees_pose_max) << ",\n";
+    f << "      \"anees_orientation\": " << json_number(v.anees_orientation) << ",\n";
+    f << "      \"anees_orientation_min\": " << json_number(v.anees_orientation_min) << ",\n";
+    f << "      \"anees_orientation_max\": " << json_number(v.anees_orientation_max) << ",\n";
+    f << "      \"anees_position\": " << json_number(v.anees_position) << ",\n";
+    f << "      \"anees_position_min\": " << json_number(v.anees_position_min) << ",\n";
+    f << "      \"anees_position_max\": " << json_number(v.anees_position_max) << ",\n";
+    f << "      \"rmse_position_m\": " << json_number(v.rmse_position_m) << ",\n";
+    f << "      \"rmse_orientation_deg\": " << json_number(v.rmse_orientation_deg) << ",\n";
+    f << "      \"tracks_used\": " << v.tracks_used << ",\n      \"tracks_rejected_chi2\": " << v.tracks_chi2
+      << ",\n      \"tracks_rejected_geometry\": " << v.tracks_geometry << ",\n      \"updates\": " << v.updates
+      << "\n    }";
+  }
+  f << "\n  }\n}\n";
+  return static_cast<bool>(f);
+}
+
+#ifdef PLV_HAVE_PLOT
+bool write_plots(const std::filesystem::path& dir, const StudyResult& r, std::string& err) {
+  namespace pp = plv::plot;
+  pp::Figure fig;
+  fig.width = 1200;
+  fig.height = 1100;
+  fig.rows = 3;
+  fig.title = "Monte-Carlo study: ANEES and RMSE (paper Fig. 2b/2c)";
+  pp::Axes nees, rp, ro;
+  nees.title = "Pose ANEES per degree of freedom (ideal 1)";
+  nees.ylabel = "ANEES";
+  rp.title = "Position RMSE";
+  rp.ylabel = "RMSE [m]";
+  ro.title = "Orientation RMSE";
+  ro.ylabel = "RMSE [deg]";
+  ro.xlabel = "time [s]";
+  nees.xlabel = rp.xlabel = ro.xlabel;
+  double t_end = 0.0;
+  for (std::size_t i = 0; i < r.variants.size(); ++i) {
+    const VariantResult& v = r.variants[i];
+    pp::Series a, b, c;
+    a.label = b.label = c.label = v.variant.name;
+    a.color = b.color = c.color = pp::cycle_color(static_cast<int>(i));
+    for (const auto& s : v.steps) {
+      a.x.push_back(s.t_s);
+      a.y.push_back(s.anees_pose);
+      b.y.push_back(s.rmse_pos_m);
+      c.y.push_back(s.rmse_ori_deg);
+      t_end = std::max(t_end, s.t_s);
+    }
+    b.x = c.x = a.x;
+    nees.series.push_back(std::move(a));
+    rp.series.push_back(std::move(b));
+    ro.series.push_back(std::move(c));
+  }
+  pp::Series one;
+  one.label = "ideal";
+  one.x = {0.0, t_end};
+  one.y = {1.0, 1.0};
+  one.color = pp::kGray;
+  one.style = pp::Style::kDashed;
+  nees.series.push_back(one);
+  nees.y_min = 0.0;
+  rp.y_min = 0.0;
+  ro.y_min = 0.0;
+  fig.panels = {nees, rp, ro};
+  if (!pp::save_png(fig, (dir / "nees_rmse.png").string(), &err)) return false;
+
+  pp::Figure top;
+  top.width = 900;
+  top.height = 900;
+  pp::Axes ax;
+  ax.title = "True trajectory and point landmarks (top view, paper Fig. 2a)";
+  ax.xlabel = "x [m]";
+  ax.ylabel = "y [m]";
+  ax.equal_aspect = true;
+  pp::Series traj, inner, outer;
+  traj.label = "trajectory";
+  traj.color = pp::kBlack;
+  traj.thickness = 1;
+  for (const auto& p : r.true_positions) {
+    traj.x.push_back(p.x());
+    traj.y.push_back(p.y());
+  }
+  inner.label = "points, inner wall";
+  outer.label = "points, outer wall";
+  inner.style = outer.style = pp::Style::kMarkers;
+  inner.color = pp::kGreen;
+  outer.color = pp::kRed;
+  for (const auto& l : r.landmarks) {
+    pp::Series& s = l.head<2>().norm() < 6.0 ? inner : outer;
+    s.x.push_back(l.x());
+    s.y.push_back(l.y());
+  }
+  ax.series = {traj, inner, outer};
+  top.panels = {ax};
+  return pp::save_png(top, (dir / "trajectory.png").string(), &err);
+}
+#endif
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (const int rc = parse(argc, argv, opt); rc != 0) return rc == 1 ? 0 : 2;
+
+  MonteCarloConfig cfg;
+  cfg.runs = opt.runs;
+  cfg.seed = opt.seed;
+  cfg.threads = opt.threads;
+  cfg.sim.trajectory.loops = opt.loops;
+  cfg.init_mode = opt.init;
+  cfg.variants.clear();
+  {
+    std::stringstream ss(opt.variants);
+    std::string name;
+    while (std::getline(ss, name, ',')) {
+      plv::sim::Variant v;
+      if (!plv::sim::variant_from_name(name, v)) {
+        std::fprintf(stderr, "plv_sim: unknown variant '%s' (known: msckf, iekf)\n", name.c_str());
+        return 2;
+      }
+      cfg.variants.push_back(v);
+    }
+  }
+  if (cfg.variants.empty()) {
+    std::fprintf(stderr, "plv_sim: no variants\n");
+    return 2;
+  }
+  if (!opt.quiet && isatty(fileno(stderr)) != 0) {
+    cfg.progress = [](int done, int total) {
+      std::fprintf(stderr, "\rplv_sim: run %d/%d", done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    };
+  }
+
+  const std::filesystem::path out(opt.out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) {
+    std::fprintf(stderr, "plv_sim: cannot create %s: %s\n", opt.out.c_str(), ec.message().c_str());
+    return 1;
+  }
+
+  // Scenario summary from run 0's dataset (visibility depends on the truth only: same for every run).
+  const plv::sim::SimDataset d0 = plv::sim::simulate_run(cfg.sim, cfg.seed, 0);
+  const double mean_obs =
+      static_cast<double>(d0.observations.size()) / static_cast<double>(std::max<std::size_t>(1, d0.frames.size()));
+  std::printf(
+      "plv_sim: %d loops of r = %.1f m at %.2f m/s (%.0f s), %zu landmarks, %.0f Hz IMU, %.0f Hz camera, "
+      "%.1f points/frame, window %d\n",
+      cfg.sim.trajectory.loops, cfg.sim.trajectory.radius_m, cfg.sim.trajectory.speed_m_s(),
+      cfg.sim.trajectory.duration_s(), d0.landmarks.size(), cfg.sim.imu.rate_hz,
+      cfg.sim.imu.rate_hz / cfg.sim.imu_per_frame, mean_obs, plv::sim::kSimWindow);
+  std::printf("plv_sim: %d runs, seed %llu, %d threads, initial estimates: %s\n", cfg.runs,
+              static_cast<unsigned long long>(cfg.seed), cfg.threads, plv::sim::to_string(cfg.init_mode));
+  std::fflush(stdout);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyResult res;
+  try {
+    res = plv::sim::run_study(cfg);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "plv_sim: study failed: %s\n", e.what());
+    return 1;
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::printf("\nANEES per degree of freedom (ideal 1): whole-run mean [min, max over time]; RMSE over all steps\n");
+  std::printf("%-8s %5s  %-22s %-22s %-22s %12s %14s\n", "variant", "runs", "pose", "orientation", "position",
+              "RMSE pos [m]", "RMSE ori [deg]");
+  int failed = 0;
+  for (const VariantResult& v : res.variants) {
+    char p[32], o[32], q[32];
+    std::snprintf(p, sizeof(p), "%.3f [%.2f, %.2f]", v.anees_pose, v.anees_pose_min, v.anees_pose_max);
+    std::snprintf(o, sizeof(o), "%.3f [%.2f, %.2f]", v.anees_orientation, v.anees_orientation_min,
+                  v.anees_orientation_max);
+    std::snprintf(q, sizeof(q), "%.3f [%.2f, %.2f]", v.anees_position, v.anees_position_min, v.anees_position_max);
+    std::printf("%-8s %5d  %-22s %-22s %-22s %12.4f %14.4f\n", v.variant.name.c_str(), v.runs, p, o, q,
+                v.rmse_position_m, v.rmse_orientation_deg);
+    failed += v.failed_runs;
+  }
+  for (const VariantResult& v : res.variants) {
+    std::printf("%-8s tracks used %llu, rejected by chi2 gate %llu, by geometry %llu; updates %llu\n",
+                v.variant.name.c_str(), static_cast<unsigned long long>(v.tracks_used),
+                static_cast<unsigned long long>(v.tracks_chi2), static_cast<unsigned long long>(v.tracks_geometry),
+                static_cast<unsigned long long>(v.updates));
+    for (const std::string& f : v.failures) std::printf("%-8s FAILED %s\n", v.variant.name.c_str(), f.c_str());
+  }
+  std::printf("wall time %.1f s\n", wall_s);
+
+  std::string err;
+  for (const VariantResult& v : res.variants) {
+    if (!write_csvs(out, v, err)) {
+      std::fprintf(stderr, "plv_sim: %s\n", err.c_str());
+      return 1;
+    }
+  }
+  if (!write_summary(out / "summary.json", cfg, res, mean_obs, wall_s)) {
+    std::fprintf(stderr, "plv_sim: cannot write %s\n", (out / "summary.json").string().c_str());
+    return 1;
+  }
+#ifdef PLV_HAVE_PLOT
+  if (!write_plots(out, res, err)) {
+    std::fprintf(stderr, "plv_sim: plots: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("wrote %s/{nees,rmse}_<variant>.csv, summary.json, nees_rmse.png, trajectory.png\n", opt.out.c_str());
+#else
+  std::printf("wrote %s/{nees,rmse}_<variant>.csv, summary.json (built without OpenCV: no figures)\n", opt.out.c_str());
+#endif
+  if (failed > 0) {
+    std::fprintf(stderr, "plv_sim: %d run(s) diverged and were excluded\n", failed);
+    return 3;
+  }
+  return 0;
+}
