@@ -49,13 +49,23 @@ case "$cmd" in
     ./build/host/apps/plv_sim "$@"
     ;;
   test)
+    # Every preset runs even if an earlier one failed; the exit status says whether all passed.
     setup
+    failed=()
     for preset in host host-debug aarch64; do
       echo "=== $preset: build"
-      build "$preset"
-      echo "=== $preset: test"
-      ctest --preset "$preset"
+      if build "$preset"; then
+        echo "=== $preset: test"
+        ctest --preset "$preset" || failed+=("$preset (tests)")
+      else
+        failed+=("$preset (build)")
+      fi
     done
+    if [ "${#failed[@]}" -gt 0 ]; then
+      echo "=== FAILED: ${failed[*]}"
+      exit 1
+    fi
+    echo "=== all presets passed"
     ;;
   *)
     sed -n '2,6p' "$0"

@@ -62,7 +62,7 @@ TEST_P(FilterForms, RejectsBadImuSamplesAndKeepsAValidState) {
   ImuSample big = sc.imu(0.010, nullptr);
   big.accel_m_s2.x() = 1e6;
   EXPECT_FALSE(f->add_imu(big));
-  EXPECT_FALSE(f->add_imu(sc.imu(1.0, nullptr)));  // gap over 50 ms
+  EXPECT_FALSE(f->add_imu(sc.imu(1.0, nullptr)));   // gap over 50 ms
   EXPECT_TRUE(f->add_imu(sc.imu(1.005, nullptr)));  // resumes after the reported gap
   const auto& st = f->stats();
   EXPECT_EQ(st.imu_rejected[static_cast<int>(ImuReject::kNonFinite)], 2u);

@@ -39,7 +39,8 @@ TEST(LineGeometry, PluckerOrthonormalRoundTripAndTransform) {
   // The camera-frame line equals the line through the camera-frame points.
   const CameraClone C = clone_at(Vec3(0.1, -0.2, 0.3), Vec3(0.4, 0.1, -0.3));
   const PluckerLine Lc = line_to_camera(L, C.R_G_C, C.p_C_in_G);
-  const PluckerLine Lp = line_from_points(C.R_G_C.transpose() * (kA - C.p_C_in_G), C.R_G_C.transpose() * (kB - C.p_C_in_G));
+  const PluckerLine Lp =
+      line_from_points(C.R_G_C.transpose() * (kA - C.p_C_in_G), C.R_G_C.transpose() * (kB - C.p_C_in_G));
   EXPECT_LT((Lc.n - Lp.n).norm(), 1e-12);
   EXPECT_LT((Lc.d - Lp.d).norm(), 1e-12);
 }
@@ -66,7 +67,7 @@ TEST_P(LineModelForms, LineJacobiansMatchFiniteDifferences) {
       [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
         CameraClone Cp = C;
         retract_rt(cf, d.head<3>(), d.tail<3>(), Cp.R_G_C, Cp.p_C_in_G);
-        Vec2 rp;
+        Vec2 rp = Vec2::Zero();
         line_residual(cf, lf, Cp, o, us, ue, rp);
         return -rp;
       },
@@ -74,7 +75,7 @@ TEST_P(LineModelForms, LineJacobiansMatchFiniteDifferences) {
   test::expect_jacobian_near(
       Hl,
       [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
-        Vec2 rp;
+        Vec2 rp = Vec2::Zero();
         line_residual(cf, lf, C, retract_line(lf, o, Vec4(d)), us, ue, rp);
         return -rp;
       },
@@ -95,7 +96,7 @@ TEST_P(LineModelForms, VanishingPointJacobiansMatchFiniteDifferences) {
       [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
         CameraClone Cp = C;
         retract_rt(cf, d.head<3>(), d.tail<3>(), Cp.R_G_C, Cp.p_C_in_G);
-        Vec2 rp;
+        Vec2 rp = Vec2::Zero();
         vp_residual(lf, Cp, o, pv, rp);
         return -rp;
       },
@@ -103,7 +104,7 @@ TEST_P(LineModelForms, VanishingPointJacobiansMatchFiniteDifferences) {
   test::expect_jacobian_near(
       Hl,
       [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
-        Vec2 rp;
+        Vec2 rp = Vec2::Zero();
         vp_residual(lf, C, retract_line(lf, o, Vec4(d)), pv, rp);
         return -rp;
       },

@@ -88,8 +88,8 @@ TEST_P(UpdateForms, GateRejectsAnOutlierTrack) {
   const ErrorForm form = GetParam();
   TrackSetup su(form);
   su.track.obs[4] += Vec2(9.0, -6.0) * su.cfg.pixel_sigma_norm;  // an 11 px mismatch in one view
-  su.cfg.max_reprojection_norm = 50.0;                          // let it through triangulation
-  su.P.m() *= 0.01;                                             // clones known to ~0.5 mm / mrad
+  su.cfg.max_reprojection_norm = 50.0;                           // let it through triangulation
+  su.P.m() *= 0.01;                                              // clones known to ~0.5 mm / mrad
   auto up = std::make_unique<MsckfUpdate<N, kDim>>(su.cfg);
   linalg::GemmWorkspace ws;
   up->begin();

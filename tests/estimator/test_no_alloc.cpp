@@ -90,7 +90,8 @@ RunResult run_counted(ErrorForm form, double seconds) {
   auto f = std::make_unique<F20>(sc.config(form));  // construction may allocate ...
   RunResult out;
   g_allocations = 0;
-  test::run_circle(sc, *f, seconds, 3, [](F20&, double) {}, [] { g_counting = true; });  // nothing after it may
+  test::run_circle(
+      sc, *f, seconds, 3, [](F20&, double) {}, [] { g_counting = true; });  // nothing after it may
   g_counting = false;
   out.allocations = g_allocations.load();
   out.frames = f->stats().frames;

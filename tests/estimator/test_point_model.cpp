@@ -34,7 +34,7 @@ TEST_P(PointModelForms, CloneAndLandmarkJacobiansMatchFiniteDifferences) {
       [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
         CameraClone Cp = C;
         retract_rt(form, d.head<3>(), d.tail<3>(), Cp.R_G_C, Cp.p_C_in_G);
-        Vec2 rp;
+        Vec2 rp = Vec2::Zero();
         point_residual(form, Cp, p_f, uv, rp);
         return -rp;
       },
@@ -42,7 +42,7 @@ TEST_P(PointModelForms, CloneAndLandmarkJacobiansMatchFiniteDifferences) {
   test::expect_jacobian_near(
       Hf,
       [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
-        Vec2 rp;
+        Vec2 rp = Vec2::Zero();
         point_residual(form, C, p_f + Vec3(d), uv, rp);
         return -rp;
       },
@@ -69,7 +69,7 @@ TEST(PointModel, AnchorJacobianMatchesFiniteDifferences) {
       point_anchor_rotation_jacobian(B, p_f),
       [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
         const Vec3 pf = so3::Exp(d) * p_f;
-        Vec2 rp;
+        Vec2 rp = Vec2::Zero();
         point_residual(ErrorForm::kRightInvariant, B, pf, uv, rp);
         return -rp;
       },

@@ -30,8 +30,8 @@ MonteCarloConfig ci_study() {
   if (!(v.anees_pose_min >= 0.55 && v.anees_pose_max <= 1.6))
     return ::testing::AssertionFailure() << v.variant.name << ": pose ANEES range [" << v.anees_pose_min << ", "
                                          << v.anees_pose_max << "]";
-  return ::testing::AssertionSuccess() << v.variant.name << ": mean " << v.anees_pose << " in ["
-                                       << v.anees_pose_min << ", " << v.anees_pose_max << "]";
+  return ::testing::AssertionSuccess() << v.variant.name << ": mean " << v.anees_pose << " in [" << v.anees_pose_min
+                                       << ", " << v.anees_pose_max << "]";
 }
 
 bool slow_build() {
@@ -43,18 +43,20 @@ bool slow_build() {
 }
 
 TEST(Consistency, InvariantFilterIsConsistent) {
-  if (slow_build()) GTEST_SKIP() << "a 30,000-frame study is too slow under sanitizers; runs in the host and aarch64 presets";
+  if (slow_build())
+    GTEST_SKIP() << "a 30,000-frame study is too slow under sanitizers; runs in the host and aarch64 presets";
   const StudyResult r = run_study(ci_study());
   const VariantResult* v = r.find("iekf");
   ASSERT_NE(v, nullptr);
   EXPECT_EQ(v->runs, 30);
   EXPECT_TRUE(consistent(*v));
-  std::printf("iekf: ANEES pose %.3f [%.3f, %.3f], RMSE %.3f m\n", v->anees_pose, v->anees_pose_min,
-              v->anees_pose_max, v->rmse_position_m);
+  std::printf("iekf: ANEES pose %.3f [%.3f, %.3f], RMSE %.3f m\n", v->anees_pose, v->anees_pose_min, v->anees_pose_max,
+              v->rmse_position_m);
 }
 
 TEST(Consistency, MisModelledFilterFailsTheSameBounds) {
-  if (slow_build()) GTEST_SKIP() << "a 30,000-frame study is too slow under sanitizers; runs in the host and aarch64 presets";
+  if (slow_build())
+    GTEST_SKIP() << "a 30,000-frame study is too slow under sanitizers; runs in the host and aarch64 presets";
   MonteCarloConfig cfg = ci_study();
   FilterConfig f = matched_filter_config(cfg.sim);
   f.pixel_sigma_norm /= 3.0;  // overconfident measurements

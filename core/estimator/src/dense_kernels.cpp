@@ -54,8 +54,8 @@ void right_solve_lower_transpose(GemmWorkspace& ws, const ConstMatMap& L, MatMap
   for (int j0 = 0; j0 < n; j0 += kTrsmBlock) {
     const int nb = std::min(kTrsmBlock, n - j0);
     if (j0 > 0) {
-      gemm(ws, Op::kNone, Op::kTranspose, m, nb, j0, -1.0, X.data(), static_cast<int>(X.outerStride()),
-           L.data() + j0, static_cast<int>(L.outerStride()), 1.0, X.data() + static_cast<std::ptrdiff_t>(j0) * X.outerStride(),
+      gemm(ws, Op::kNone, Op::kTranspose, m, nb, j0, -1.0, X.data(), static_cast<int>(X.outerStride()), L.data() + j0,
+           static_cast<int>(L.outerStride()), 1.0, X.data() + static_cast<std::ptrdiff_t>(j0) * X.outerStride(),
            static_cast<int>(X.outerStride()));
     }
     for (int j = j0; j < j0 + nb; ++j) {

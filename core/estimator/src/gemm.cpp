@@ -31,8 +31,7 @@ template <int OrderA, int OrderB>
 void run(int m, int n, int k, double alpha, const double* A, int lda, const double* B, int ldb, double* C, int ldc,
          GivenBlocking& blocking) {
   Eigen::internal::general_matrix_matrix_product<Index, double, OrderA, false, double, OrderB, false, Eigen::ColMajor,
-                                                 1>::run(m, n, k, A, lda, B, ldb, C, 1, ldc, alpha, blocking,
-                                                         nullptr);
+                                                 1>::run(m, n, k, A, lda, B, ldb, C, 1, ldc, alpha, blocking, nullptr);
 }
 
 }  // namespace

@@ -14,8 +14,8 @@ Mat<12, 12> continuous_noise(const ImuNoise& n) {
 
 }  // namespace
 
-void error_dynamics(ErrorForm form, const Mat3& R, const Vec3& v, const Vec3& p, const Vec3& a_hat,
-                    const Vec3& g, ErrorDynamics& out) {
+void error_dynamics(ErrorForm form, const Mat3& R, const Vec3& v, const Vec3& p, const Vec3& a_hat, const Vec3& g,
+                    ErrorDynamics& out) {
   using namespace idx;
   Mat15& F = out.F;
   Mat<15, 12>& G = out.G;

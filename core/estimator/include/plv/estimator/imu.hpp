@@ -13,10 +13,10 @@ struct ImuSample {
 
 /// Continuous-time IMU noise (as in Kalibr / EuRoC sensor.yaml).
 struct ImuNoise {
-  double gyro_noise_density = 1.6968e-04;   ///< [rad/s/sqrt(Hz)]
-  double gyro_random_walk = 1.9393e-05;     ///< [rad/s^2/sqrt(Hz)]
-  double accel_noise_density = 2.0000e-3;   ///< [m/s^2/sqrt(Hz)]
-  double accel_random_walk = 3.0000e-3;     ///< [m/s^3/sqrt(Hz)]
+  double gyro_noise_density = 1.6968e-04;  ///< [rad/s/sqrt(Hz)]
+  double gyro_random_walk = 1.9393e-05;    ///< [rad/s^2/sqrt(Hz)]
+  double accel_noise_density = 2.0000e-3;  ///< [m/s^2/sqrt(Hz)]
+  double accel_random_walk = 3.0000e-3;    ///< [m/s^3/sqrt(Hz)]
 };
 
 }  // namespace plv

@@ -37,7 +37,7 @@ inline const char* to_string(LineTriangulationStatus s) {
 
 struct LineView {
   const CameraClone* clone;
-  Vec2 uv_s, uv_e;       ///< segment endpoints, normalised plane
+  Vec2 uv_s, uv_e;  ///< segment endpoints, normalised plane
   bool has_vp = false;
   Vec2 vp = Vec2::Zero();  ///< vanishing point of the line's direction in this view, if structural
 };
@@ -59,8 +59,8 @@ inline void segment_plane(const LineView& v, Vec3& a, double& b) {
 }
 
 /// Linear estimate and degeneracy checks.
-inline LineTriangulationStatus triangulate_line_linear(const LineView* views, int n, const LineTriangulationOptions& opt,
-                                                       PluckerLine& L) {
+inline LineTriangulationStatus triangulate_line_linear(const LineView* views, int n,
+                                                       const LineTriangulationOptions& opt, PluckerLine& L) {
   if (n < 2) return LineTriangulationStatus::kTooFewViews;
   // The planes' normals must spread by a minimum angle (this also catches motion along the line).
   Mat<64, 4> A;

@@ -17,10 +17,10 @@
 #include "plv/estimator/linalg/buffer.hpp"
 #include "plv/estimator/linalg/dense_kernels.hpp"
 #include "plv/estimator/linalg/gemm.hpp"
+#include "plv/estimator/line_tracks.hpp"
+#include "plv/estimator/line_triangulation.hpp"
 #include "plv/estimator/point_model.hpp"
 #include "plv/estimator/point_tracks.hpp"
-#include "plv/estimator/line_triangulation.hpp"
-#include "plv/estimator/line_tracks.hpp"
 #include "plv/estimator/triangulation.hpp"
 
 namespace plv {
@@ -33,8 +33,8 @@ bool nullspace_project(double* Hf, double* Hx, int hx_cols, double* r, int m, in
 template <int N, int kDim>
 class MsckfUpdate {
  public:
-  static constexpr int kC = 6 * N;       ///< clone block size
-  static constexpr int kMaxBlocks = 2 * N;          ///< 2-row blocks of one feature (line + VP per view)
+  static constexpr int kC = 6 * N;                 ///< clone block size
+  static constexpr int kMaxBlocks = 2 * N;         ///< 2-row blocks of one feature (line + VP per view)
   static constexpr int kMaxRows = 2 * kMaxBlocks;  ///< rows of one feature
 
   enum class TrackStatus : std::uint8_t { kUsed, kChi2, kGeometry };
@@ -230,7 +230,8 @@ class MsckfUpdate {
   /// slot slots[a]) and residual r to the normal equations.
   void accumulate(const int* slots, int n, const double* H, int ld, const double* r, int m, linalg::GemmWorkspace& ws) {
     const int cols = 6 * n;
-    linalg::gemm(ws, linalg::Op::kTranspose, linalg::Op::kNone, cols, cols, m, 1.0, H, ld, H, ld, 0.0, psub_.data(), kC);
+    linalg::gemm(ws, linalg::Op::kTranspose, linalg::Op::kNone, cols, cols, m, 1.0, H, ld, H, ld, 0.0, psub_.data(),
+                 kC);
     const linalg::ConstMatMap Hm(H, m, cols, Eigen::OuterStride<>(ld));
     const Eigen::Map<const Eigen::VectorXd> rm(r, m);
     for (int a = 0; a < n; ++a) {
@@ -275,8 +276,8 @@ class MsckfUpdate {
     linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kTranspose, kDim, r, kC, 1.0, P_cols, kDim, hc_.data(), kC, 0.0,
                  pht_.data(), kDim);
     // S (r x r) = Hc PHt(C, :) + I
-    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kNone, r, r, kC, 1.0, hc_.data(), kC, pht_.data() + 15, kDim,
-                 0.0, s_.data(), kC);
+    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kNone, r, r, kC, 1.0, hc_.data(), kC, pht_.data() + 15, kDim, 0.0,
+                 s_.data(), kC);
     auto S = linalg::MatMap(s_.data(), r, r, Eigen::OuterStride<>(kC));
     S.diagonal().array() += 1.0;
     if (!linalg::cholesky_lower(S)) return false;

@@ -63,7 +63,7 @@ struct FrameReport {
   int tracks_chi2 = 0;
   int tracks_geometry = 0;
   int tracks_too_short = 0;
-  int rows_stacked = 0;    ///< measurement rows after null-space projection
+  int rows_stacked = 0;     ///< measurement rows after null-space projection
   int rows_compressed = 0;  ///< rows after compression
   bool updated = false;
 };
