@@ -48,7 +48,7 @@ struct LineTriangulationOptions {
   double max_distance_m = 60.0;
   double max_rms_residual = 8.0 / 458.0;  ///< normalised-plane RMS endpoint distance
   double vp_sigma_ratio = 1.0;            ///< VP residual weight relative to the line residual
-  int iterations = 8;
+  int iterations = 30;                    // LM steps (each rotation step is capped at 0.1 rad)
 };
 
 /// Back-projected plane of a segment in G: normal a (unit), offset b, a^T x + b = 0.
