@@ -136,15 +136,4 @@ void symmetrize_from_lower(MatMap A) {
   for (Eigen::Index j = 1; j < n; ++j) A.col(j).head(j) = A.row(j).head(j).transpose();
 }
 
-void symmetrize(MatMap A) {
-  const Eigen::Index n = A.rows();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      const double s = 0.5 * (A(i, j) + A(j, i));
-      A(i, j) = s;
-      A(j, i) = s;
-    }
-  }
-}
-
 }  // namespace plv::linalg

@@ -29,7 +29,4 @@ int pivoted_cholesky(MatMap A, int* perm, double rel_tol);
 /// Copies the lower triangle onto the upper one.
 void symmetrize_from_lower(MatMap A);
 
-/// A <- (A + A^T) / 2.
-void symmetrize(MatMap A);
-
 }  // namespace plv::linalg
