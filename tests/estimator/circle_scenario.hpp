@@ -22,6 +22,10 @@ struct CircleScenario {
   Vec3 g = Vec3(0, 0, -9.81);
   Extrinsics T_I_C;
   std::vector<Vec3> points;
+  struct Segment {
+    Vec3 a, b;
+  };
+  std::vector<Segment> lines;  ///< vertical and horizontal segments on the wall (Manhattan directions)
 
   explicit CircleScenario(unsigned seed = 1) {
     // Camera optical axis z along body x, camera x along -body y, camera y along -body z.
@@ -33,6 +37,16 @@ struct CircleScenario {
     for (int i = 0; i < num_points; ++i) {
       const double a = ang(rng);
       points.push_back(c + Vec3(wall_radius * std::cos(a), wall_radius * std::sin(a), h(rng)));
+    }
+    for (int i = 0; i < 60; ++i) {
+      const double a = 2 * M_PI * i / 60.0;
+      const Vec3 base = c + Vec3(wall_radius * std::cos(a), wall_radius * std::sin(a), 0.0);
+      if (i % 2 == 0) {
+        lines.push_back(Segment{base + Vec3(0, 0, -1.2), base + Vec3(0, 0, 2.2)});  // vertical
+      } else {
+        const Vec3 t(-std::sin(a), std::cos(a), 0.0);  // horizontal, along the wall
+        lines.push_back(Segment{base + Vec3(0, 0, 1.5) - 0.6 * t, base + Vec3(0, 0, 1.5) + 0.6 * t});
+      }
     }
   }
 
@@ -82,6 +96,43 @@ struct CircleScenario {
     return static_cast<int>(out.size());
   }
 
+  /// Line observations (endpoints clipped to the field of view, VP of vertical lines).
+  int observe_lines(double t, std::mt19937_64* rng, std::vector<LineObservation>& out) const {
+    out.clear();
+    const ImuState x = truth(t);
+    const Mat3 R_G_C = x.R_G_I * T_I_C.R_I_C;
+    const Vec3 p_C = x.p_I_in_G + x.R_G_I * T_I_C.p_C_in_I;
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (int i = 0; i < static_cast<int>(lines.size()); ++i) {
+      const Vec3 a = R_G_C.transpose() * (lines[i].a - p_C), b = R_G_C.transpose() * (lines[i].b - p_C);
+      if (a.z() < 0.5 || b.z() < 0.5 || a.z() > 20.0 || b.z() > 20.0) continue;
+      Vec2 ua = a.head<2>() / a.z(), ub = b.head<2>() / b.z();
+      if (std::abs(ua.x()) > 0.8 || std::abs(ub.x()) > 0.8 || std::abs(ua.y()) > 0.6 || std::abs(ub.y()) > 0.6)
+        continue;
+      if ((ua - ub).norm() < 0.05) continue;
+      LineObservation o;
+      o.track_id = static_cast<std::uint64_t>(i);
+      o.uv_s = ua;
+      o.uv_e = ub;
+      if (rng != nullptr) {
+        o.uv_s += pixel_sigma * Vec2(n(*rng), n(*rng));
+        o.uv_e += pixel_sigma * Vec2(n(*rng), n(*rng));
+      }
+      Vec3 dC = R_G_C.transpose() * (lines[i].b - lines[i].a);
+      if (dC.z() < 0) dC = -dC;
+      if (dC.z() > 0.2 * dC.norm()) {
+        // A VP with an angular error of vp_sigma_rad, as a front end measures it on the sphere.
+        const double vp_sigma_rad = 2.0 * pixel_sigma;
+        if (rng != nullptr) dC = so3::Exp(vp_sigma_rad * Vec3(n(*rng), n(*rng), n(*rng))) * dC.normalized();
+        o.has_vp = true;
+        o.vp_uv = dC.head<2>() / dC.z();
+        o.vp_sigma = vp_sigma_rad * (1.0 + o.vp_uv.squaredNorm());
+      }
+      out.push_back(o);
+    }
+    return static_cast<int>(out.size());
+  }
+
   FilterConfig config(ErrorForm form) const {
     FilterConfig cfg;
     cfg.error_form = form;
@@ -112,13 +163,16 @@ void run_circle(const CircleScenario& sc, FilterT& f, double seconds, unsigned s
   const int steps = static_cast<int>(seconds * sc.imu_rate);
   std::vector<PointObservation> obs;
   obs.reserve(sc.points.size());
+  std::vector<LineObservation> lobs;
+  lobs.reserve(sc.lines.size());
   on_start();
   for (int k = 0; k <= steps; ++k) {
     const double t = k / sc.imu_rate;
     f.add_imu(sc.imu(t, &rng));
     if (k > 0 && k % imu_per_cam == 0) {
       const int n = sc.observe(t, &rng, obs);
-      f.add_frame(s_to_ns(t), obs.data(), n);
+      const int nl = f.config().use_lines ? sc.observe_lines(t, &rng, lobs) : 0;
+      f.add_frame(s_to_ns(t), obs.data(), n, lobs.data(), nl);
       on_frame(f, t);
     }
   }

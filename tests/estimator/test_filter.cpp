@@ -118,6 +118,34 @@ TEST_P(FilterForms, DegenerateTracksAreRejectedWithAReason) {
   EXPECT_TRUE(f->imu().p_I_in_G.allFinite());
 }
 
+TEST_P(FilterForms, LinesAndVanishingPointsAreUsed) {
+  // The same run with lines (PL-) and with lines and VPs (PLV-): lines are triangulated and fused,
+  // VP rows are added only when asked for, and the estimate stays healthy.
+  const test::CircleScenario sc;
+  for (const bool vps : {false, true}) {
+    FilterConfig cfg = sc.config(GetParam());
+    cfg.use_lines = true;
+    cfg.use_vps = vps;
+    auto f = std::make_unique<F10>(cfg);
+    double final_err = 0.0, final_sigma = 0.0;
+    test::run_circle(sc, *f, 20.0, 7, [&](F10& filt, double t) {
+      final_err = (filt.imu().p_I_in_G - sc.truth(t).p_I_in_G).norm();
+      final_sigma = std::sqrt(filt.pose_covariance().template bottomRightCorner<3, 3>().trace());
+    });
+    const auto& st = f->stats();
+    EXPECT_GT(st.lines_used, 50u) << "vps " << vps;
+    EXPECT_LT(st.lines_chi2, st.lines_used / 5 + 5) << "vps " << vps;
+    if (vps) {
+      EXPECT_GT(st.vp_rows, 200u);
+    } else {
+      EXPECT_EQ(st.vp_rows, 0u);
+    }
+    EXPECT_EQ(st.update_failures, 0u);
+    EXPECT_LT(final_err, 3.0 * final_sigma) << "vps " << vps;
+    EXPECT_LT(final_err, 0.5) << "vps " << vps;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(BothForms, FilterForms, ::testing::Values(ErrorForm::kRightInvariant, ErrorForm::kStandard));
 
 }  // namespace

@@ -91,7 +91,7 @@ TEST(LineTriangulation, VanishingPointsImproveTheDirection) {
     for (auto& v : no_vp) v.has_vp = false;
     OrthonormalLine o1, o2;
     const bool ok1 = triangulate_line(no_vp.data(), 5, opt, o1) == LineTriangulationStatus::kOk;
-    opt.vp_sigma_ratio = 0.1;
+    for (auto& v : s.views) v.vp_weight = 100.0;  // (sigma_line / sigma_vp)^2 = (2 / 0.2)^2
     const bool ok2 = triangulate_line(s.views.data(), 5, opt, o2) == LineTriangulationStatus::kOk;
     if (!ok1 || !ok2) continue;
     ++both_ok;

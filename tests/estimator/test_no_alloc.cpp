@@ -78,16 +78,26 @@ namespace {
 
 using F20 = Filter<20, 512>;
 
+/// Points, lines and VPs: every update path the filter has.
+FilterConfig full_config(const test::CircleScenario& sc, ErrorForm form) {
+  FilterConfig cfg = sc.config(form);
+  cfg.use_lines = true;
+  cfg.use_vps = true;
+  return cfg;
+}
+
 struct RunResult {
   long allocations = 0;
   std::uint64_t frames = 0;
   std::uint64_t tracks_used = 0;
+  std::uint64_t lines_used = 0;
+  std::uint64_t vp_rows = 0;
   Vec3 p_final = Vec3::Zero();
 };
 
 RunResult run_counted(ErrorForm form, double seconds) {
   const test::CircleScenario sc;
-  auto f = std::make_unique<F20>(sc.config(form));  // construction may allocate ...
+  auto f = std::make_unique<F20>(full_config(sc, form));  // construction may allocate ...
   RunResult out;
   g_allocations = 0;
   test::run_circle(
@@ -96,6 +106,8 @@ RunResult run_counted(ErrorForm form, double seconds) {
   out.allocations = g_allocations.load();
   out.frames = f->stats().frames;
   out.tracks_used = f->stats().tracks_used;
+  out.lines_used = f->stats().lines_used;
+  out.vp_rows = f->stats().vp_rows;
   out.p_final = f->imu().p_I_in_G;
   return out;
 }
@@ -121,10 +133,12 @@ TEST(NoAllocation, CounterSeesAllocations) {
 class NoAllocationForms : public ::testing::TestWithParam<ErrorForm> {};
 
 TEST_P(NoAllocationForms, ThousandsOfFilterStepsAllocateNothing) {
-  // 30 s: 6000 IMU propagations, 600 frames with clone, update and marginalisation.
+  // 30 s: 6000 IMU propagations, 600 frames with clone, point, line and VP updates and marginalisation.
   const RunResult r = run_counted(GetParam(), 30.0);
   EXPECT_EQ(r.frames, 600u);
   EXPECT_GT(r.tracks_used, 1000u);
+  EXPECT_GT(r.lines_used, 100u);
+  EXPECT_GT(r.vp_rows, 500u);
   EXPECT_EQ(r.allocations, 0) << "heap allocations after construction";
 }
 
@@ -139,7 +153,7 @@ struct ThreadJob {
 void* thread_main(void* arg) {
   auto* job = static_cast<ThreadJob*>(arg);
   const test::CircleScenario sc;
-  auto f = std::make_unique<F20>(sc.config(job->form));
+  auto f = std::make_unique<F20>(full_config(sc, job->form));
   test::run_circle(sc, *f, 10.0, 3, [](F20&, double) {});
   job->result.frames = f->stats().frames;
   job->result.p_final = f->imu().p_I_in_G;

@@ -21,13 +21,18 @@
 #include "plv/estimator/linalg/buffer.hpp"
 #include "plv/estimator/linalg/dense_kernels.hpp"
 #include "plv/estimator/linalg/gemm.hpp"
+#include "plv/estimator/line_tracks.hpp"
 #include "plv/estimator/msckf_update.hpp"
 #include "plv/estimator/point_tracks.hpp"
 #include "plv/estimator/stats.hpp"
 
 namespace plv {
 
-template <int N, int MaxTracks = 512>
+// FilterStats counts rejections by reason in arrays of 8.
+static_assert(static_cast<int>(TriangulationStatus::kRankDeficient) < 8, "FilterStats::tracks_geometry size");
+static_assert(static_cast<int>(LineTriangulationStatus::kRankDeficient) < 8, "FilterStats::lines_geometry size");
+
+template <int N, int MaxTracks = 512, int MaxLineTracks = 128>
 class Filter {
  public:
   static_assert(N >= 2 && N <= 64, "window size");
@@ -149,6 +154,13 @@ class Filter {
 
   /// Process one camera frame at time t with its point observations (undistorted, normalised).
   FrameReport add_frame(TimeNs t, const PointObservation* obs, int count) {
+    return add_frame(t, obs, count, nullptr, 0);
+  }
+
+  /// Process one camera frame with point and line observations (lines are used when
+  /// config().use_lines; their VPs when config().use_vps).
+  FrameReport add_frame(TimeNs t, const PointObservation* obs, int count, const LineObservation* lines,
+                        int line_count) {
     FrameReport rep;
     if (!initialized_) {
       ++stats_.frames_rejected[static_cast<int>(FrameReject::kNotInitialized)];
@@ -162,8 +174,12 @@ class Filter {
     ++stats_.frames;
     propagate_to(t);
     flush_cross_covariance();
-    ingest(obs, count);
-    select_update_tracks(rep);
+    ingest(tracks_, obs, count);
+    if (cfg_.use_lines) ingest(line_tracks_, lines, line_count);
+    const std::uint64_t oldest_bit = num_clones_ == N ? (std::uint64_t{1} << oldest_slot()) : 0;
+    num_selected_ = select_tracks(tracks_, selected_, oldest_bit, rep.tracks_too_short, stats_.tracks_too_short);
+    num_selected_lines_ =
+        select_tracks(line_tracks_, selected_lines_, oldest_bit, rep.lines_too_short, stats_.lines_too_short);
     run_update(rep);
     if (num_clones_ == N) marginalize_oldest();
     augment(t);
@@ -195,6 +211,7 @@ class Filter {
     have_imu_ = false;
     last_imu_t_ = 0;
     tracks_.clear();
+    line_tracks_.clear();
     initialized_ = false;
   }
 
@@ -240,24 +257,27 @@ class Filter {
     cross_dirty_ = false;
   }
 
-  void ingest(const PointObservation* obs, int count) {
+  /// Observations of one kind into their track store; invalid ones, a full store and a second
+  /// observation of a track in the same frame are counted drops (FilterStats::obs_rejected).
+  template <typename Store, typename Obs>
+  void ingest(Store& store, const Obs* obs, int count) {
     for (int i = 0; i < count; ++i) {
-      const PointObservation& o = obs[i];
-      if (!o.uv.allFinite() || o.uv.cwiseAbs().maxCoeff() > 20.0) {
+      const Obs& o = obs[i];
+      if (!is_valid(o)) {
         ++stats_.obs_rejected[static_cast<int>(ObsReject::kNonFinite)];
         continue;
       }
-      const int t = tracks_.find_or_insert(o.track_id);
+      const int t = store.find_or_insert(o.track_id);
       if (t < 0) {
         ++stats_.obs_rejected[static_cast<int>(ObsReject::kStoreFull)];
         continue;
       }
-      PointTrack<N>& tr = tracks_[t];
+      auto& tr = store[t];
       if (tr.has_pending) {
         ++stats_.obs_rejected[static_cast<int>(ObsReject::kDuplicate)];
         continue;
       }
-      tr.pending = o.uv;
+      tr.pending = to_measurement(o);
       tr.has_pending = true;
     }
   }
@@ -272,26 +292,37 @@ class Filter {
 
   /// Tracks that ended (no observation in this frame), and, when the window is full, tracks that
   /// touch the clone about to be marginalised. Both are used once and then removed.
-  void select_update_tracks(FrameReport& rep) {
-    num_selected_ = 0;
-    const int oldest = num_clones_ == N ? oldest_slot() : -1;
-    const std::uint64_t oldest_bit = oldest >= 0 ? (std::uint64_t{1} << oldest) : 0;
-    for (int t = 0; t < MaxTracks; ++t) {
-      if (!tracks_.active(t)) continue;
-      PointTrack<N>& tr = tracks_[t];
+  template <typename Store, std::size_t Cap>
+  int select_tracks(Store& store, std::array<int, Cap>& selected, std::uint64_t oldest_bit, int& rep_short,
+                    std::uint64_t& stat_short) {
+    int num = 0;
+    for (int t = 0; t < Store::kCapacity; ++t) {
+      if (!store.active(t)) continue;
+      auto& tr = store[t];
       const bool ended = !tr.has_pending;
       const bool touches_oldest = (tr.slot_mask & oldest_bit) != 0;
       if (!ended && !touches_oldest) continue;
       if (tr.count() >= cfg_.min_track_length) {
-        selected_[num_selected_++] = t;
+        selected[num++] = t;
       } else if (ended) {
-        ++rep.tracks_too_short;
-        ++stats_.tracks_too_short;
-        tracks_.erase(t);
+        ++rep_short;
+        ++stat_short;
+        store.erase(t);
       } else {
         // Too short but still tracked: drop only the observation on the oldest clone.
         tr.slot_mask &= ~oldest_bit;
       }
+    }
+    return num;
+  }
+
+  /// After a track was used: one with an observation in this frame goes on as a new track.
+  template <typename Store>
+  static void retire(Store& store, int t) {
+    if (store[t].has_pending) {
+      store[t].slot_mask = 0;
+    } else {
+      store.erase(t);
     }
   }
 
@@ -311,15 +342,28 @@ class Filter {
         ++rep.tracks_geometry;
         ++stats_.tracks_geometry[static_cast<int>(res.geometry)];
       }
-      // A track with a pending observation keeps going as a new track from this frame on.
-      PointTrack<N>& tr = tracks_[t];
-      if (tr.has_pending) {
-        tr.slot_mask = 0;
-      } else {
-        tracks_.erase(t);
-      }
+      retire(tracks_, t);
     }
-    if (rep.tracks_used == 0) return;
+    for (int i = 0; i < num_selected_lines_; ++i) {
+      const int t = selected_lines_[i];
+      const typename Update::LineTrackResult res =
+          update_.add_line_track(cfg_.error_form, cfg_.line_error_form, line_tracks_[t], clones_, Pc(), cfg_.use_vps);
+      if (res.status == Update::TrackStatus::kUsed) {
+        ++rep.lines_used;
+        ++stats_.lines_used;
+        rep.rows_stacked += res.rows;
+        rep.vp_rows += res.vp_rows;
+        stats_.vp_rows += static_cast<std::uint64_t>(res.vp_rows);
+      } else if (res.status == Update::TrackStatus::kChi2) {
+        ++rep.lines_chi2;
+        ++stats_.lines_chi2;
+      } else {
+        ++rep.lines_geometry;
+        ++stats_.lines_geometry[static_cast<int>(res.geometry)];
+      }
+      retire(line_tracks_, t);
+    }
+    if (rep.tracks_used == 0 && rep.lines_used == 0) return;
     const int rows = update_.compress();
     rep.rows_compressed = rows;
     if (rows == 0) return;
@@ -355,6 +399,9 @@ class Filter {
     const std::uint64_t bit = std::uint64_t{1} << s;
     for (int t = 0; t < MaxTracks; ++t) {
       if (tracks_.active(t)) tracks_[t].slot_mask &= ~bit;
+    }
+    for (int t = 0; t < MaxLineTracks; ++t) {
+      if (line_tracks_.active(t)) line_tracks_[t].slot_mask &= ~bit;
     }
   }
 
@@ -396,10 +443,16 @@ class Filter {
   }
 
   void attach_pending() {
+    attach_pending(tracks_);
+    attach_pending(line_tracks_);
+  }
+
+  template <typename Store>
+  void attach_pending(Store& store) {
     const std::uint64_t bit = std::uint64_t{1} << new_slot_;
-    for (int t = 0; t < MaxTracks; ++t) {
-      if (!tracks_.active(t)) continue;
-      PointTrack<N>& tr = tracks_[t];
+    for (int t = 0; t < Store::kCapacity; ++t) {
+      if (!store.active(t)) continue;
+      auto& tr = store[t];
       if (!tr.has_pending) continue;
       tr.obs[new_slot_] = tr.pending;
       tr.slot_mask |= bit;
@@ -437,6 +490,9 @@ class Filter {
   PointTrackStore<N, MaxTracks> tracks_;
   std::array<int, MaxTracks> selected_;
   int num_selected_ = 0;
+  LineTrackStore<N, MaxLineTracks> line_tracks_;
+  std::array<int, MaxLineTracks> selected_lines_;
+  int num_selected_lines_ = 0;
 
   linalg::GemmWorkspace ws_;
   Update update_;

@@ -1,6 +1,6 @@
 #pragma once
 // Line triangulation from two or more views by intersecting the back-projected planes (the dual
-// Plücker matrix method generalised to many views), then Gauss-Newton refinement of the orthonormal
+// Plücker matrix method generalised to many views), then Levenberg-Marquardt refinement of the orthonormal
 // parameters on the line residual (eq. 10) over all observations (eq. 23), with the VP residual
 // (eq. 13) added for structural lines (eq. 24). Degenerate geometry is rejected with a reason.
 #include <Eigen/Eigenvalues>
@@ -20,6 +20,7 @@ enum class LineTriangulationStatus : std::uint8_t {
   kBehindCamera,
   kOutOfRange,
   kLargeResidual,
+  kRankDeficient,  ///< the linearised line block has rank < 4: no null space to project onto
 };
 
 inline const char* to_string(LineTriangulationStatus s) {
@@ -31,6 +32,7 @@ inline const char* to_string(LineTriangulationStatus s) {
     case LineTriangulationStatus::kBehindCamera: return "behind camera";
     case LineTriangulationStatus::kOutOfRange: return "out of range";
     case LineTriangulationStatus::kLargeResidual: return "large residual";
+    case LineTriangulationStatus::kRankDeficient: return "rank-deficient line Jacobian";
   }
   return "?";
 }
@@ -40,6 +42,7 @@ struct LineView {
   Vec2 uv_s, uv_e;  ///< segment endpoints, normalised plane
   bool has_vp = false;
   Vec2 vp = Vec2::Zero();  ///< vanishing point of the line's direction in this view, if structural
+  double vp_weight = 1.0;  ///< weight of the VP residual relative to the line residual: (sigma_line / sigma_vp)^2
 };
 
 struct LineTriangulationOptions {
@@ -47,7 +50,6 @@ struct LineTriangulationOptions {
   double min_centre_distance_m = 0.1;
   double max_distance_m = 60.0;
   double max_rms_residual = 8.0 / 458.0;  ///< normalised-plane RMS endpoint distance
-  double vp_sigma_ratio = 1.0;            ///< VP residual weight relative to the line residual
   int iterations = 30;                    // LM steps (each rotation step is capped at 0.1 rad)
 };
 
@@ -96,7 +98,7 @@ inline LineTriangulationStatus triangulate_line_linear(const LineView* views, in
 /// residuals) and the sum of squared line residuals in line_sq.
 inline double line_normal_equations(const LineView* views, int n, const LineTriangulationOptions& opt,
                                     const OrthonormalLine& o, Mat4* JtJ, Vec4* Jtr, double* line_sq) {
-  const double w = 1.0 / (opt.vp_sigma_ratio * opt.vp_sigma_ratio);
+  (void)opt;
   double cost = 0.0, lsq = 0.0;
   if (JtJ != nullptr) JtJ->setZero();
   if (Jtr != nullptr) Jtr->setZero();
@@ -115,6 +117,7 @@ inline double line_normal_equations(const LineView* views, int n, const LineTria
       lsq += 1e6;  // degenerate image: a large penalty keeps LM away
     }
     if (views[i].has_vp && vp_residual(LineErrorForm::kGlobal, *views[i].clone, o, views[i].vp, r, nullptr, Hp)) {
+      const double w = views[i].vp_weight;
       cost += w * r.squaredNorm();
       if (JtJ != nullptr) {
         JtJ->noalias() += w * H.transpose() * H;

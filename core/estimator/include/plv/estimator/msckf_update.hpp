@@ -57,7 +57,7 @@ class MsckfUpdate {
     line_tri_.max_rms_residual = cfg.max_reprojection_norm * cfg.line_sigma_norm;
     line_tri_.min_centre_distance_m = cfg.min_depth_m;
     line_tri_.max_distance_m = cfg.max_depth_m;
-    line_tri_.vp_sigma_ratio = cfg.vp_sigma_norm / cfg.line_sigma_norm;
+    line_sigma_ = cfg.line_sigma_norm;
     tri_.min_parallax_rad = cfg.min_parallax_rad;
     tri_.min_depth_m = cfg.min_depth_m;
     tri_.max_depth_m = cfg.max_depth_m;
@@ -102,7 +102,9 @@ class MsckfUpdate {
       }
       set_block(i, slots_[i], inv_sigma_, r, Hc, Hf);
     }
-    return process_blocks<3>(n, P, res);
+    res = process_blocks<3>(n, P, res);
+    if (res.status == TrackStatus::kGeometry) res.geometry = TriangulationStatus::kRankDeficient;
+    return res;
   }
 
   /// Triangulate and refine a line track (with its VPs when use_vp), linearise its line and VP
@@ -117,7 +119,10 @@ class MsckfUpdate {
       if ((tr.slot_mask >> s) & 1U) {
         const LineMeasurement& ob = tr.obs[s];
         slots_[n] = s;
-        line_views_[n] = LineView{&clones[s], ob.uv_s, ob.uv_e, use_vp && ob.has_vp, ob.vp_uv};
+        // The refinement weighs each VP by its own sigma, as the update whitens it.
+        const double sv = ob.vp_sigma > 0.0 ? ob.vp_sigma : 1.0 / inv_sigma_vp_;
+        const double ratio = line_sigma_ / sv;
+        line_views_[n] = LineView{&clones[s], ob.uv_s, ob.uv_e, use_vp && ob.has_vp, ob.vp_uv, ratio * ratio};
         ++n;
       }
     }
@@ -136,7 +141,8 @@ class MsckfUpdate {
       }
       set_block(nb++, slots_[i], inv_sigma_line_, r, Hc, Hl);
       if (v.has_vp && vp_residual(line_form, *v.clone, o, v.vp, r, &Hc, &Hl)) {
-        set_block(nb++, slots_[i], inv_sigma_vp_, r, Hc, Hl);
+        const double sv = tr.obs[slots_[i]].vp_sigma;
+        set_block(nb++, slots_[i], sv > 0.0 ? 1.0 / sv : inv_sigma_vp_, r, Hc, Hl);
         ++res.vp_rows;
       }
     }
@@ -144,6 +150,7 @@ class MsckfUpdate {
     TrackResult tr_res;
     tr_res = process_blocks<4>(nb, P, tr_res);
     res.status = tr_res.status;
+    if (res.status == TrackStatus::kGeometry) res.geometry = LineTriangulationStatus::kRankDeficient;
     res.rows = tr_res.rows;
     return res;
   }
@@ -324,6 +331,7 @@ class MsckfUpdate {
   double inv_sigma_;
   double inv_sigma_line_;
   double inv_sigma_vp_;
+  double line_sigma_;
   LineTriangulationOptions line_tri_;
   TriangulationOptions tri_;
   std::array<double, kMaxRows + 1> chi2_;

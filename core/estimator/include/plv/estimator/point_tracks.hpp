@@ -14,6 +14,13 @@ struct PointObservation {
   Vec2 uv = Vec2::Zero();
 };
 
+/// A normalised image coordinate that a camera can produce: finite and within 20 (about 87
+/// degrees off the optical axis).
+inline bool is_plausible_image_point(const Vec2& uv) { return uv.allFinite() && uv.cwiseAbs().maxCoeff() <= 20.0; }
+
+inline bool is_valid(const PointObservation& o) { return is_plausible_image_point(o.uv); }
+inline Vec2 to_measurement(const PointObservation& o) { return o.uv; }
+
 /// A track over the clone window: one measurement per clone slot.
 template <typename Meas, int N>
 struct Track {

@@ -46,6 +46,11 @@ struct FilterStats {
   std::uint64_t tracks_too_short = 0;
   std::uint64_t tracks_chi2 = 0;
   std::array<std::uint64_t, 8> tracks_geometry{};  ///< by TriangulationStatus
+  std::uint64_t lines_used = 0;
+  std::uint64_t lines_too_short = 0;
+  std::uint64_t lines_chi2 = 0;
+  std::array<std::uint64_t, 8> lines_geometry{};  ///< by LineTriangulationStatus
+  std::uint64_t vp_rows = 0;                      ///< VP measurement rows used
   std::uint64_t updates = 0;
   std::uint64_t update_failures = 0;  ///< innovation covariance not positive definite: update skipped
 
@@ -63,6 +68,11 @@ struct FrameReport {
   int tracks_chi2 = 0;
   int tracks_geometry = 0;
   int tracks_too_short = 0;
+  int lines_used = 0;
+  int lines_chi2 = 0;
+  int lines_geometry = 0;
+  int lines_too_short = 0;
+  int vp_rows = 0;
   int rows_stacked = 0;     ///< measurement rows after null-space projection
   int rows_compressed = 0;  ///< rows after compression
   bool updated = false;

@@ -16,6 +16,7 @@ enum class TriangulationStatus : std::uint8_t {
   kBehindCamera,
   kOutOfRange,
   kLargeResidual,
+  kRankDeficient,  ///< the linearised landmark block has rank < 3: no null space to project onto
 };
 
 inline const char* to_string(TriangulationStatus s) {
@@ -27,6 +28,7 @@ inline const char* to_string(TriangulationStatus s) {
     case TriangulationStatus::kBehindCamera: return "behind camera";
     case TriangulationStatus::kOutOfRange: return "out of range";
     case TriangulationStatus::kLargeResidual: return "large residual";
+    case TriangulationStatus::kRankDeficient: return "rank-deficient landmark Jacobian";
   }
   return "?";
 }
