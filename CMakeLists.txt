@@ -72,6 +72,11 @@ if(PLV_BUILD_TESTS)
     add_executable(${name} ${ARG_SOURCES})
     plv_set_warnings(${name})
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+    if(CMAKE_CROSSCOMPILING_EMULATOR)
+      # Tests that are statistics of the algorithm rather than checks of the platform (long Monte-Carlo
+      # studies) skip themselves under the emulator; see tests/sim/test_consistency.cpp.
+      target_compile_definitions(${name} PRIVATE PLV_UNDER_EMULATOR=1)
+    endif()
     if(NOT ARG_TIMEOUT)
       set(ARG_TIMEOUT 600)
     endif()

@@ -1,8 +1,9 @@
 // plv_sim: Monte-Carlo consistency study of PLV's filter on the simulated scenario of paper Sec. VII-A
-// (ten loops around a 6 m circle, 200 point landmarks on two cylinder walls, 100 Hz IMU, 10 Hz camera).
-// See docs/simulation.md.
+// (ten loops around a 6 m circle, 200 point landmarks on two cylinder walls, 140 lines on a 14 m
+// square wall, 100 Hz IMU, 10 Hz camera). See docs/simulation.md.
 //
-//   plv_sim [--runs M] [--variants msckf,iekf] [--seed S] [--loops L] [--threads T] [--out DIR]
+//   plv_sim [--runs M] [--variants msckf,iekf,plv-msckf,plv-iekf] [--seed S] [--loops L] [--threads T]
+//           [--out DIR]
 //
 // Prints a table per variant and writes to DIR: nees_<variant>.csv, rmse_<variant>.csv, summary.json,
 // and (when built with OpenCV) nees_rmse.png and trajectory.png.
@@ -36,7 +37,7 @@ struct Options {
   int loops = 10;
   int threads = 2;
   std::uint64_t seed = 1;
-  std::string variants = "msckf,iekf";
+  std::string variants = "msckf,iekf,plv-msckf,plv-iekf";
   std::string out = "out/sim";
   plv::sim::InitMode init = plv::sim::InitMode::kPerFilterForm;
   bool quiet = false;
@@ -44,10 +45,12 @@ struct Options {
 
 void usage(std::FILE* f) {
   std::fprintf(f,
-               "usage: plv_sim [--runs M] [--variants msckf,iekf] [--seed S] [--loops L] [--threads T]\n"
+               "usage: plv_sim [--runs M] [--variants V,...] [--seed S] [--loops L] [--threads T]\n"
                "               [--init per-form|common] [--out DIR] [--quiet]\n"
                "  --runs M       Monte-Carlo runs (default 30)\n"
-               "  --variants V   comma-separated: msckf (standard error), iekf (right-invariant); default both\n"
+               "  --variants V   comma-separated: msckf (standard error form), iekf (right-invariant), with points;\n"
+               "                 pl-msckf, pl-iekf add lines; plv-msckf, plv-iekf add lines and vanishing points\n"
+               "                 (default msckf,iekf,plv-msckf,plv-iekf: the paper's four)\n"
                "  --seed S       study seed (default 1): run r uses streams seeded from (S, r)\n"
                "  --loops L      loops around the circle (default 10, paper)\n"
                "  --threads T    worker threads over runs (default 2; results do not depend on it)\n"
@@ -139,7 +142,7 @@ bool write_csvs(const std::filesystem::path& dir, const VariantResult& v, std::s
 }
 
 bool write_summary(const std::filesystem::path& file, const MonteCarloConfig& cfg, const StudyResult& r,
-                   double frames_mean_obs, double wall_s) {
+                   double frames_mean_obs, double frames_mean_lines, double wall_s) {
   std::ofstream f(file);
   if (!f) return false;
   const auto& sim = cfg.sim;
@@ -151,8 +154,10 @@ bool write_summary(const std::filesystem::path& file, const MonteCarloConfig& cf
     << ", \"imu_rate_hz\": " << json_number(sim.imu.rate_hz)
     << ", \"camera_rate_hz\": " << json_number(sim.imu.rate_hz / sim.imu_per_frame)
     << ", \"landmarks\": " << r.landmarks.size()
-    << ", \"mean_observations_per_frame\": " << json_number(frames_mean_obs) << ", \"window\": " << plv::sim::kSimWindow
-    << "},\n";
+    << ", \"mean_observations_per_frame\": " << json_number(frames_mean_obs)
+    << ", \"line_landmarks\": " << r.line_landmarks.size()
+    << ", \"mean_line_observations_per_frame\": " << json_number(frames_mean_lines)
+    << ", \"vp_sigma_rad\": " << json_number(sim.vp_sigma_rad) << ", \"window\": " << plv::sim::kSimWindow << "},\n";
   f << "  \"runs\": " << cfg.runs << ",\n  \"seed\": " << cfg.seed << ",\n";
   f << "  \"init_mode\": \"" << plv::sim::to_string(cfg.init_mode) << "\",\n";
   f << "  \"wall_time_s\": " << json_number(wall_s) << ",\n";
@@ -175,6 +180,11 @@ bool write_summary(const std::filesystem::path& file, const MonteCarloConfig& cf
     f << "      \"rmse_orientation_deg\": " << json_number(v.rmse_orientation_deg) << ",\n";
     f << "      \"tracks_used\": " << v.tracks_used << ",\n      \"tracks_rejected_chi2\": " << v.tracks_chi2
       << ",\n      \"tracks_rejected_geometry\": " << v.tracks_geometry << ",\n      \"updates\": " << v.updates
+      << ",\n";
+    f << "      \"uses_lines\": " << (v.variant.use_lines ? "true" : "false") << ",\n";
+    f << "      \"uses_vps\": " << (v.variant.use_vps ? "true" : "false") << ",\n";
+    f << "      \"lines_used\": " << v.lines_used << ",\n      \"lines_rejected_chi2\": " << v.lines_chi2
+      << ",\n      \"lines_rejected_geometry\": " << v.lines_geometry << ",\n      \"vp_rows\": " << v.vp_rows
       << "\n    }";
   }
   f << "\n  }\n}\n";
@@ -233,7 +243,7 @@ bool write_plots(const std::filesystem::path& dir, const StudyResult& r, std::st
   top.width = 900;
   top.height = 900;
   pp::Axes ax;
-  ax.title = "True trajectory and point landmarks (top view, paper Fig. 2a)";
+  ax.title = "True trajectory, point and line landmarks (top view, paper Fig. 2a)";
   ax.xlabel = "x [m]";
   ax.ylabel = "y [m]";
   ax.equal_aspect = true;
@@ -256,6 +266,17 @@ bool write_plots(const std::filesystem::path& dir, const StudyResult& r, std::st
     s.y.push_back(l.y());
   }
   ax.series = {traj, inner, outer};
+  // Line landmarks, one series per segment (top view: vertical lines are dots).
+  for (std::size_t j = 0; j < r.line_landmarks.size(); ++j) {
+    const auto& l = r.line_landmarks[j];
+    pp::Series s;
+    s.label = j == 0 ? "lines (square wall)" : "";
+    s.color = pp::kBlue;
+    s.x = {l.a_in_G.x(), l.b_in_G.x()};
+    s.y = {l.a_in_G.y(), l.b_in_G.y()};
+    if (l.manhattan_axis == 2) s.style = pp::Style::kMarkers;
+    ax.series.push_back(std::move(s));
+  }
   top.panels = {ax};
   return pp::save_png(top, (dir / "trajectory.png").string(), &err);
 }
@@ -280,7 +301,8 @@ int main(int argc, char** argv) {
     while (std::getline(ss, name, ',')) {
       plv::sim::Variant v;
       if (!plv::sim::variant_from_name(name, v)) {
-        std::fprintf(stderr, "plv_sim: unknown variant '%s' (known: msckf, iekf)\n", name.c_str());
+        std::fprintf(stderr, "plv_sim: unknown variant '%s' (known: %s)\n", name.c_str(),
+                     plv::sim::known_variant_names());
         return 2;
       }
       cfg.variants.push_back(v);
@@ -308,14 +330,23 @@ int main(int argc, char** argv) {
 
   // Scenario summary from run 0's dataset (visibility depends on the truth only: same for every run).
   const plv::sim::SimDataset d0 = plv::sim::simulate_run(cfg.sim, cfg.seed, 0);
-  const double mean_obs =
-      static_cast<double>(d0.observations.size()) / static_cast<double>(std::max<std::size_t>(1, d0.frames.size()));
+  const double n_frames = static_cast<double>(std::max<std::size_t>(1, d0.frames.size()));
+  const double mean_obs = static_cast<double>(d0.observations.size()) / n_frames;
+  const double mean_lines = static_cast<double>(d0.line_observations.size()) / n_frames;
+  std::size_t vp_obs = 0;
+  for (const auto& o : d0.line_observations) vp_obs += o.has_vp ? 1 : 0;
+  const double mean_vps = static_cast<double>(vp_obs) / n_frames;
   std::printf(
       "plv_sim: %d loops of r = %.1f m at %.2f m/s (%.0f s), %zu landmarks, %.0f Hz IMU, %.0f Hz camera, "
       "%.1f points/frame, window %d\n",
       cfg.sim.trajectory.loops, cfg.sim.trajectory.radius_m, cfg.sim.trajectory.speed_m_s(),
       cfg.sim.trajectory.duration_s(), d0.landmarks.size(), cfg.sim.imu.rate_hz,
       cfg.sim.imu.rate_hz / cfg.sim.imu_per_frame, mean_obs, plv::sim::kSimWindow);
+  std::printf(
+      "plv_sim: %zu line landmarks, %.1f lines/frame (%.1f with a VP), line endpoint noise %.1f px, VP noise %.2f "
+      "deg\n",
+      d0.line_landmarks.size(), mean_lines, mean_vps, cfg.sim.camera.pixel_sigma_px,
+      cfg.sim.vp_sigma_rad * 180.0 / 3.141592653589793);
   std::printf("plv_sim: %d runs, seed %llu, %d threads, initial estimates: %s\n", cfg.runs,
               static_cast<unsigned long long>(cfg.seed), cfg.threads, plv::sim::to_string(cfg.init_mode));
   std::fflush(stdout);
@@ -349,6 +380,12 @@ int main(int argc, char** argv) {
                 v.variant.name.c_str(), static_cast<unsigned long long>(v.tracks_used),
                 static_cast<unsigned long long>(v.tracks_chi2), static_cast<unsigned long long>(v.tracks_geometry),
                 static_cast<unsigned long long>(v.updates));
+    if (v.variant.use_lines) {
+      std::printf("%-8s lines used %llu, rejected by chi2 gate %llu, by geometry %llu; VP rows %llu\n",
+                  v.variant.name.c_str(), static_cast<unsigned long long>(v.lines_used),
+                  static_cast<unsigned long long>(v.lines_chi2), static_cast<unsigned long long>(v.lines_geometry),
+                  static_cast<unsigned long long>(v.vp_rows));
+    }
     for (const std::string& f : v.failures) std::printf("%-8s FAILED %s\n", v.variant.name.c_str(), f.c_str());
   }
   std::printf("wall time %.1f s\n", wall_s);
@@ -360,7 +397,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (!write_summary(out / "summary.json", cfg, res, mean_obs, wall_s)) {
+  if (!write_summary(out / "summary.json", cfg, res, mean_obs, mean_lines, wall_s)) {
     std::fprintf(stderr, "plv_sim: cannot write %s\n", (out / "summary.json").string().c_str());
     return 1;
   }

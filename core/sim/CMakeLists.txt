@@ -7,6 +7,7 @@ add_library(plv_sim_core STATIC
   src/rng.cpp
   src/trajectory.cpp
   src/landmarks.cpp
+  src/line_landmarks.cpp
   src/camera.cpp
   src/imu_sim.cpp
   src/initial_state.cpp

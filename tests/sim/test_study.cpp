@@ -45,6 +45,35 @@ TEST(SimStudy, SmallStudyRunsAndIsThreadCountIndependent) {
   }
 }
 
+TEST(SimStudy, LineVariantsFuseLinesAndVanishingPoints) {
+  MonteCarloConfig cfg = small(3.0);  // 30 frames: line tracks end and are used
+  cfg.variants.clear();
+  for (const char* name : {"iekf", "pl-iekf", "plv-iekf", "plv-msckf"}) {
+    Variant v;
+    ASSERT_TRUE(variant_from_name(name, v)) << name;
+    cfg.variants.push_back(v);
+  }
+  Variant bad;
+  EXPECT_FALSE(variant_from_name("plv-ekf", bad));
+  EXPECT_FALSE(variant_from_name("lv-iekf", bad));
+  const StudyResult r = run_study(cfg);
+  for (const VariantResult& v : r.variants) {
+    EXPECT_EQ(v.failed_runs, 0) << v.variant.name << (v.failures.empty() ? "" : v.failures.front());
+    EXPECT_LT(v.rmse_position_m, 0.5) << v.variant.name;
+    if (!v.variant.use_lines) {
+      EXPECT_EQ(v.lines_used, 0U) << v.variant.name;
+      continue;
+    }
+    EXPECT_GT(v.lines_used, 20U) << v.variant.name;
+    EXPECT_LT(v.lines_chi2, v.lines_used / 4 + 3) << v.variant.name;
+    if (v.variant.use_vps) {
+      EXPECT_GT(v.vp_rows, 4 * v.lines_used) << v.variant.name;
+    } else {
+      EXPECT_EQ(v.vp_rows, 0U) << v.variant.name;
+    }
+  }
+}
+
 TEST(SimStudy, FilterSeesTheSimulatedInitialUncertainty) {
   // With the filter's P0 inflated a hundredfold (sigmas x 10) the early NEES collapses far below 1.
   MonteCarloConfig cfg = small(0.5);  // both variants

@@ -1,5 +1,6 @@
 #include "plv/sim/camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace plv::sim {
@@ -41,6 +42,53 @@ std::optional<Vec2> project_if_visible(const CameraConfig& cam, const Mat3& R_G_
     return std::nullopt;
   }
   return uv;
+}
+
+namespace {
+
+/// Liang-Barsky: restrict [t0, t1] to where p + t q satisfies lo <= coordinate <= hi.
+bool clip_interval(double p, double q, double lo, double hi, double& t0, double& t1) {
+  if (std::abs(q) < 1e-15) return p >= lo && p <= hi;
+  double ta = (lo - p) / q, tb = (hi - p) / q;
+  if (ta > tb) std::swap(ta, tb);
+  t0 = std::max(t0, ta);
+  t1 = std::min(t1, tb);
+  return t0 <= t1;
+}
+
+}  // namespace
+
+std::optional<SegmentImage> project_segment_if_visible(const CameraConfig& cam, const Mat3& R_G_C, const Vec3& p_C_in_G,
+                                                       const Vec3& a_in_G, const Vec3& b_in_G, double min_length_px) {
+  const Vec3 A = R_G_C.transpose() * (a_in_G - p_C_in_G);
+  const Vec3 D = R_G_C.transpose() * (b_in_G - a_in_G);  // P(t) = A + t D, t in [0, 1]
+  double t0 = 0.0, t1 = 1.0;
+  // Depth: A.z + t D.z >= min_depth (the far side is unbounded).
+  if (!clip_interval(A.z(), D.z(), cam.min_depth_m, 1e300, t0, t1)) return std::nullopt;
+  // Range: |A + t D|^2 <= R^2, a quadratic in t.
+  const double qa = D.squaredNorm(), qb = 2.0 * A.dot(D), qc = A.squaredNorm() - cam.max_range_m * cam.max_range_m;
+  const double disc = qb * qb - 4.0 * qa * qc;
+  if (!(qa > 0.0) || disc < 0.0) return std::nullopt;
+  const double sq = std::sqrt(disc);
+  t0 = std::max(t0, (-qb - sq) / (2.0 * qa));
+  t1 = std::min(t1, (-qb + sq) / (2.0 * qa));
+  if (!(t0 < t1)) return std::nullopt;
+  // The image of the depth-clipped segment is the segment between the endpoints' images.
+  const auto pixel = [&](double t) {
+    const Vec3 P = A + t * D;
+    return Vec2(cam.fx * P.x() / P.z() + cam.cx, cam.fy * P.y() / P.z() + cam.cy);
+  };
+  const Vec2 s = pixel(t0), e = pixel(t1);
+  const Vec2 q = e - s;
+  double u0 = 0.0, u1 = 1.0;
+  if (!clip_interval(s.x(), q.x(), 0.0, static_cast<double>(cam.width - 1), u0, u1)) return std::nullopt;
+  if (!clip_interval(s.y(), q.y(), 0.0, static_cast<double>(cam.height - 1), u0, u1)) return std::nullopt;
+  const Vec2 ps = s + u0 * q, pe = s + u1 * q;
+  if (!((pe - ps).norm() >= min_length_px)) return std::nullopt;
+  SegmentImage out;
+  out.uv_s = Vec2((ps.x() - cam.cx) / cam.fx, (ps.y() - cam.cy) / cam.fy);
+  out.uv_e = Vec2((pe.x() - cam.cx) / cam.fx, (pe.y() - cam.cy) / cam.fy);
+  return out;
 }
 
 }  // namespace plv::sim

@@ -38,7 +38,7 @@ RunTrace run_filter_on_dataset(const SimDataset& d, const FilterConfig& filter_c
       obs[static_cast<std::size_t>(i)].track_id = m[i].track_id;
       obs[static_cast<std::size_t>(i)].uv = m[i].uv;
     }
-    const FrameReport rep = filter->add_frame(f.t_ns, obs.data(), f.obs_count);
+    const FrameReport rep = filter->add_frame(f.t_ns, obs.data(), f.obs_count, d.frame_lines(f), f.line_count);
     if (!rep.accepted) {
       trace.ok = false;
       trace.message = "frame " + std::to_string(k) + " rejected by the filter";
@@ -48,6 +48,10 @@ RunTrace run_filter_on_dataset(const SimDataset& d, const FilterConfig& filter_c
     trace.tracks_chi2 += static_cast<std::uint64_t>(rep.tracks_chi2);
     trace.tracks_geometry += static_cast<std::uint64_t>(rep.tracks_geometry);
     trace.updates += rep.updated ? 1U : 0U;
+    trace.lines_used += static_cast<std::uint64_t>(rep.lines_used);
+    trace.lines_chi2 += static_cast<std::uint64_t>(rep.lines_chi2);
+    trace.lines_geometry += static_cast<std::uint64_t>(rep.lines_geometry);
+    trace.vp_rows += static_cast<std::uint64_t>(rep.vp_rows);
     if (k == 0) continue;  // the initial pose: position known exactly, nothing to evaluate
     const ImuState& x = filter->imu();
     const PoseMetrics pm =
@@ -68,6 +72,8 @@ StudyResult run_study(const MonteCarloConfig& cfg) {
   return run_study_with(cfg, [&](const SimDataset& d, std::size_t v) {
     FilterConfig fc = base;
     fc.error_form = cfg.variants[v].form;
+    fc.use_lines = cfg.variants[v].use_lines;
+    fc.use_vps = cfg.variants[v].use_vps;
     return run_filter_on_dataset(d, fc, prior, cfg.init_mode);
   });
 }

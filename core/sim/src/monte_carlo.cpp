@@ -11,16 +11,21 @@
 namespace plv::sim {
 
 bool variant_from_name(const std::string& name, Variant& out) {
-  if (name == "msckf") {
-    out = Variant{name, ErrorForm::kStandard};
-    return true;
+  std::string base = name;
+  bool lines = false, vps = false;
+  if (base.rfind("plv-", 0) == 0) {
+    lines = vps = true;
+    base = base.substr(4);
+  } else if (base.rfind("pl-", 0) == 0) {
+    lines = true;
+    base = base.substr(3);
   }
-  if (name == "iekf") {
-    out = Variant{name, ErrorForm::kRightInvariant};
-    return true;
-  }
-  return false;
+  if (base != "msckf" && base != "iekf") return false;
+  out = Variant{name, base == "msckf" ? ErrorForm::kStandard : ErrorForm::kRightInvariant, lines, vps};
+  return true;
 }
+
+const char* known_variant_names() { return "msckf, iekf, pl-msckf, pl-iekf, plv-msckf, plv-iekf"; }
 
 FilterConfig matched_filter_config(const SimConfig& sim) {
   FilterConfig f;
@@ -28,6 +33,8 @@ FilterConfig matched_filter_config(const SimConfig& sim) {
   f.gravity_in_G = sim.imu.gravity_in_G;
   f.T_I_C = sim.camera.T_I_C;
   f.pixel_sigma_norm = sim.camera.sigma_norm();
+  f.line_sigma_norm = sim.camera.sigma_norm();  // endpoint noise, isotropic: its normal part has the same sigma
+  f.vp_sigma_norm = sim.vp_sigma_rad;           // the VP at the image centre; observations carry their own
   return f;
 }
 
@@ -69,6 +76,10 @@ VariantResult reduce_runs(const Variant& v, const std::vector<RunTrace>& traces,
     out.tracks_chi2 += t.tracks_chi2;
     out.tracks_geometry += t.tracks_geometry;
     out.updates += t.updates;
+    out.lines_used += t.lines_used;
+    out.lines_chi2 += t.lines_chi2;
+    out.lines_geometry += t.lines_geometry;
+    out.vp_rows += t.vp_rows;
     for (std::size_t k = 0; k < K; ++k) {
       const PoseMetrics& m = t.steps[k];
       s_pose[k] += m.nees_pose;
@@ -131,6 +142,7 @@ StudyResult run_study_with(const MonteCarloConfig& cfg, const RunVariantFn& run_
     // Run-independent parts: landmarks, frame times, true positions (pure functions of the config).
     const SimDataset d0 = simulate_run(cfg.sim, cfg.seed, 0);
     result.landmarks = d0.landmarks;
+    result.line_landmarks = d0.line_landmarks;
     for (std::size_t k = 0; k < d0.frames.size(); ++k) {
       result.true_positions.push_back(d0.frames[k].truth.p_I_in_G);
       if (k >= 1) times_s.push_back(ns_to_s(d0.frames[k].t_ns - d0.frames[0].t_ns));

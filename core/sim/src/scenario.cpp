@@ -21,15 +21,37 @@ ImuState truth_state(const CircleTrajectory& traj, TimeNs t0_ns, TimeNs t_ns, co
   return x;
 }
 
+std::optional<LineObservation> observe_line(const SimConfig& cfg, const Mat3& R_G_C, const Vec3& p_C_in_G,
+                                            const LineLandmark& l, std::uint64_t track_id) {
+  const auto seg = project_segment_if_visible(cfg.camera, R_G_C, p_C_in_G, l.a_in_G, l.b_in_G, cfg.min_line_length_px);
+  if (!seg) return std::nullopt;
+  LineObservation o;
+  o.track_id = track_id;
+  o.uv_s = seg->uv_s;
+  o.uv_e = seg->uv_e;
+  if (l.manhattan_axis >= 0) {
+    const Vec3 d_C = R_G_C.transpose().col(l.manhattan_axis);  // the axis direction in C
+    if (std::abs(d_C.z()) >= cfg.vp_min_cos_axis) {
+      o.has_vp = true;
+      o.vp_uv = d_C.head<2>() / d_C.z();
+      o.vp_sigma = cfg.vp_sigma_rad * (1.0 + o.vp_uv.squaredNorm());
+    }
+  }
+  return o;
+}
+
 SimDataset simulate_run(const SimConfig& cfg, std::uint64_t seed, std::uint64_t run) {
   SimDataset d;
   const CircleTrajectory traj(cfg.trajectory);
   d.landmarks = make_landmarks(cfg.landmarks, seed);
+  d.line_landmarks = make_line_landmarks(cfg.lines, seed);
 
   Rng imu_noise(seed, run, Stream::kImuNoise);
   Rng imu_walk(seed, run, Stream::kImuBiasWalk);
   Rng pixel(seed, run, Stream::kPixelNoise);
   Rng init(seed, run, Stream::kInitialError);
+  Rng line_noise(seed, run, Stream::kLineNoise);
+  Rng vp_noise(seed, run, Stream::kVpNoise);
 
   const int n_imu = imu_sample_count(cfg);
   std::vector<ImuBias> biases;
@@ -57,6 +79,18 @@ SimDataset simulate_run(const SimConfig& cfg, std::uint64_t seed, std::uint64_t 
       d.observations.push_back(m);
     }
     f.obs_count = static_cast<int>(d.observations.size()) - f.obs_begin;
+    f.line_begin = static_cast<int>(d.line_observations.size());
+    for (std::size_t j = 0; j < d.line_landmarks.size(); ++j) {
+      auto o = observe_line(cfg, R_G_C, p_C_in_G, d.line_landmarks[j], j);
+      if (!o) continue;
+      if (cfg.pixel_noise) {
+        o->uv_s += line_noise.normal2(sigma);
+        o->uv_e += line_noise.normal2(sigma);
+        if (o->has_vp) o->vp_uv += vp_noise.normal2(o->vp_sigma);
+      }
+      d.line_observations.push_back(*o);
+    }
+    f.line_count = static_cast<int>(d.line_observations.size()) - f.line_begin;
     d.frames.push_back(f);
   }
   d.truth0 = d.frames.front().truth;

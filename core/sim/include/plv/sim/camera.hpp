@@ -42,4 +42,14 @@ void camera_pose(const Extrinsics& T_I_C, const Mat3& R_G_I, const Vec3& p_I_in_
 std::optional<Vec2> project_if_visible(const CameraConfig& cam, const Mat3& R_G_C, const Vec3& p_C_in_G,
                                        const Vec3& p_f_in_G);
 
+/// Visible part of the segment a_in_G..b_in_G: clipped to depth >= min_depth, to the range ball of
+/// max_range and to the image rectangle (a projected segment is a segment); noise-free normalised
+/// endpoints, or nothing if the visible part is shorter than min_length_px pixels.
+struct SegmentImage {
+  Vec2 uv_s = Vec2::Zero();
+  Vec2 uv_e = Vec2::Zero();
+};
+std::optional<SegmentImage> project_segment_if_visible(const CameraConfig& cam, const Mat3& R_G_C, const Vec3& p_C_in_G,
+                                                       const Vec3& a_in_G, const Vec3& b_in_G, double min_length_px);
+
 }  // namespace plv::sim

@@ -22,17 +22,25 @@
 
 namespace plv::sim {
 
+/// A filter variant of the paper's study: error form and which measurements it fuses.
 struct Variant {
-  std::string name;  ///< "msckf" or "iekf" (used in file names)
+  std::string name;  ///< e.g. "msckf", "plv-iekf" (used in file names)
   ErrorForm form = ErrorForm::kRightInvariant;
+  bool use_lines = false;
+  bool use_vps = false;
 };
 
-/// "msckf" -> kStandard, "iekf" -> kRightInvariant. Returns false for an unknown name.
+/// Known names: msckf / iekf (points), pl-msckf / pl-iekf (points and lines), plv-msckf / plv-iekf
+/// (points, lines and VPs); "msckf" = standard error form, "iekf" = right-invariant. False if unknown.
 bool variant_from_name(const std::string& name, Variant& out);
+
+/// The names variant_from_name() knows, comma-separated.
+const char* known_variant_names();
 
 struct MonteCarloConfig {
   SimConfig sim;
-  std::vector<Variant> variants = {{"msckf", ErrorForm::kStandard}, {"iekf", ErrorForm::kRightInvariant}};
+  std::vector<Variant> variants = {{"msckf", ErrorForm::kStandard},
+                                   {"iekf", ErrorForm::kRightInvariant}};  ///< points only
   int runs = 30;
   std::uint64_t seed = 1;
   int threads = 2;
@@ -46,7 +54,8 @@ struct MonteCarloConfig {
   std::function<void(int, int)> progress;
 };
 
-/// The filter configuration that models the simulator exactly (IMU noise, gravity, T_I_C, pixel sigma).
+/// The filter configuration that models the simulator exactly (IMU noise, gravity, T_I_C, pixel, line
+/// and VP sigmas; the VP sigma also comes with each observation).
 FilterConfig matched_filter_config(const SimConfig& sim);
 
 /// What one filter run produced: metrics for frames 1 .. K-1 (frame 0 is the known initial pose).
@@ -59,6 +68,10 @@ struct RunTrace {
   std::uint64_t tracks_chi2 = 0;      ///< tracks rejected by the Mahalanobis gate
   std::uint64_t tracks_geometry = 0;  ///< tracks rejected by triangulation checks
   std::uint64_t updates = 0;          ///< frames with an EKF update
+  std::uint64_t lines_used = 0;
+  std::uint64_t lines_chi2 = 0;
+  std::uint64_t lines_geometry = 0;
+  std::uint64_t vp_rows = 0;  ///< VP measurement rows stacked
 };
 
 /// Averages over the (successful) runs at one camera step.
@@ -79,6 +92,7 @@ struct VariantResult {
   std::vector<std::string> failures;  ///< "run r: message"
   // Filter bookkeeping summed over the averaged runs.
   std::uint64_t tracks_used = 0, tracks_chi2 = 0, tracks_geometry = 0, updates = 0;
+  std::uint64_t lines_used = 0, lines_chi2 = 0, lines_geometry = 0, vp_rows = 0;
   // Whole-run figures: means over time of ANEES(t); RMSE over all steps and runs.
   double anees_pose = 0.0, anees_orientation = 0.0, anees_position = 0.0;
   double anees_pose_min = 0.0, anees_pose_max = 0.0;
@@ -89,7 +103,8 @@ struct VariantResult {
 
 struct StudyResult {
   std::vector<VariantResult> variants;
-  std::vector<Vec3> landmarks;       ///< of the study (same for every run)
+  std::vector<Vec3> landmarks;  ///< of the study (same for every run)
+  std::vector<LineLandmark> line_landmarks;
   std::vector<Vec3> true_positions;  ///< true IMU positions at the camera frames (for plots)
   const VariantResult* find(const std::string& name) const;
 };

@@ -18,11 +18,14 @@ namespace plv::sim {
 
 /// The independent random streams of one Monte-Carlo run.
 enum class Stream : std::uint64_t {
-  kLandmarks = 1,     ///< landmark placement (depends on the seed only, not on the run)
-  kInitialError = 2,  ///< initial-estimate error drawn from P0
-  kImuNoise = 3,      ///< IMU white noise
-  kImuBiasWalk = 4,   ///< IMU bias random walk
-  kPixelNoise = 5,    ///< feature measurement noise
+  kLandmarks = 1,      ///< landmark placement (depends on the seed only, not on the run)
+  kInitialError = 2,   ///< initial-estimate error drawn from P0
+  kImuNoise = 3,       ///< IMU white noise
+  kImuBiasWalk = 4,    ///< IMU bias random walk
+  kPixelNoise = 5,     ///< feature measurement noise
+  kLineLandmarks = 6,  ///< line landmark placement (seed only)
+  kLineNoise = 7,      ///< line endpoint measurement noise
+  kVpNoise = 8,        ///< vanishing-point measurement noise
 };
 
 /// splitmix64 finaliser: a bijective 64-bit mix.
