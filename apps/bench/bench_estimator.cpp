@@ -1,5 +1,6 @@
 // Estimator kernels: one IMU propagation step, clone + marginalise, and the point update with
-// 50 / 100 / 150 finished tracks, at window sizes N = 10, 20, 30.
+// 50 / 100 / 150 finished tracks, at window sizes N = 10, 20, 30. Lines, VPs and the whole frame:
+// bench_lines.cpp (same program).
 //
 //   build/host/apps/bench/bench_estimator --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 //
@@ -9,66 +10,17 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
-#include <random>
-#include <vector>
 
-#include "plv/estimator/filter.hpp"
+#include "window_fixture.hpp"
 
 namespace plv {
 namespace {
 
 template <int N>
-struct UpdateFixture {
-  static constexpr int kDim = 15 + 6 * N;
-  std::array<CameraClone, N> clones;
-  std::vector<PointTrack<N>> tracks;
-  linalg::Buffer<kDim, kDim> P0;
-  FilterConfig cfg;
-
-  UpdateFixture(int num_tracks, unsigned seed) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> n(0.0, 1.0);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const double sigma_th = 0.002, sigma_p = 0.01;
-    std::array<CameraClone, N> truth;
-    for (int s = 0; s < N; ++s) {
-      // Forward motion at 1 m/s, 10 Hz, with a slow yaw.
-      truth[s].R_G_C = so3::Exp(Vec3(0, 0.01 * s, 0));
-      truth[s].p_C_in_G = Vec3(0.02 * s, 0.0, 0.1 * s);
-      clones[s] = truth[s];
-      retract_rt(ErrorForm::kRightInvariant, sigma_th * Vec3(n(rng), n(rng), n(rng)),
-                 sigma_p * Vec3(n(rng), n(rng), n(rng)), clones[s].R_G_C, clones[s].p_C_in_G);
-    }
-    for (int t = 0; t < num_tracks; ++t) {
-      const Vec3 p_f(4.0 * u(rng), 2.0 * u(rng), 6.0 + 4.0 * u(rng) + 0.1 * N);
-      const int len = 5 + static_cast<int>((N - 5) * 0.5 * (u(rng) + 1.0));
-      PointTrack<N> tr;
-      tr.id = static_cast<std::uint64_t>(t);
-      for (int s = N - len; s < N; ++s) {
-        const Vec3 pc = truth[s].R_G_C.transpose() * (p_f - truth[s].p_C_in_G);
-        tr.obs[s] = pc.head<2>() / pc.z() + cfg.pixel_sigma_norm * Vec2(n(rng), n(rng));
-        tr.slot_mask |= std::uint64_t{1} << s;
-      }
-      tracks.push_back(tr);
-    }
-    // A covariance with the clone uncertainties and strong cross-correlations.
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(kDim, kDim);
-    for (int i = 0; i < kDim; ++i)
-      for (int j = 0; j <= i; ++j) J(i, j) = 0.1 * n(rng);
-    Eigen::MatrixXd P = 1e-4 * J * J.transpose();
-    for (int s = 0; s < N; ++s) {
-      P.block<3, 3>(15 + 6 * s, 15 + 6 * s) += sigma_th * sigma_th * Mat3::Identity();
-      P.block<3, 3>(18 + 6 * s, 18 + 6 * s) += sigma_p * sigma_p * Mat3::Identity();
-    }
-    P.diagonal().head<15>().array() += 1e-4;
-    P0.m() = P;
-  }
-};
-
-template <int N>
 void BM_PointUpdate(benchmark::State& state) {
-  using Fx = UpdateFixture<N>;
-  auto fx = std::make_unique<Fx>(static_cast<int>(state.range(0)), 42);
+  using Fx = bench::WindowFixture<N>;
+  auto fx = std::make_unique<Fx>(42);
+  const auto tracks = fx->point_tracks(static_cast<int>(state.range(0)));
   auto up = std::make_unique<MsckfUpdate<N, Fx::kDim>>(fx->cfg);
   auto P = std::make_unique<linalg::Buffer<Fx::kDim, Fx::kDim>>();
   linalg::GemmWorkspace ws;
@@ -78,7 +30,7 @@ void BM_PointUpdate(benchmark::State& state) {
     P->m() = fx->P0.m();  // fresh prior each frame (a 0.1 % part of the cost)
     up->begin();
     used = rows = 0;
-    for (const auto& tr : fx->tracks) {
+    for (const auto& tr : tracks) {
       const auto res = up->add_track(ErrorForm::kRightInvariant, tr, fx->clones, P->m(), ws);
       if (res.status == MsckfUpdate<N, Fx::kDim>::TrackStatus::kUsed) {
         ++used;
