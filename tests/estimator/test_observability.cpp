@@ -39,6 +39,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "plv/estimator/imu_propagator.hpp"
@@ -190,10 +191,13 @@ Result build(const Scenario& sc, ErrorForm form, const Options& opt) {
     Jc.block<3, 3>(0, idx::kTh).setIdentity();
     Jc.block<3, 3>(3, idx::kPos).setIdentity();
     if (form == ErrorForm::kStandard) Jc.block<3, 3>(3, idx::kTh) = -so3::hat(x.R_G_I * sc.T_I_C.p_C_in_I);
-    auto add = [&](const Mat<2, 6>& Hc, int col, const MatrixXd& Hf, int kind) {
+    // Hf stays fixed-size (a conversion to MatrixXd trips GCC 12's -Warray-bounds under AVX-512).
+    auto add = [&](const Mat<2, 6>& Hc, int col, const auto& Hf, int kind) {
+      constexpr int kCols = std::decay_t<decltype(Hf)>::ColsAtCompileTime;
       MatrixXd H = MatrixXd::Zero(2, n);
-      H.leftCols(15) = Hc * Jc;
-      H.middleCols(col, Hf.cols()) = Hf;
+      const Mat<2, 15> HcJ = Hc * Jc;
+      H.template block<2, 15>(0, 0) = HcJ;
+      H.template block<2, kCols>(0, col) = Hf;
       if (kind == 0 && opt.invariant_points) {
         const Mat<2, 3> Ja = point_anchor_rotation_jacobian(C, res.points[(col - 15) / 3]);
         H.block<2, 3>(0, idx::kTh) += Ja;

@@ -110,4 +110,14 @@ inline Mat<6, 4> plucker_jacobian(LineErrorForm form, const OrthonormalLine& o) 
   return J;
 }
 
+/// A line's unit Plücker coordinates and, if asked for, their Jacobian w.r.t. the line error: what
+/// the line and VP models need, computed once per line rather than once per view.
+struct LineLinearization {
+  PluckerLine L;
+  Mat<6, 4> J_L = Mat<6, 4>::Zero();  ///< plucker_jacobian(form, o), when with_jacobian
+  LineLinearization(LineErrorForm form, const OrthonormalLine& o, bool with_jacobian) : L(to_plucker(o)) {
+    if (with_jacobian) J_L = plucker_jacobian(form, o);
+  }
+};
+
 }  // namespace plv

@@ -12,7 +12,7 @@ namespace plv {
 
 /// J_L = dh/dl (eq. 29).
 inline Mat<2, 3> line_projection_jacobian(const Vec3& l, const Vec3& ps, const Vec3& pe) {
-  const double l12 = std::hypot(l(0), l(1));
+  const double l12 = std::sqrt(l(0) * l(0) + l(1) * l(1));
   const double l12_3 = l12 * l12 * l12;
   Mat<2, 3> J;
   J << ps(0) / l12 - l(0) * ps.dot(l) / l12_3, ps(1) / l12 - l(1) * ps.dot(l) / l12_3, 1.0 / l12,
@@ -20,16 +20,16 @@ inline Mat<2, 3> line_projection_jacobian(const Vec3& l, const Vec3& ps, const V
   return J;
 }
 
-/// Residual of one segment observation (endpoints uv_s, uv_e on the normalised plane) of line o
-/// seen from clone C. Returns false if the line's image is degenerate (passes through the centre).
-inline bool line_residual(ErrorForm form, LineErrorForm line_form, const CameraClone& C, const OrthonormalLine& o,
-                          const Vec2& uv_s, const Vec2& uv_e, Vec2& r, Mat<2, 6>* H_clone = nullptr,
-                          Mat<2, 4>* H_line = nullptr) {
-  const PluckerLine L = to_plucker(o);
+/// Residual of one segment observation (endpoints uv_s, uv_e on the normalised plane) of the line
+/// lin (H_line needs lin's Jacobian) seen from clone C. Returns false if the line's image is
+/// degenerate (passes through the centre).
+inline bool line_residual(ErrorForm form, const CameraClone& C, const LineLinearization& lin, const Vec2& uv_s,
+                          const Vec2& uv_e, Vec2& r, Mat<2, 6>* H_clone = nullptr, Mat<2, 4>* H_line = nullptr) {
+  const PluckerLine& L = lin.L;
   const Mat3 R_C_G = C.R_G_C.transpose();
   const Vec3 m = L.n - C.p_C_in_G.cross(L.d);
   const Vec3 l = R_C_G * m;
-  const double l12 = std::hypot(l(0), l(1));
+  const double l12 = std::sqrt(l(0) * l(0) + l(1) * l(1));
   if (!(l12 > 1e-12 * (1.0 + std::abs(l(2))))) return false;
   const Vec3 ps(uv_s.x(), uv_s.y(), 1.0), pe(uv_e.x(), uv_e.y(), 1.0);
   r = -Vec2(ps.dot(l), pe.dot(l)) / l12;
@@ -44,11 +44,18 @@ inline bool line_residual(ErrorForm form, LineErrorForm line_form, const CameraC
       H_clone->rightCols<3>() = JLR * hd;
     }
     if (H_line != nullptr) {
-      const Mat<6, 4> Jo = plucker_jacobian(line_form, o);
+      const Mat<6, 4>& Jo = lin.J_L;
       *H_line = JLR * (Jo.topRows<3>() - so3::hat(C.p_C_in_G) * Jo.bottomRows<3>());
     }
   }
   return true;
+}
+
+/// The same for the orthonormal line o in the given line error form.
+inline bool line_residual(ErrorForm form, LineErrorForm line_form, const CameraClone& C, const OrthonormalLine& o,
+                          const Vec2& uv_s, const Vec2& uv_e, Vec2& r, Mat<2, 6>* H_clone = nullptr,
+                          Mat<2, 4>* H_line = nullptr) {
+  return line_residual(form, C, LineLinearization(line_form, o, H_line != nullptr), uv_s, uv_e, r, H_clone, H_line);
 }
 
 }  // namespace plv

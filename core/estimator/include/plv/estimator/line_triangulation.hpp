@@ -102,12 +102,12 @@ inline double line_normal_equations(const LineView* views, int n, const LineTria
   double cost = 0.0, lsq = 0.0;
   if (JtJ != nullptr) JtJ->setZero();
   if (Jtr != nullptr) Jtr->setZero();
+  const LineLinearization lin(LineErrorForm::kGlobal, o, JtJ != nullptr);
   for (int i = 0; i < n; ++i) {
     Vec2 r;
     Mat<2, 4> H;
     Mat<2, 4>* Hp = JtJ != nullptr ? &H : nullptr;
-    if (line_residual(ErrorForm::kRightInvariant, LineErrorForm::kGlobal, *views[i].clone, o, views[i].uv_s,
-                      views[i].uv_e, r, nullptr, Hp)) {
+    if (line_residual(ErrorForm::kRightInvariant, *views[i].clone, lin, views[i].uv_s, views[i].uv_e, r, nullptr, Hp)) {
       lsq += r.squaredNorm();
       if (JtJ != nullptr) {
         JtJ->noalias() += H.transpose() * H;
@@ -116,7 +116,7 @@ inline double line_normal_equations(const LineView* views, int n, const LineTria
     } else {
       lsq += 1e6;  // degenerate image: a large penalty keeps LM away
     }
-    if (views[i].has_vp && vp_residual(LineErrorForm::kGlobal, *views[i].clone, o, views[i].vp, r, nullptr, Hp)) {
+    if (views[i].has_vp && vp_residual(*views[i].clone, lin, views[i].vp, r, nullptr, Hp)) {
       const double w = views[i].vp_weight;
       cost += w * r.squaredNorm();
       if (JtJ != nullptr) {
@@ -164,13 +164,66 @@ inline double refine_line(const LineView* views, int n, const LineTriangulationO
   return std::sqrt(lsq / (2.0 * n));
 }
 
-/// Linear triangulation, refinement and final checks.
+/// A structural line's direction from its views' VPs: the principal axis of the VP rays in G,
+/// R_G_C (h, 1) / |(h, 1)|, each weighted by its angular information vp_weight (1 + |h|^2)^2 (a
+/// VP's normalised-plane sigma is about (1 + |h|^2) times its angular one). False without VPs.
+inline bool direction_from_vps(const LineView* views, int n, Vec3& d) {
+  Mat3 S = Mat3::Zero();
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!views[i].has_vp) continue;
+    const Vec3 h(views[i].vp.x(), views[i].vp.y(), 1.0);
+    const Vec3 ray = views[i].clone->R_G_C * h.normalized();
+    const double w = views[i].vp_weight * h.squaredNorm() * h.squaredNorm();
+    S.noalias() += w * ray * ray.transpose();
+    ++count;
+  }
+  if (count == 0) return false;
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(S);
+  d = eig.eigenvectors().col(2);
+  return d.allFinite();
+}
+
+/// The point of line L (in G) closest to the ray through uv of a view; false if the ray is parallel
+/// to the line.
+inline bool point_on_line_seen_at(const PluckerLine& L, const LineView& v, const Vec2& uv, Vec3& p) {
+  const Vec3 ray = v.clone->R_G_C * Vec3(uv.x(), uv.y(), 1.0);
+  const Vec3 c = v.clone->p_C_in_G;
+  const Vec3 dl = L.d.normalized();
+  const Vec3 p0 = line_closest_point(L);
+  // min over (t, s) |c + t ray - (p0 + s dl)|^2
+  const Mat2 M = (Mat2() << ray.dot(ray), -ray.dot(dl), -ray.dot(dl), 1.0).finished();
+  const Vec2 rhs(ray.dot(p0 - c), -dl.dot(p0 - c));
+  if (!(std::abs(M.determinant()) > 1e-12 * ray.squaredNorm())) return false;
+  const Vec2 ts = M.inverse() * rhs;
+  p = p0 + ts(1) * dl;
+  return p.allFinite();
+}
+
+/// Linear triangulation, refinement and final checks. A structural line (VPs in some views) starts
+/// the refinement from the better of the plane intersection and the line along its VP direction:
+/// short-baseline planes fix the direction far less well than a VP does, and from a poor direction
+/// the VP residuals can pull the refinement to the line at infinity.
 inline LineTriangulationStatus triangulate_line(const LineView* views, int n, const LineTriangulationOptions& opt,
                                                 OrthonormalLine& o) {
   PluckerLine L;
   const LineTriangulationStatus s = triangulate_line_linear(views, n, opt, L);
   if (s != LineTriangulationStatus::kOk) return s;
   o = to_orthonormal(L);
+  // The structural start: the VP direction through the point of the plane solution that the
+  // middle view sees at its segment's midpoint (depth from the planes, direction from the VPs).
+  Vec3 d_vp, p_mid;
+  const LineView& mid = views[n / 2];
+  if (direction_from_vps(views, n, d_vp) && point_on_line_seen_at(L, mid, 0.5 * (mid.uv_s + mid.uv_e), p_mid)) {
+    PluckerLine L_vp;
+    L_vp.d = d_vp;
+    L_vp.n = p_mid.cross(d_vp);
+    const OrthonormalLine o_vp = to_orthonormal(L_vp);
+    if (line_normal_equations(views, n, opt, o_vp, nullptr, nullptr, nullptr) <
+        line_normal_equations(views, n, opt, o, nullptr, nullptr, nullptr)) {
+      o = o_vp;
+    }
+  }
   const double rms = refine_line(views, n, opt, o);
   const PluckerLine Lr = to_plucker(o);
   for (int i = 0; i < n; ++i) {

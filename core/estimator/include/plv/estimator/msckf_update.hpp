@@ -130,17 +130,18 @@ class MsckfUpdate {
     res.geometry = triangulate_line(line_views_.data(), n, line_tri_, o);
     if (res.geometry != LineTriangulationStatus::kOk) return res;
     int nb = 0;
+    const LineLinearization lin(line_form, o, true);
     for (int i = 0; i < n; ++i) {
       Vec2 r;
       Mat<2, 6> Hc;
       Mat<2, 4> Hl;
       const LineView& v = line_views_[i];
-      if (!line_residual(form, line_form, *v.clone, o, v.uv_s, v.uv_e, r, &Hc, &Hl)) {
+      if (!line_residual(form, *v.clone, lin, v.uv_s, v.uv_e, r, &Hc, &Hl)) {
         res.geometry = LineTriangulationStatus::kThroughCameraCentre;
         return res;
       }
       set_block(nb++, slots_[i], inv_sigma_line_, r, Hc, Hl);
-      if (v.has_vp && vp_residual(line_form, *v.clone, o, v.vp, r, &Hc, &Hl)) {
+      if (v.has_vp && vp_residual(*v.clone, lin, v.vp, r, &Hc, &Hl)) {
         const double sv = tr.obs[slots_[i]].vp_sigma;
         set_block(nb++, slots_[i], sv > 0.0 ? 1.0 / sv : inv_sigma_vp_, r, Hc, Hl);
         ++res.vp_rows;
@@ -211,18 +212,33 @@ class MsckfUpdate {
     }
 
     // Normal equations of the projected rows: H_o^T H_o = H_x^T H_x - B B^T, H_o^T r_o = H_x^T r - B Q^T r,
-    // with B = H_x^T Q (6n x 3), block by block (H_x is block diagonal before the projection).
+    // with B = H_x^T Q (6n x K), clone slot by clone slot (H_x is block diagonal before the projection;
+    // a slot's blocks, e.g. a line and its VP, are consecutive and summed first).
+    int ng = 0;
     for (int a = 0; a < nb; ++a) {
-      b_blk_[a].template leftCols<K>() = hc_blk_[a].transpose() * Q.template middleRows<2>(2 * a);
+      const Mat<6, K> Ba = hc_blk_[a].transpose() * Q.template middleRows<2>(2 * a);
+      const Mat6 Da = hc_blk_[a].transpose() * hc_blk_[a];
+      const Vec6 ea = hc_blk_[a].transpose() * r.template segment<2>(2 * a);
+      if (ng > 0 && grp_slot_[ng - 1] == blk_slot_[a]) {
+        b_blk_[ng - 1].template leftCols<K>() += Ba;
+        d_grp_[ng - 1] += Da;
+        e_grp_[ng - 1] += ea;
+      } else {
+        grp_slot_[ng] = blk_slot_[a];
+        b_blk_[ng].template leftCols<K>() = Ba;
+        d_grp_[ng] = Da;
+        e_grp_[ng] = ea;
+        ++ng;
+      }
     }
     auto lam = lambda_.m();
-    for (int a = 0; a < nb; ++a) {
-      const int ca = 6 * blk_slot_[a];
+    for (int a = 0; a < ng; ++a) {
+      const int ca = 6 * grp_slot_[a];
       const auto Ba = b_blk_[a].template leftCols<K>();
-      eta_.template segment<6>(ca) += hc_blk_[a].transpose() * r.template segment<2>(2 * a) - Ba * qr;
-      lam.template block<6, 6>(ca, ca) += hc_blk_[a].transpose() * hc_blk_[a] - Ba * Ba.transpose();
-      for (int b = a + 1; b < nb; ++b) {
-        const int cb = 6 * blk_slot_[b];
+      eta_.template segment<6>(ca) += e_grp_[a] - Ba * qr;
+      lam.template block<6, 6>(ca, ca) += d_grp_[a] - Ba * Ba.transpose();
+      for (int b = a + 1; b < ng; ++b) {
+        const int cb = 6 * grp_slot_[b];
         const Mat6 X = Ba * b_blk_[b].template leftCols<K>().transpose();
         lam.template block<6, 6>(ca, cb) -= X;
         lam.template block<6, 6>(cb, ca) -= X.transpose();
@@ -343,7 +359,10 @@ class MsckfUpdate {
   Mat<kMaxRows, 4> hf_;
   Mat<kMaxRows, 4> z_;
   std::array<Mat<2, 6>, kMaxBlocks> hc_blk_;
-  std::array<Mat<6, 4>, kMaxBlocks> b_blk_;
+  std::array<Mat<6, 4>, kMaxBlocks> b_blk_;  ///< B of each clone slot's group of blocks
+  std::array<int, kMaxBlocks> grp_slot_;
+  std::array<Mat6, kMaxBlocks> d_grp_;
+  std::array<Vec6, kMaxBlocks> e_grp_;
   Vec<kMaxRows> r_;
   Vec<kMaxRows> y_;
   linalg::Buffer<kC, kC> psub_;

@@ -9,11 +9,13 @@
 
 namespace plv {
 
-inline bool vp_residual(LineErrorForm line_form, const CameraClone& C, const OrthonormalLine& o, const Vec2& p_v,
-                        Vec2& r, Mat<2, 6>* H_clone = nullptr, Mat<2, 4>* H_line = nullptr) {
-  const PluckerLine L = to_plucker(o);
+/// VP residual of the line lin (H_line needs lin's Jacobian) seen from clone C. Returns false if the
+/// VP is at infinity on the normalised plane (direction parallel to the image plane).
+inline bool vp_residual(const CameraClone& C, const LineLinearization& lin, const Vec2& p_v, Vec2& r,
+                        Mat<2, 6>* H_clone = nullptr, Mat<2, 4>* H_line = nullptr) {
+  const Vec3& d = lin.L.d;
   const Mat3 R_C_G = C.R_G_C.transpose();
-  Vec3 dC = R_C_G * L.d;
+  Vec3 dC = R_C_G * d;
   // A direction is defined up to sign: use the one pointing into the image.
   const double sgn = dC.z() < 0.0 ? -1.0 : 1.0;
   dC *= sgn;
@@ -23,12 +25,18 @@ inline bool vp_residual(LineErrorForm line_form, const CameraClone& C, const Ort
     const Mat<2, 3> JR = projection_jacobian(dC) * R_C_G * sgn;
     if (H_clone != nullptr) {
       // Same for both clone error forms: the rotation error enters as [d]x th (eq. 14).
-      H_clone->leftCols<3>() = JR * so3::hat(L.d);
+      H_clone->leftCols<3>() = JR * so3::hat(d);
       H_clone->rightCols<3>().setZero();
     }
-    if (H_line != nullptr) *H_line = JR * plucker_jacobian(line_form, o).bottomRows<3>();
+    if (H_line != nullptr) *H_line = JR * lin.J_L.bottomRows<3>();
   }
   return true;
+}
+
+/// The same for the orthonormal line o in the given line error form.
+inline bool vp_residual(LineErrorForm line_form, const CameraClone& C, const OrthonormalLine& o, const Vec2& p_v,
+                        Vec2& r, Mat<2, 6>* H_clone = nullptr, Mat<2, 4>* H_line = nullptr) {
+  return vp_residual(C, LineLinearization(line_form, o, H_line != nullptr), p_v, r, H_clone, H_line);
 }
 
 }  // namespace plv
