@@ -1,2 +1,13 @@
-# platform/: OS-facing pieces (clocks, real-time threads, lock-free queues) will be added here.
-# Intentionally empty for now so that the top-level project configures.
+# platform/: OS-facing real-time runtime (docs/platform.md). C++ standard library and POSIX/Linux only.
+find_package(Threads REQUIRED)
+
+add_library(plv_platform STATIC
+  src/fixed_rate_loop.cpp
+  src/histogram.cpp
+  src/jitter.cpp
+  src/rt_setup.cpp
+)
+add_library(plv::platform ALIAS plv_platform)
+target_include_directories(plv_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(plv_platform PUBLIC Threads::Threads)
+plv_set_warnings(plv_platform)

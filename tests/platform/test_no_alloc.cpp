@@ -1,0 +1,139 @@
+// The hot paths allocate nothing after construction: global operator new / delete (and, outside
+// sanitizer builds, malloc / calloc / realloc) are replaced by counting versions, and ring, latest-value
+// channels, image pool, histogram and fixed-rate loop are exercised while counting.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+
+#include "plv/platform/buffer_pool.hpp"
+#include "plv/platform/fixed_rate_loop.hpp"
+#include "plv/platform/histogram.hpp"
+#include "plv/platform/latest_value.hpp"
+#include "plv/platform/spsc_ring.hpp"
+
+// These are the replacement allocation functions themselves: free() is the matching deallocator.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+inline void note_allocation() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+void* operator new(std::size_t n) {
+  note_allocation();
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, std::align_val_t al) {
+  note_allocation();
+  const std::size_t a = static_cast<std::size_t>(al);
+  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t al) { return operator new(n, al); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && defined(__GLIBC__)
+extern "C" {
+void* __libc_malloc(std::size_t);               // NOLINT(bugprone-reserved-identifier)
+void* __libc_calloc(std::size_t, std::size_t);  // NOLINT(bugprone-reserved-identifier)
+void* __libc_realloc(void*, std::size_t);       // NOLINT(bugprone-reserved-identifier)
+void* malloc(std::size_t n) {
+  note_allocation();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t a, std::size_t b) {
+  note_allocation();
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, std::size_t n) {
+  note_allocation();
+  return __libc_realloc(p, n);
+}
+}
+#endif
+
+namespace {
+using namespace plv::platform;
+
+// A scripted clock without any container, so the loop can run while allocations are counted.
+class StepTime final : public TimeSource {
+ public:
+  plv::TimeNs t = 0;
+  plv::TimeNs now() noexcept override { return t; }
+  void sleep_until(plv::TimeNs d) noexcept override {
+    if (t < d) t = d;
+    t += 1'000;
+  }
+};
+
+struct Pose {
+  double v[12];
+};
+
+TEST(PlatformNoAlloc, HotPathsDoNotAllocate) {
+  // Construction may allocate (the pool's buffers); nothing after it may.
+  auto ring = std::make_unique<SpscRing<std::uint64_t, 1024>>();
+  auto seq = std::make_unique<SeqLockValue<Pose>>();
+  auto tb = std::make_unique<TripleBuffer<Pose>>();
+  auto pool = std::make_unique<ImagePool<4>>(640 * 480);
+  auto h = std::make_unique<LatencyHistogram>();
+  auto h2 = std::make_unique<LatencyHistogram>();
+  StepTime st;
+  FixedRateLoop loop(LoopConfig{}, st, h.get());
+
+  g_allocations.store(0);
+  g_counting.store(true);
+  std::uint64_t sink = 0;
+  for (std::uint64_t i = 0; i < 5000; ++i) {
+    if (!ring->try_push(i)) ++sink;
+    std::uint64_t out[16];
+    if (i % 8 == 7) sink += ring->pop_batch(out, 16);
+    Pose p{};
+    p.v[0] = static_cast<double>(i);
+    seq->store(p);
+    if (seq->load(p)) sink += static_cast<std::uint64_t>(p.v[0]);
+    tb->write(p);
+    if (tb->read(p)) ++sink;
+    const std::int32_t idx = pool->acquire();
+    if (idx >= 0) {
+      pool->data(idx)[0] = static_cast<std::uint8_t>(i);
+      FrameInfo fi;
+      fi.index = idx;
+      fi.sequence = i;
+      if (pool->publish(fi)) {
+        FrameInfo got;
+        if (pool->try_take(got)) sink += pool->release(got.index) ? 1 : 0;
+      }
+    }
+    h2->record(static_cast<std::int64_t>(i * 997));
+    const Tick t = loop.wait_next();
+    sink += t.index;
+    loop.end_tick();
+  }
+  h2->merge(*h);
+  const LatencySummary s = h2->summary();
+  sink += static_cast<std::uint64_t>(s.p99) + loop.stats().ticks + ring->stats().overflows;
+  g_counting.store(false);
+
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocation on a hot path";
+  EXPECT_GT(sink, 0u);
+  EXPECT_EQ(h->count(), 5000u);
+  EXPECT_EQ(pool->stats().released, 5000u);
+}
+
+}  // namespace
