@@ -1,6 +1,7 @@
 # core/: the estimator (Eigen only) and, later, the vision front end (OpenCV), which the estimator
 # never includes.
 add_subdirectory(estimator)
+add_subdirectory(eval)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)
 endif()
