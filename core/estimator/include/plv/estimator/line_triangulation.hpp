@@ -149,13 +149,20 @@ inline double refine_line(const LineView* views, int n, const LineTriangulationO
     if (rot > 0.1) delta *= 0.1 / rot;
     OrthonormalLine cand = retract_line(LineErrorForm::kGlobal, o, delta);
     cand.phi = std::clamp(cand.phi, 1e-9, M_PI / 2.0);
+    // The candidate's normal equations come with its cost: an accepted step (the usual case) then
+    // needs one evaluation of the views, not two.
+    Mat4 cand_JtJ;
+    Vec4 cand_Jtr;
     double cand_lsq = 0.0;
-    const double cand_cost = line_normal_equations(views, n, opt, cand, nullptr, nullptr, &cand_lsq);
+    const double cand_cost = line_normal_equations(views, n, opt, cand, &cand_JtJ, &cand_Jtr, &cand_lsq);
     if (cand_cost < cost) {
+      const bool converged = cost - cand_cost < 1e-10 * cost || delta.squaredNorm() < 1e-16;
       o = cand;
+      cost = cand_cost;
+      lsq = cand_lsq;
+      JtJ = cand_JtJ;
+      Jtr = cand_Jtr;
       lambda = std::max(lambda / 3.0, 1e-12);
-      const bool converged = cost - cand_cost < 1e-12 * cost || delta.squaredNorm() < 1e-16;
-      cost = line_normal_equations(views, n, opt, o, &JtJ, &Jtr, &lsq);
       if (converged) break;
     } else {
       lambda *= 4.0;
