@@ -66,9 +66,10 @@ if(PLV_BUILD_TESTS)
   endif()
   include(GoogleTest)
   
-  # plv_add_test(NAME SOURCES... LIBS ...): one GoogleTest executable, registered test by test.
+  # plv_add_test(NAME SOURCES... LIBS ... [TIMEOUT s] [LABELS l...]): one GoogleTest executable,
+  # registered test by test. Label "threads" marks the tests the ThreadSanitizer preset runs.
   function(plv_add_test name)
-    cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     plv_set_warnings(${name})
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
@@ -80,7 +81,11 @@ if(PLV_BUILD_TESTS)
     if(NOT ARG_TIMEOUT)
       set(ARG_TIMEOUT 600)
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+    set(_props TIMEOUT ${ARG_TIMEOUT})
+    if(ARG_LABELS)
+      list(APPEND _props LABELS "${ARG_LABELS}")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES ${_props})
   endfunction()
 endif()
 

@@ -2,7 +2,8 @@
 # PLV's one entry script.
 #   ./plv.sh setup   install the Debian packages PLV needs (idempotent)
 #   ./plv.sh demo    setup, build (host preset) and run the main job on the bundled default
-#   ./plv.sh test    setup, then build and run the whole test suite: host, host-debug (sanitizers), aarch64
+#   ./plv.sh test    setup, then build and run the whole test suite: host, host-debug (ASan+UBSan),
+#                    host-tsan (ThreadSanitizer, the multi-threaded code), aarch64 (under qemu)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -52,7 +53,7 @@ case "$cmd" in
     # Every preset runs even if an earlier one failed; the exit status says whether all passed.
     setup
     failed=()
-    for preset in host host-debug aarch64; do
+    for preset in host host-debug host-tsan aarch64; do
       echo "=== $preset: build"
       if build "$preset"; then
         echo "=== $preset: test"
@@ -68,7 +69,7 @@ case "$cmd" in
     echo "=== all presets passed"
     ;;
   *)
-    sed -n '2,6p' "$0"
+    sed -n '2,7p' "$0"
     exit 2
     ;;
 esac
