@@ -1,0 +1,438 @@
+// plv_frontend_bench: the vision front end over a EuRoC sequence (single thread).
+//
+//   plv_frontend_bench [--seq MAV0_DIR] [--no-prior] [--no-lines] [--no-vps] [--frames N] [--alloc-breakdown]
+//                      [--png OUT_DIR --png-from A --png-to B] [tuning options, see --help]
+//
+// Prints per-stage wall time (mean / p99 / max over frames; image decoding excluded), feature counts,
+// track lengths, ground-truth consistency (epipolar distance of point tracks, three-view transfer of
+// line tracks, VP angle errors) and heap allocations per frame (all of them OpenCV's: the front end's
+// own code does not allocate in steady state, see tests/frontend/test_no_alloc.cpp).
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <map>
+#include <memory>
+#include <new>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/video/tracking.hpp>
+#include "plv/frontend/euroc_dataset.hpp"
+#include "plv/frontend/evaluation.hpp"
+#include "plv/frontend/frontend.hpp"
+
+// Counting allocation functions (operator new only; OpenCV's fastMalloc goes through malloc, which
+// glibc lets us interpose outside sanitizer builds).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<bool> g_count{false};
+std::atomic<long> g_allocs{0};
+inline void note() {
+  if (g_count.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+void* operator new(std::size_t n) {
+  note();
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && defined(__GLIBC__)
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* malloc(std::size_t n) {
+  note();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t a, std::size_t b) {
+  note();
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, std::size_t n) {
+  note();
+  return __libc_realloc(p, n);
+}
+int posix_memalign(void** out, std::size_t a, std::size_t n) {
+  note();
+  *out = __libc_memalign(a, n);
+  return *out ? 0 : 12;  // ENOMEM
+}
+}
+#endif
+
+namespace {
+
+using plv::frontend::FramePacket;
+namespace ev = plv::frontend::eval;
+
+struct Stats {
+  std::vector<double> v;
+  void add(double x) { v.push_back(x); }
+  double mean() const {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  }
+  double pct(double p) const {
+    if (v.empty()) return 0.0;
+    std::vector<double> s = v;
+    std::sort(s.begin(), s.end());
+    const std::size_t i =
+        std::min(s.size() - 1, static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(s.size())) - 1));
+    return s[i];
+  }
+  double max() const { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+};
+
+void print_stat(const char* name, const Stats& s, const char* unit) {
+  std::printf("  %-34s mean %8.3f  median %8.3f  p95 %8.3f  p99 %8.3f  max %8.3f %s  (n=%zu)\n", name, s.mean(),
+              s.pct(50), s.pct(95), s.pct(99), s.max(), unit, s.v.size());
+}
+
+const plv::frontend::LineFeature* find_line(const FramePacket& p, std::uint64_t id) {
+  for (int i = 0; i < p.num_lines; ++i)
+    if (p.lines[i].track_id == id) return &p.lines[i];
+  return nullptr;
+}
+const plv::frontend::VanishingPoint* find_vp(const FramePacket& p, std::uint32_t id) {
+  for (int i = 0; i < p.num_vps; ++i)
+    if (p.vps[i].id == id) return &p.vps[i];
+  return nullptr;
+}
+
+void draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::CameraModel& cam, const std::string& path) {
+  cv::Mat img;
+  cv::cvtColor(gray, img, cv::COLOR_GRAY2BGR);
+  const cv::Scalar green(0, 200, 0), blue(255, 80, 0), red(0, 0, 255);
+  for (int i = 0; i < p.num_lines; ++i) {
+    const auto& l = p.lines[i];
+    cv::line(img, cv::Point2f(l.px_s.x(), l.px_s.y()), cv::Point2f(l.px_e.x(), l.px_e.y()), l.vp >= 0 ? red : blue, 2,
+             cv::LINE_AA);
+  }
+  for (int i = 0; i < p.num_points; ++i) {
+    const auto& q = p.points[i];
+    cv::circle(img, cv::Point2f(q.px.x(), q.px.y()), 3, green, 1, cv::LINE_AA);
+  }
+  const cv::Point2f c(static_cast<float>(cam.cx), static_cast<float>(cam.cy));
+  for (int v = 0; v < p.num_vps; ++v) {
+    const Eigen::Vector3d& d = p.vps[v].dir_C;
+    // Inside the image: a cross at the VP; otherwise an arrow from the centre towards it.
+    bool drawn = false;
+    if (d.z() > 1e-3) {
+      const Eigen::Vector2d px = cam.pixel_from_normalised(d.hnormalized());
+      if (cam.in_image(px)) {
+        cv::drawMarker(img, cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y())), red, cv::MARKER_CROSS,
+                       20, 2);
+        drawn = true;
+      }
+    }
+    if (!drawn) {
+      const Eigen::Vector2d dir = d.head<2>().normalized() * (d.z() < 0 ? -1.0 : 1.0);
+      cv::arrowedLine(img, c, c + cv::Point2f(static_cast<float>(60 * dir.x()), static_cast<float>(60 * dir.y())), red,
+                      2);
+    }
+  }
+  char txt[160];
+  std::snprintf(txt, sizeof txt, "points %d  lines %d  vps %d", p.num_points, p.num_lines, p.num_vps);
+  cv::putText(img, txt, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+  cv::imwrite(path, img);
+}
+
+}  // namespace
+
+// Heap allocations of each OpenCV call the front end makes, on warm buffers shaped as in the front
+// end, averaged over frames (frames k-1, k of the sequence).
+void alloc_breakdown(const plv::frontend::EurocSequence& s, std::size_t nf) {
+  const auto count = [](const auto& fn) {
+    g_allocs = 0;
+    g_count = true;
+    fn();
+    g_count = false;
+    return static_cast<double>(g_allocs.load());
+  };
+  std::map<std::string, Stats> st;
+  std::vector<cv::Mat> prev_pyr, cur_pyr;
+  std::vector<cv::Point2f> p0, p1, u0, u1;
+  std::vector<unsigned char> status, inl;
+  std::vector<float> err;
+  std::vector<cv::KeyPoint> kps;
+  std::vector<cv::Vec4f> segs;
+  p0.reserve(256);
+  p1.reserve(256);
+  status.reserve(256);
+  err.reserve(256);
+  inl.reserve(256);
+  kps.reserve(8192);
+  segs.reserve(4096);
+  const cv::Size win(15, 15);
+  cv::Mat half(s.cam.height / 2, s.cam.width / 2, CV_8UC1), quarter(s.cam.height / 4, s.cam.width / 4, CV_8UC1);
+  const cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector(cv::LSD_REFINE_NONE, 1.0);
+  for (std::size_t k = 0; k < nf; ++k) {
+    const cv::Mat gray = cv::imread(s.images[k].path, cv::IMREAD_GRAYSCALE);
+    st["buildOpticalFlowPyramid"].add(count([&] { cv::buildOpticalFlowPyramid(gray, cur_pyr, win, 2, true); }));
+    st["FAST"].add(count([&] { cv::FAST(gray, kps, 15, true); }));
+    if (k > 0) {
+      p0.clear();
+      for (std::size_t i = 0; i < kps.size() && p0.size() < 150; i += 3) p0.push_back(kps[i].pt);
+      p1 = p0;
+      st["calcOpticalFlowPyrLK"].add(count([&] {
+        cv::calcOpticalFlowPyrLK(prev_pyr, cur_pyr, p0, p1, status, err, win, 2,
+                                 cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 15, 0.03),
+                                 cv::OPTFLOW_USE_INITIAL_FLOW);
+      }));
+      inl.assign(p0.size(), 1);
+      st["findFundamentalMat (RANSAC)"].add(
+          count([&] { cv::findFundamentalMat(p0, p1, cv::FM_RANSAC, 1.0, 0.99, 200, inl); }));
+    }
+    st["pyrDown x2"].add(count([&] {
+      cv::pyrDown(gray, half, half.size());
+      cv::pyrDown(half, quarter, quarter.size());
+    }));
+    st["LineSegmentDetector::detect"].add(count([&] { lsd->detect(quarter, segs); }));
+    std::swap(prev_pyr, cur_pyr);
+  }
+  std::printf("heap allocations per call (OpenCV, warm buffers):\n");
+  for (const auto& kv : st) print_stat(kv.first.c_str(), kv.second, "");
+}
+
+int main(int argc, char** argv) {
+  std::string seq = std::string(PLV_EUROC_DIR) + "/MH_05_difficult_clip/mav0";
+  std::string png_dir;
+  int png_from = 0, png_to = -1, max_frames = -1;
+  bool use_prior = true;
+  std::size_t alloc_breakdown_frames = 0;
+  plv::frontend::FrontendConfig cfg;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto next = [&](const char* what) -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs %s\n", a.c_str(), what);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--seq")
+      seq = next("a mav0 folder");
+    else if (a == "--no-prior")
+      use_prior = false;
+    else if (a == "--no-lines")
+      cfg.enable_lines = false;
+    else if (a == "--no-vps")
+      cfg.enable_vps = false;
+    else if (a == "--frames")
+      max_frames = std::atoi(next("a count").c_str());
+    else if (a == "--alloc-breakdown")
+      alloc_breakdown_frames = 50;
+    else if (a == "--max-points")
+      cfg.points.max_points = std::atoi(next("a count").c_str());
+    else if (a == "--klt-levels")
+      cfg.points.klt_levels = std::atoi(next("a count").c_str());
+    else if (a == "--klt-window")
+      cfg.points.klt_window = std::atoi(next("pixels").c_str());
+    else if (a == "--klt-iterations")
+      cfg.points.klt_iterations = std::atoi(next("a count").c_str());
+    else if (a == "--lsd-level")
+      cfg.lines.level = std::atoi(next("a level").c_str());
+    else if (a == "--max-lines")
+      cfg.lines.max_lines = std::atoi(next("a count").c_str());
+    else if (a == "--min-length")
+      cfg.lines.min_length_px = std::atof(next("pixels").c_str());
+    else if (a == "--desc-samples")
+      cfg.descriptor_samples = std::atoi(next("a count").c_str());
+    else if (a == "--vp-hypotheses")
+      cfg.vps.hypotheses = std::atoi(next("a count").c_str());
+    else if (a == "--png")
+      png_dir = next("a folder");
+    else if (a == "--png-from")
+      png_from = std::atoi(next("a frame index").c_str());
+    else if (a == "--png-to")
+      png_to = std::atoi(next("a frame index").c_str());
+    else {
+      std::fprintf(
+          stderr,
+          "usage: %s [--seq MAV0] [--no-prior] [--no-lines] [--no-vps] [--frames N] [--alloc-breakdown] [--png DIR "
+          "--png-from A --png-to B]\n  tuning: --max-points N --klt-levels N --klt-window PX "
+          "--klt-iterations N --lsd-level L --max-lines N --min-length PX --desc-samples N "
+          "--vp-hypotheses N\n",
+          argv[0]);
+      return 2;
+    }
+  }
+  plv::frontend::EurocSequence s;
+  std::string err;
+  if (!s.load(seq, &err)) {
+    std::fprintf(stderr, "cannot load %s: %s\n", seq.c_str(), err.c_str());
+    return 1;
+  }
+  const std::size_t nf =
+      max_frames > 0 ? std::min(s.images.size(), static_cast<std::size_t>(max_frames)) : s.images.size();
+  std::printf("sequence %s: %zu frames, %dx%d, gyro prior %s\n", seq.c_str(), nf, s.cam.width, s.cam.height,
+              use_prior ? "on" : "off");
+
+  cv::setNumThreads(1);  // single thread: OpenCV's parallel_for would spread KLT and LSD
+  auto fe = std::make_unique<plv::frontend::Frontend>(s.cam, cfg);
+  std::vector<std::unique_ptr<FramePacket>> ring;  // the last 5 packets
+  for (int i = 0; i < 5; ++i) ring.push_back(std::make_unique<FramePacket>());
+  std::vector<ev::CamPose> poses(nf);
+  std::vector<bool> has_pose(nf, false);
+  Stats c_pts, c_lines, c_vps, c_total, t_pts, t_lines, t_vps, t_total, n_pts, n_tracked, n_lines, n_matched, n_vps,
+      n_vp_lines, allocs;
+  Stats epi, rot_res, line3, line_rot, vp_f2f, vp_world;
+  std::map<std::uint64_t, int> point_len, line_len;
+  std::map<std::uint32_t, Eigen::Vector3d> vp_world_first;
+  const double f = s.cam.focal();
+  for (std::size_t k = 0; k < nf; ++k) {
+    const cv::Mat gray = cv::imread(s.images[k].path, cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) {
+      std::fprintf(stderr, "cannot read %s\n", s.images[k].path.c_str());
+      return 1;
+    }
+    has_pose[k] = s.camera_pose(k, &poses[k].R_G_C, &poses[k].p_C_in_G);
+    Eigen::Matrix3d R_prior;
+    const bool prior = use_prior && s.gyro_prior(k, &R_prior);
+    FramePacket& p = *ring[k % 5];
+    g_allocs = 0;
+    g_count = true;
+    fe->process(s.images[k].t_ns, gray, prior ? &R_prior : nullptr, &p);
+    g_count = false;
+    const auto& tm = fe->times();
+    if (k > 0) {  // the first frame only detects
+      allocs.add(static_cast<double>(g_allocs.load()));
+      t_pts.add(tm.points_ms);
+      t_lines.add(tm.lines_ms);
+      t_vps.add(tm.vps_ms);
+      t_total.add(tm.total_ms);
+      c_pts.add(tm.points_cpu_ms);
+      c_lines.add(tm.lines_cpu_ms);
+      c_vps.add(tm.vps_cpu_ms);
+      c_total.add(tm.total_cpu_ms);
+    }
+    int tracked = 0, matched = 0, vp_lines = 0;
+    for (int i = 0; i < p.num_points; ++i) {
+      ++point_len[p.points[i].track_id];
+      if (p.points[i].age >= 2) ++tracked;
+    }
+    for (int i = 0; i < p.num_lines; ++i) {
+      ++line_len[p.lines[i].track_id];
+      if (p.lines[i].age >= 2) ++matched;
+      if (p.lines[i].vp >= 0) ++vp_lines;
+    }
+    n_pts.add(p.num_points);
+    n_tracked.add(tracked);
+    n_lines.add(p.num_lines);
+    n_matched.add(matched);
+    n_vps.add(p.num_vps);
+    n_vp_lines.add(vp_lines);
+
+    if (k >= 1 && has_pose[k] && has_pose[k - 1]) {
+      const FramePacket& q = *ring[(k - 1) % 5];
+      Eigen::Matrix3d R21;
+      Eigen::Vector3d t21;
+      ev::relative_pose(poses[k - 1], poses[k], &R21, &t21);
+      const double base = t21.norm();
+      // Points tracked from k-1.
+      for (int i = 0; i < p.num_points; ++i) {
+        if (p.points[i].age < 2) continue;
+        for (int j = 0; j < q.num_points; ++j) {
+          if (q.points[j].track_id != p.points[i].track_id) continue;
+          if (base > 0.02)
+            epi.add(ev::epipolar_distance_px(q.points[j].uv, p.points[i].uv, R21, t21, f));
+          else if (base < 0.001)
+            rot_res.add(ev::rotation_residual_px(q.points[j].uv, p.points[i].uv, R21, f));
+          break;
+        }
+      }
+      // Lines: rotation-only check for negligible baselines (1 mm: < 0.5 px of parallax at 1 m).
+      if (base < 0.001) {
+        for (int i = 0; i < p.num_lines; ++i) {
+          const auto* l0 = p.lines[i].age >= 2 ? find_line(q, p.lines[i].track_id) : nullptr;
+          if (l0)
+            line_rot.add(ev::line_rotation_residual_px(l0->uv_s, l0->uv_e, p.lines[i].uv_s, p.lines[i].uv_e, R21, f));
+        }
+      }
+      // VPs frame to frame.
+      for (int v = 0; v < p.num_vps; ++v) {
+        const auto* v0 = find_vp(q, p.vps[v].id);
+        if (v0) vp_f2f.add(ev::axis_angle_deg(R21 * v0->dir_C, p.vps[v].dir_C));
+      }
+    }
+    if (has_pose[k]) {
+      for (int v = 0; v < p.num_vps; ++v) {
+        const Eigen::Vector3d dG = poses[k].R_G_C * p.vps[v].dir_C;
+        const auto it = vp_world_first.find(p.vps[v].id);
+        if (it == vp_world_first.end())
+          vp_world_first[p.vps[v].id] = dG;
+        else
+          vp_world.add(ev::axis_angle_deg(it->second, dG));
+      }
+    }
+    // Lines over four frames: triangulate from k-4 and k, check in k-2.
+    if (k >= 4 && has_pose[k] && has_pose[k - 2] && has_pose[k - 4]) {
+      const FramePacket& pa = *ring[(k - 4) % 5];
+      const FramePacket& pb = *ring[(k - 2) % 5];
+      for (int i = 0; i < p.num_lines; ++i) {
+        if (p.lines[i].age < 5) continue;
+        const auto* la = find_line(pa, p.lines[i].track_id);
+        const auto* lb = find_line(pb, p.lines[i].track_id);
+        double r = 0;
+        if (la && lb && (poses[k].p_C_in_G - poses[k - 4].p_C_in_G).norm() > 0.05 &&
+            ev::line_transfer_residual_px(la->uv_s, la->uv_e, poses[k - 4], lb->uv_s, lb->uv_e, poses[k - 2],
+                                          p.lines[i].uv_s, p.lines[i].uv_e, poses[k], f, 2.0, &r))
+          line3.add(r);
+      }
+    }
+    if (!png_dir.empty() && static_cast<int>(k) >= png_from && (png_to < 0 || static_cast<int>(k) <= png_to)) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/frame_%04zu.png", k);
+      draw(gray, p, s.cam, png_dir + name);
+    }
+  }
+  Stats plen, llen;
+  for (const auto& kv : point_len) plen.add(kv.second);
+  for (const auto& kv : line_len) llen.add(kv.second);
+  std::printf("wall time per frame [ms], single thread, frames 1..%zu:\n", nf - 1);
+  print_stat("points (pyramid, KLT, RANSAC, FAST)", t_pts, "ms");
+  print_stat("lines (LSD, descriptor, matching)", t_lines, "ms");
+  print_stat("vanishing points", t_vps, "ms");
+  print_stat("total", t_total, "ms");
+  std::printf("thread CPU time per frame [ms] (excludes preemption by other processes):\n");
+  print_stat("points", c_pts, "ms");
+  print_stat("lines", c_lines, "ms");
+  print_stat("vanishing points", c_vps, "ms");
+  print_stat("total", c_total, "ms");
+  print_stat("heap allocations (OpenCV)", allocs, "");
+  std::printf("counts per frame:\n");
+  print_stat("points", n_pts, "");
+  print_stat("points tracked from previous", n_tracked, "");
+  print_stat("lines", n_lines, "");
+  print_stat("lines matched to previous", n_matched, "");
+  print_stat("VPs", n_vps, "");
+  print_stat("lines with a VP", n_vp_lines, "");
+  std::printf("track lengths [frames], all tracks:\n");
+  print_stat("point tracks", plen, "");
+  print_stat("line tracks", llen, "");
+  std::printf("ground-truth consistency:\n");
+  print_stat("point epipolar distance (b>2cm)", epi, "px");
+  print_stat("point rotation residual (b<1mm)", rot_res, "px");
+  print_stat("line 3-view transfer (k-4,k-2,k)", line3, "px");
+  print_stat("line rotation residual (b<1mm)", line_rot, "px");
+  print_stat("VP angle frame to frame", vp_f2f, "deg");
+  print_stat("VP angle to first sighting (G)", vp_world, "deg");
+  if (alloc_breakdown_frames > 0) alloc_breakdown(s, std::min(nf, alloc_breakdown_frames));
+  return 0;
+}

@@ -1,0 +1,33 @@
+# The vision front end (OpenCV): camera models, KLT point tracks, LSD line tracks with our own
+# LBD-like descriptor, Manhattan vanishing points. The estimator never includes it.
+# Only OpenCV core, imgproc, video, calib3d and features2d are used, the subset the aarch64 target has
+# (no contrib, no imgcodecs); reading PNGs is left to tests and programs.
+if(CMAKE_CROSSCOMPILING)
+  message(STATUS "core/frontend: cross build, front end skipped for now (no arm64 OpenCVConfig.cmake; "
+                 "the library needs only OpenCV core, imgproc, video, calib3d, features2d)")
+  return()
+endif()
+find_package(OpenCV REQUIRED COMPONENTS core imgproc video calib3d features2d)
+
+add_library(plv_frontend STATIC
+  src/camera_model.cpp
+  src/camera_yaml.cpp
+  src/undistort.cpp
+  src/euroc_dataset.cpp
+  src/point_tracker.cpp
+  src/line_detector.cpp
+  src/line_descriptor.cpp
+  src/line_matcher.cpp
+  src/vanishing_points.cpp
+  src/frontend.cpp
+  src/estimator_adapter.cpp
+  src/evaluation.cpp
+)
+add_library(plv::frontend ALIAS plv_frontend)
+target_include_directories(plv_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(plv_frontend SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# The estimator's headers give the observation types the adapter fills (the dependency goes this way
+# only: the estimator never sees the front end).
+target_link_libraries(plv_frontend PUBLIC plv::estimator opencv_core opencv_imgproc opencv_video opencv_calib3d
+                                          opencv_features2d)
+plv_set_warnings(plv_frontend)

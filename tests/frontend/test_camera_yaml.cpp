@@ -1,0 +1,227 @@
+// EuRoC sensor.yaml reader: the real file, the embedded copy, every error path naming file, line and
+// reason, and a fuzz run (truncations, byte mutations, line shuffles) that must only ever produce a
+// valid model or an error.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "plv/frontend/camera_yaml.hpp"
+
+namespace {
+
+using plv::frontend::CameraModel;
+using plv::frontend::parse_camera_yaml;
+
+// The dataset's cam0/sensor.yaml, verbatim (the V1_01 copy starts with "%YAML:1.0").
+const char* kEuroc = R"(%YAML:1.0
+# General sensor definitions.
+sensor_type: camera
+comment: VI-Sensor cam0 (MT9M034)
+
+# Sensor extrinsics wrt. the body-frame.
+T_BS:
+  cols: 4
+  rows: 4
+  data: [0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975,
+         0.999557249008, 0.0149672133247, 0.025715529948, -0.064676986768,
+        -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949,
+         0.0, 0.0, 0.0, 1.0]
+
+# Camera specific definitions.
+rate_hz: 20
+resolution: [752, 480]
+camera_model: pinhole
+intrinsics: [458.654, 457.296, 367.215, 248.375] #fu, fv, cu, cv
+distortion_model: radial-tangential
+distortion_coefficients: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]
+)";
+
+void expect_euroc_values(const CameraModel& c) {
+  EXPECT_EQ(c.width, 752);
+  EXPECT_EQ(c.height, 480);
+  EXPECT_DOUBLE_EQ(c.fx, 458.654);
+  EXPECT_DOUBLE_EQ(c.fy, 457.296);
+  EXPECT_DOUBLE_EQ(c.cx, 367.215);
+  EXPECT_DOUBLE_EQ(c.cy, 248.375);
+  EXPECT_EQ(c.distortion, plv::frontend::Distortion::kRadialTangential);
+  EXPECT_DOUBLE_EQ(c.coeffs[0], -0.28340811);
+  EXPECT_DOUBLE_EQ(c.coeffs[3], 1.76187114e-05);
+  EXPECT_NEAR(c.R_I_C(0, 1), -0.999880929698, 1e-6);
+  EXPECT_NEAR(c.R_I_C(1, 0), 0.999557249008, 1e-6);
+  EXPECT_LT((c.R_I_C.transpose() * c.R_I_C - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_NEAR(c.p_C_in_I.x(), -0.0216401454975, 1e-15);
+  EXPECT_NEAR(c.p_C_in_I.y(), -0.064676986768, 1e-15);
+  EXPECT_NEAR(c.p_C_in_I.z(), 0.00981073058949, 1e-15);
+}
+
+TEST(CameraYaml, ParsesEmbeddedEurocFile) {
+  CameraModel c;
+  std::string err;
+  ASSERT_TRUE(parse_camera_yaml(kEuroc, "cam0.yaml", &c, &err)) << err;
+  expect_euroc_values(c);
+}
+
+TEST(CameraYaml, ParsesCrlfLineEnds) {
+  std::string crlf;
+  for (const char* p = kEuroc; *p; ++p) {
+    if (*p == '\n') crlf += '\r';
+    crlf += *p;
+  }
+  CameraModel c;
+  std::string err;
+  ASSERT_TRUE(parse_camera_yaml(crlf, "crlf.yaml", &c, &err)) << err;
+  expect_euroc_values(c);
+}
+
+TEST(CameraYaml, ParsesTheDatasetFiles) {
+  for (const char* clip : {"MH_05_difficult_clip", "V1_01_easy_clip"}) {
+    const std::string path = std::string(PLV_EUROC_DIR) + "/" + clip + "/mav0/cam0/sensor.yaml";
+    if (!std::ifstream(path)) GTEST_SKIP() << "EuRoC data not found at " << path << " (../shared absent)";
+    CameraModel c;
+    std::string err;
+    ASSERT_TRUE(plv::frontend::load_camera_yaml(path, &c, &err)) << err;
+    expect_euroc_values(c);
+  }
+}
+
+TEST(CameraYaml, EquidistantModel) {
+  std::string s = kEuroc;
+  s.replace(s.find("radial-tangential"), 17, "equidistant");
+  CameraModel c;
+  std::string err;
+  ASSERT_TRUE(parse_camera_yaml(s, "fisheye.yaml", &c, &err)) << err;
+  EXPECT_EQ(c.distortion, plv::frontend::Distortion::kEquidistant);
+}
+
+TEST(CameraYaml, MissingFileNamesIt) {
+  CameraModel c;
+  std::string err;
+  EXPECT_FALSE(plv::frontend::load_camera_yaml("/nonexistent/sensor.yaml", &c, &err));
+  EXPECT_NE(err.find("/nonexistent/sensor.yaml"), std::string::npos) << err;
+}
+
+struct BadCase {
+  const char* what;
+  const char* from;    // text replaced in kEuroc ...
+  const char* to;      // ... by this
+  const char* line;    // expected "name:LINE:" prefix
+  const char* reason;  // expected substring
+};
+
+TEST(CameraYaml, ErrorsNameFileLineAndReason) {
+  const BadCase cases[] = {
+      {"missing intrinsics", "intrinsics: [458.654, 457.296, 367.215, 248.375] #fu, fv, cu, cv", "", "EOF",
+       "missing key 'intrinsics'"},
+      {"too few intrinsics", "[458.654, 457.296, 367.215, 248.375]", "[458.654, 457.296, 367.215]", "19",
+       "must have 4 values, has 3"},
+      {"bad number", "457.296", "45x.296", "19", "value 2 ('45x.296') is not a finite number"},
+      {"infinite number", "457.296", "1e999", "19", "not a finite number"},
+      {"negative focal", "458.654,", "-458.654,", "19", "focal lengths"},
+      {"unknown distortion", "radial-tangential", "division", "20", "distortion_model 'division' is not supported"},
+      {"not pinhole", "camera_model: pinhole", "camera_model: omni", "18", "only pinhole"},
+      {"resolution", "[752, 480]", "[752.5, 480]", "17", "'resolution' must be two positive integers"},
+      {"zero resolution", "[752, 480]", "[0, 480]", "17", "positive integers"},
+      {"T_BS rows", "rows: 4", "rows: 3", "9", "'T_BS.rows' must be 4"},
+      {"T_BS last row", "0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 0.5, 1.0]", "10", "last row"},
+      {"T_BS not a rotation", "0.0148655429818, -0.999880929698", "0.5148655429818, -0.999880929698", "10",
+       "not a rotation"},
+      {"T_BS short", "0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 1.0]", "10", "must have 16 values, has 15"},
+      {"unterminated list", "1.76187114e-05]", "1.76187114e-05", "21", "unterminated '['"},
+      {"list swallowing the next key", "0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 0.0, 1.0", "10", "nested lists"},
+      {"duplicate key", "rate_hz: 20", "rate_hz: 20\nresolution: [1, 1]", "18", "duplicate key 'resolution'"},
+      {"no colon", "rate_hz: 20", "rate_hz 20", "16", "expected 'key: value'"},
+      {"tab indentation", "  cols: 4", "\tcols: 4", "8", "tab in indentation"},
+      {"nested list", "[752, 480]", "[[752, 480]]", "17", "nested lists"},
+      {"control character", "rate_hz: 20", "rate_hz: 2\x01", "16", "control character"},
+  };
+  for (const BadCase& bc : cases) {
+    std::string s = kEuroc;
+    const std::size_t at = s.find(bc.from);
+    ASSERT_NE(at, std::string::npos) << bc.what;
+    s.replace(at, std::strlen(bc.from), bc.to);
+    CameraModel c;
+    c.width = 17;
+    std::string err;
+    EXPECT_FALSE(parse_camera_yaml(s, "cam.yaml", &c, &err)) << bc.what;
+    EXPECT_EQ(err.rfind(std::string("cam.yaml:") + bc.line + ":", 0), 0u) << bc.what << ": " << err;
+    EXPECT_NE(err.find(bc.reason), std::string::npos) << bc.what << ": " << err;
+    EXPECT_EQ(c.width, 17) << bc.what << ": output must be untouched on failure";
+  }
+}
+
+// A successful parse must always give a usable model.
+void expect_sane(const CameraModel& c) {
+  EXPECT_GT(c.width, 0);
+  EXPECT_GT(c.height, 0);
+  EXPECT_GT(c.fx, 0.0);
+  EXPECT_GT(c.fy, 0.0);
+  EXPECT_TRUE(std::isfinite(c.cx) && std::isfinite(c.cy));
+  EXPECT_LT((c.R_I_C.transpose() * c.R_I_C - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+  EXPECT_TRUE(c.p_C_in_I.allFinite());
+}
+
+TEST(CameraYaml, FuzzTruncationsGiveErrorsNotCrashes) {
+  const std::string full = kEuroc;
+  int ok = 0;
+  for (std::size_t n = 0; n < full.size(); ++n) {
+    CameraModel c;
+    std::string err;
+    if (parse_camera_yaml(full.substr(0, n), "cut.yaml", &c, &err)) {
+      ++ok;
+      expect_sane(c);
+    } else {
+      EXPECT_EQ(err.rfind("cut.yaml:", 0), 0u) << err;
+    }
+  }
+  // Every cut loses a key or leaves the last list open, except the one that drops only the final
+  // newline.
+  EXPECT_EQ(ok, 1);
+}
+
+TEST(CameraYaml, FuzzMutationsGiveErrorsNotCrashes) {
+  const std::string full = kEuroc;
+  std::mt19937 rng(12345);
+  const std::string alphabet = std::string("[]{}:,#-.+eE0123456789 \t\r\n%abc") + '\0' + "\x7f\xff";
+  int failures = 0;
+  for (int it = 0; it < 20000; ++it) {
+    std::string s = full;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t pos = rng() % s.size();
+      switch (rng() % 4) {
+        case 0: s[pos] = alphabet[rng() % alphabet.size()]; break;                  // replace
+        case 1: s.insert(pos, 1, alphabet[rng() % alphabet.size()]); break;         // insert
+        case 2: s.erase(pos, 1 + rng() % 8); break;                                 // delete
+        default: s.insert(pos, s.substr(rng() % s.size(), 1 + rng() % 20)); break;  // duplicate a piece
+      }
+      if (s.empty()) s = "x";
+    }
+    CameraModel c;
+    std::string err;
+    if (parse_camera_yaml(s, "fuzz.yaml", &c, &err)) {
+      expect_sane(c);
+    } else {
+      ++failures;
+      EXPECT_EQ(err.rfind("fuzz.yaml:", 0), 0u) << err;
+    }
+  }
+  EXPECT_GT(failures, 5000);  // most mutations must be caught
+}
+
+TEST(CameraYaml, FuzzRandomBytes) {
+  std::mt19937 rng(777);
+  for (int it = 0; it < 2000; ++it) {
+    std::string s(rng() % 300, ' ');
+    for (char& ch : s) ch = static_cast<char>(rng() % 256);
+    CameraModel c;
+    std::string err;
+    EXPECT_FALSE(parse_camera_yaml(s, "noise.yaml", &c, &err));
+    EXPECT_FALSE(err.empty());
+  }
+}
+
+}  // namespace
