@@ -71,6 +71,8 @@ TEST(TumIo, BadLinesAreNamedWithTheirReason) {
   expect_error("1.0 0 0 x 0 0 0 1\n", "f.tum:1: bad number 'x'");
   expect_error("1.0 0 0 nan 0 0 0 1\n", "bad number 'nan'");
   expect_error("1e9 0 0 0 0 0 0 1\n", "bad timestamp");
+  expect_error("14037638538.5 0 0 0 0 0 0 1\n", "bad timestamp");  // 11 digits: beyond int64 ns
+  expect_error("9223372036.0 0 0 0 0 0 0 1\n", "bad timestamp");
   expect_error("1.0 0 0 0 0 0 0 2\n", "quaternion norm");
   expect_error("2.0 0 0 0 0 0 0 1\n1.0 0 0 0 0 0 0 1\n", "f.tum:2: timestamp does not increase");
 }

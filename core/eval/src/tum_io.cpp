@@ -33,10 +33,12 @@ bool parse_seconds_ns(const std::string& tok, TimeNs& t) {
   if (i < tok.size() && (tok[i] == '-' || tok[i] == '+')) neg = tok[i++] == '-';
   std::int64_t sec = 0, frac = 0;
   int sec_digits = 0, frac_digits = 0;
+  constexpr std::int64_t kMaxSeconds = 9'223'372'035;  // t * 1e9 + 999999999 still fits an int64
   for (; i < tok.size() && tok[i] >= '0' && tok[i] <= '9'; ++i, ++sec_digits) {
-    if (sec_digits >= 11) return false;  // > 3000 years
+    if (sec_digits >= 10) return false;  // also keeps sec * 10 from overflowing
     sec = sec * 10 + (tok[i] - '0');
   }
+  if (sec > kMaxSeconds) return false;
   if (i < tok.size() && tok[i] == '.') {
     for (++i; i < tok.size() && tok[i] >= '0' && tok[i] <= '9'; ++i) {
       if (frac_digits < 9) {
