@@ -3,7 +3,7 @@
 #   ./plv.sh setup   install the Debian packages PLV needs (idempotent)
 #   ./plv.sh demo    setup, build (host preset) and run the main job on the bundled default
 #   ./plv.sh test    setup, then build and run the whole test suite: host, host-debug (ASan+UBSan),
-#                    host-tsan (ThreadSanitizer: the platform runtime), aarch64 (under qemu)
+#                    host-tsan (ThreadSanitizer, the multi-threaded code), aarch64 (under qemu)
 set -euo pipefail
 cd "$(dirname "$0")"
 
