@@ -1,15 +1,24 @@
 #include "plv/estimator/chi2.hpp"
 
+#include <math.h>  // lgamma_r
+
 #include <cmath>
 #include <limits>
 
 namespace plv {
 namespace {
 
+/// log Gamma(a) without std::lgamma, which writes the global signgam: filters constructed on two
+/// threads at once raced on it (ThreadSanitizer, the threaded simulation study).
+double log_gamma(double a) {
+  int sign = 0;
+  return ::lgamma_r(a, &sign);
+}
+
 // Regularised lower incomplete gamma P(a, x): series for x < a + 1, continued fraction otherwise.
 double gamma_p(double a, double x) {
   if (x <= 0.0) return 0.0;
-  const double gln = std::lgamma(a);
+  const double gln = log_gamma(a);
   if (x < a + 1.0) {
     double ap = a, sum = 1.0 / a, del = sum;
     for (int n = 0; n < 1000; ++n) {
