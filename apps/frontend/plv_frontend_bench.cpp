@@ -8,7 +8,6 @@
 // line tracks, VP angle errors) and heap allocations per frame (all of them OpenCV's: the front end's
 // own code does not allocate in steady state, see tests/frontend/test_no_alloc.cpp).
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,7 +15,6 @@
 #include <ctime>
 #include <map>
 #include <memory>
-#include <new>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -28,52 +26,7 @@
 #include "plv/frontend/euroc_dataset.hpp"
 #include "plv/frontend/evaluation.hpp"
 #include "plv/frontend/frontend.hpp"
-
-// Counting allocation functions (operator new only; OpenCV's fastMalloc goes through malloc, which
-// glibc lets us interpose outside sanitizer builds).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<bool> g_count{false};
-std::atomic<long> g_allocs{0};
-inline void note() {
-  if (g_count.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-void* operator new(std::size_t n) {
-  note();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-int posix_memalign(void** out, std::size_t a, std::size_t n) {
-  note();
-  *out = __libc_memalign(a, n);
-  return *out ? 0 : 12;  // ENOMEM
-}
-}
-#endif
+#include "plv/platform/alloc_counter.hpp"
 
 namespace {
 
@@ -159,11 +112,9 @@ void draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::Camera
 // end, averaged over frames (frames k-1, k of the sequence).
 void alloc_breakdown(const plv::frontend::EurocSequence& s, std::size_t nf) {
   const auto count = [](const auto& fn) {
-    g_allocs = 0;
-    g_count = true;
+    plv::platform::alloc_counter::start();
     fn();
-    g_count = false;
-    return static_cast<double>(g_allocs.load());
+    return static_cast<double>(plv::platform::alloc_counter::stop());
   };
   std::map<std::string, Stats> st;
   std::vector<cv::Mat> prev_pyr, cur_pyr;
@@ -306,13 +257,12 @@ int main(int argc, char** argv) {
     Eigen::Matrix3d R_prior;
     const bool prior = use_prior && s.gyro_prior(k, &R_prior);
     FramePacket& p = *ring[k % 5];
-    g_allocs = 0;
-    g_count = true;
+    plv::platform::alloc_counter::start();
     fe->process(s.images[k].t_ns, gray, prior ? &R_prior : nullptr, &p);
-    g_count = false;
+    const long frame_allocs = plv::platform::alloc_counter::stop();
     const auto& tm = fe->times();
     if (k > 0) {  // the first frame only detects
-      allocs.add(static_cast<double>(g_allocs.load()));
+      allocs.add(static_cast<double>(frame_allocs));
       t_pts.add(tm.points_ms);
       t_lines.add(tm.lines_ms);
       t_vps.add(tm.vps_ms);

@@ -1,81 +1,20 @@
-// Proves the estimator allocates nothing after construction: global operator new / delete and
-// (outside sanitizer builds, which own malloc) malloc / calloc / realloc are replaced by counting
+// Proves the estimator allocates nothing after construction: with plv::alloc_counter linked, global
+// operator new / delete and (outside sanitizer builds, which own malloc) malloc & co. are counting
 // versions; thousands of filter steps must not touch them. Also runs the filter on a thread whose
 // stack is only 256 KiB and measures how much of it was used.
 #include <gtest/gtest.h>
 #include <pthread.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <cstring>
-#include <new>
 
 #include "circle_scenario.hpp"
-
-// These are the replacement allocation functions themselves: free() is the matching deallocator.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-void* operator new(std::size_t n) {
-  note_allocation();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t al) {
-  note_allocation();
-  const std::size_t a = static_cast<std::size_t>(al);
-  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t al) { return operator new(n, al); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && defined(__GLIBC__)
-// glibc exports its allocator as __libc_*; interposing malloc itself also catches C-level and
-// Eigen-internal allocations (Eigen's aligned_malloc calls std::malloc).
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void* malloc(std::size_t n) {
-  note_allocation();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  note_allocation();
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  note_allocation();
-  return __libc_realloc(p, n);
-}
-void* aligned_alloc(std::size_t a, std::size_t n) {
-  note_allocation();
-  return __libc_memalign(a, n);
-}
-}
-#define PLV_MALLOC_HOOKED 1
-#endif
+#include "plv/platform/alloc_counter.hpp"
 
 namespace plv {
 namespace {
 
+namespace alloc_counter = platform::alloc_counter;
 using F20 = Filter<20, 512>;
 
 /// Points, lines and VPs: every update path the filter has.
@@ -99,11 +38,9 @@ RunResult run_counted(ErrorForm form, double seconds) {
   const test::CircleScenario sc;
   auto f = std::make_unique<F20>(full_config(sc, form));  // construction may allocate ...
   RunResult out;
-  g_allocations = 0;
   test::run_circle(
-      sc, *f, seconds, 3, [](F20&, double) {}, [] { g_counting = true; });  // nothing after it may
-  g_counting = false;
-  out.allocations = g_allocations.load();
+      sc, *f, seconds, 3, [](F20&, double) {}, [] { alloc_counter::start(); });  // nothing after it may
+  out.allocations = alloc_counter::stop();
   out.frames = f->stats().frames;
   out.tracks_used = f->stats().tracks_used;
   out.lines_used = f->stats().lines_used;
@@ -114,20 +51,18 @@ RunResult run_counted(ErrorForm form, double seconds) {
 
 TEST(NoAllocation, CounterSeesAllocations) {
   // The counter must be live, or the tests below could not fail.
-  g_allocations = 0;
-  g_counting = true;
+  alloc_counter::start();
   auto* v = new std::vector<int>(100);
-  g_counting = false;
+  const long cxx = alloc_counter::stop();
   delete v;
-  EXPECT_GE(g_allocations.load(), 2);
-#ifdef PLV_MALLOC_HOOKED
-  g_allocations = 0;
-  g_counting = true;
-  void* p = std::malloc(64);
-  g_counting = false;
-  std::free(p);
-  EXPECT_EQ(g_allocations.load(), 1);
-#endif
+  EXPECT_GE(cxx, 2);
+  if (alloc_counter::hooks_malloc()) {
+    alloc_counter::start();
+    void* volatile p = std::malloc(64);  // volatile: the malloc/free pair must not be elided
+    const long c = alloc_counter::stop();
+    std::free(p);
+    EXPECT_EQ(c, 1);
+  }
 }
 
 class NoAllocationForms : public ::testing::TestWithParam<ErrorForm> {};

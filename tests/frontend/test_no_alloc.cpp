@@ -1,84 +1,30 @@
-// The front end's own code allocates nothing per frame: global operator new / delete and (outside
-// sanitizer builds) malloc / calloc / realloc are replaced by counting versions, and the descriptor,
+// The front end's own code allocates nothing per frame: with plv::alloc_counter linked, global
+// operator new / delete and (outside sanitizer builds) malloc & co. are counting versions, and the descriptor,
 // the line matcher and the VP estimator run on warm objects with the counters on. (OpenCV's calls in
 // the point tracker and the LSD detector do allocate internally; plv_frontend_bench counts those and
 // docs/frontend.md lists them.)
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 #include <vector>
 
 #include "plv/frontend/line_descriptor.hpp"
 #include "plv/frontend/line_matcher.hpp"
 #include "plv/frontend/vanishing_points.hpp"
+#include "plv/platform/alloc_counter.hpp"
 #include "synthetic_image.hpp"
-
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-void* operator new(std::size_t n) {
-  note_allocation();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t al) {
-  note_allocation();
-  const std::size_t a = static_cast<std::size_t>(al);
-  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t al) { return operator new(n, al); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) {
-  note_allocation();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  note_allocation();
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  note_allocation();
-  return __libc_realloc(p, n);
-}
-}
-#endif
 
 namespace {
 
 using namespace plv::frontend;
+namespace alloc_counter = plv::platform::alloc_counter;
 
 TEST(NoAlloc, CountersWork) {
-  g_allocations = 0;
-  g_counting = true;
+  alloc_counter::start();
   auto* v = new std::vector<int>(100);
-  g_counting = false;
+  const long n = alloc_counter::stop();
   delete v;
-  EXPECT_GE(g_allocations.load(), 2);
+  EXPECT_GE(n, 2);
 }
 
 TEST(NoAlloc, DescriptorMatcherAndVpsAllocateNothing) {
@@ -114,15 +60,13 @@ TEST(NoAlloc, DescriptorMatcherAndVpsAllocateNothing) {
     for (int i = 0; i < kN; ++i) compute_line_descriptor(img, segs[i], &desc_prev[i]);
     vp.estimate(us.data(), ue.data(), w.data(), kN, nullptr, &r, assoc.data());
   }
-  g_allocations = 0;
-  g_counting = true;
+  alloc_counter::start();
   for (int frame = 0; frame < 20; ++frame) {
     for (int i = 0; i < kN; ++i) compute_line_descriptor(img, segs[i], &desc_cur[i]);
     match_lines(segs.data(), desc_prev.data(), kN, segs.data(), desc_cur.data(), kN, mc, match.data());
     vp.estimate(us.data(), ue.data(), w.data(), kN, nullptr, &r, assoc.data());
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(alloc_counter::stop(), 0);
   EXPECT_GT(r.num_vps, 0);  // the work was real
   int matched = 0;
   for (int m : match) matched += m >= 0;

@@ -1,71 +1,16 @@
-// The hot paths allocate nothing after construction: global operator new / delete (and, outside
-// sanitizer builds, malloc / calloc / realloc) are replaced by counting versions, and ring, latest-value
+// The hot paths allocate nothing after construction: with plv::alloc_counter linked, global operator
+// new / delete (and, outside sanitizer builds, malloc & co.) are counting versions, and ring, latest-value
 // channels, image pool, histogram and fixed-rate loop are exercised while counting.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <memory>
-#include <new>
 
+#include "plv/platform/alloc_counter.hpp"
 #include "plv/platform/buffer_pool.hpp"
 #include "plv/platform/fixed_rate_loop.hpp"
 #include "plv/platform/histogram.hpp"
 #include "plv/platform/latest_value.hpp"
 #include "plv/platform/spsc_ring.hpp"
-
-// These are the replacement allocation functions themselves: free() is the matching deallocator.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-void* operator new(std::size_t n) {
-  note_allocation();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t al) {
-  note_allocation();
-  const std::size_t a = static_cast<std::size_t>(al);
-  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t al) { return operator new(n, al); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t);               // NOLINT(bugprone-reserved-identifier)
-void* __libc_calloc(std::size_t, std::size_t);  // NOLINT(bugprone-reserved-identifier)
-void* __libc_realloc(void*, std::size_t);       // NOLINT(bugprone-reserved-identifier)
-void* malloc(std::size_t n) {
-  note_allocation();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  note_allocation();
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  note_allocation();
-  return __libc_realloc(p, n);
-}
-}
-#endif
 
 namespace {
 using namespace plv::platform;
@@ -96,8 +41,7 @@ TEST(PlatformNoAlloc, HotPathsDoNotAllocate) {
   StepTime st;
   FixedRateLoop loop(LoopConfig{}, st, h.get());
 
-  g_allocations.store(0);
-  g_counting.store(true);
+  alloc_counter::start();
   std::uint64_t sink = 0;
   for (std::uint64_t i = 0; i < 5000; ++i) {
     if (!ring->try_push(i)) ++sink;
@@ -128,9 +72,9 @@ TEST(PlatformNoAlloc, HotPathsDoNotAllocate) {
   h2->merge(*h);
   const LatencySummary s = h2->summary();
   sink += static_cast<std::uint64_t>(s.p99) + loop.stats().ticks + ring->stats().overflows;
-  g_counting.store(false);
+  const long allocations = alloc_counter::stop();
 
-  EXPECT_EQ(g_allocations.load(), 0) << "heap allocation on a hot path";
+  EXPECT_EQ(allocations, 0) << "heap allocation on a hot path";
   EXPECT_GT(sink, 0u);
   EXPECT_EQ(h->count(), 5000u);
   EXPECT_EQ(pool->stats().released, 5000u);

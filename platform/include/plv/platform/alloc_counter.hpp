@@ -1,0 +1,25 @@
+#pragma once
+// Heap-allocation counter for proving that code allocates nothing (tests) and for counting what a
+// library allocates (benchmarks). Linking plv::alloc_counter replaces the program's global operator
+// new / delete (plain, array, aligned) and, outside sanitizer builds on glibc, interposes malloc,
+// calloc, realloc, aligned_alloc and posix_memalign, so C-level and library-internal allocations
+// (Eigen's aligned_malloc, OpenCV's fastMalloc) are seen too. Opt-in: only programs that link the
+// library get the replacements. Counting is process-wide (all threads) while enabled.
+//
+//   plv::platform::alloc_counter::start();   ... code under test ...
+//   const long n = plv::platform::alloc_counter::stop();
+//
+// A C++ allocation is counted by operator new and, where malloc is hooked, again by malloc: compare
+// counts against zero or against each other, not against an exact number of C++ allocations.
+namespace plv::platform::alloc_counter {
+
+/// Reset the count to zero and start counting.
+void start();
+/// Stop counting; returns the count since start().
+long stop();
+/// Count so far (counting may still be on).
+long count();
+/// True if malloc & co. are interposed (false in sanitizer builds, which own the C allocator).
+bool hooks_malloc();
+
+}  // namespace plv::platform::alloc_counter
