@@ -6,7 +6,8 @@ endif()
 # Tests read the EuRoC PNGs (imgcodecs is a test-only dependency; the library does not use it).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 
-plv_add_test(test_frontend_camera SOURCES test_camera_model.cpp test_camera_yaml.cpp LIBS plv::frontend opencv_calib3d)
+plv_add_test(test_frontend_camera SOURCES test_camera_model.cpp test_camera_yaml.cpp test_euroc_dataset.cpp
+             LIBS plv::frontend opencv_calib3d)
 plv_add_test(test_frontend_units SOURCES test_point_tracker.cpp test_line_descriptor.cpp test_line_matcher.cpp
              test_vanishing_points.cpp test_estimator_adapter.cpp LIBS plv::frontend)
 plv_add_test(test_frontend_no_alloc SOURCES test_no_alloc.cpp LIBS plv::frontend plv::alloc_counter)

@@ -34,97 +34,76 @@ std::vector<std::string> split_csv(const std::string& line) {
   return f;
 }
 
-}  // namespace
+/// Strict finite double: the whole field.
+bool parse_f64(const std::string& s, double* v) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), *v);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(*v);
+}
 
-bool read_image_list(const std::string& cam0_dir, std::vector<ImageEntry>* out, std::string* error) {
-  const std::string csv = cam0_dir + "/data.csv";
-  std::ifstream f(csv);
+/// Calls row(fields) for every non-empty, non-comment line of the CSV file (CRLF or LF). A row that
+/// returns false stops the reading with "<path>:<line>: <what>" in *error.
+template <typename Row>
+bool read_csv_rows(const std::string& path, const char* what, std::string* error, Row&& row) {
+  std::ifstream f(path);
   if (!f) {
-    if (error) *error = csv + ": cannot open";
+    if (error) *error = path + ": cannot open";
     return false;
   }
-  out->clear();
   std::string line;
   int lineno = 0;
   while (std::getline(f, line)) {
     ++lineno;
     strip_cr(&line);
     if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> fields = split_csv(line);
-    ImageEntry e;
-    if (fields.size() != 2 || !parse_i64(fields[0], &e.t_ns) || fields[1].empty()) {
-      if (error) *error = csv + ":" + std::to_string(lineno) + ": expected 'timestamp,filename'";
+    if (!row(split_csv(line))) {
+      if (error) *error = path + ":" + std::to_string(lineno) + ": " + what;
       return false;
     }
-    e.path = cam0_dir + "/data/" + fields[1];
-    out->push_back(e);
   }
   return true;
 }
 
-bool read_groundtruth(const std::string& csv_path, std::vector<GroundTruthPose>* out, std::string* error) {
-  std::ifstream f(csv_path);
-  if (!f) {
-    if (error) *error = csv_path + ": cannot open";
-    return false;
-  }
+}  // namespace
+
+bool read_image_list(const std::string& cam0_dir, std::vector<ImageEntry>* out, std::string* error) {
   out->clear();
-  std::string line;
-  int lineno = 0;
-  while (std::getline(f, line)) {
-    ++lineno;
-    strip_cr(&line);
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> fields = split_csv(line);
+  return read_csv_rows(cam0_dir + "/data.csv", "expected 'timestamp,filename'", error,
+                       [&](const std::vector<std::string>& fields) {
+                         ImageEntry e;
+                         if (fields.size() != 2 || !parse_i64(fields[0], &e.t_ns) || fields[1].empty()) return false;
+                         e.path = cam0_dir + "/data/" + fields[1];
+                         out->push_back(e);
+                         return true;
+                       });
+}
+
+bool read_groundtruth(const std::string& csv_path, std::vector<GroundTruthPose>* out, std::string* error) {
+  out->clear();
+  return read_csv_rows(csv_path, "malformed ground-truth line", error, [&](const std::vector<std::string>& fields) {
     GroundTruthPose g;
     double v[13] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     bool ok = fields.size() >= 8 && parse_i64(fields[0], &g.t_ns);
     const int nv = fields.size() >= 14 ? 13 : 7;  // with velocity and gyro bias, or pose only
-    for (int i = 0; ok && i < nv; ++i) {
-      const std::string& s = fields[static_cast<std::size_t>(i) + 1];
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), v[i]);
-      ok = r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(v[i]);
-    }
-    if (!ok) {
-      if (error) *error = csv_path + ":" + std::to_string(lineno) + ": malformed ground-truth line";
-      return false;
-    }
+    for (int i = 0; ok && i < nv; ++i) ok = parse_f64(fields[static_cast<std::size_t>(i) + 1], &v[i]);
+    if (!ok) return false;
     g.p_I_in_G = Eigen::Vector3d(v[0], v[1], v[2]);
     g.q_G_I = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized();
     g.b_g = Eigen::Vector3d(v[10], v[11], v[12]);
     out->push_back(g);
-  }
-  return true;
+    return true;
+  });
 }
 
 bool read_gyro(const std::string& csv_path, std::vector<GyroSample>* out, std::string* error) {
-  std::ifstream f(csv_path);
-  if (!f) {
-    if (error) *error = csv_path + ": cannot open";
-    return false;
-  }
   out->clear();
-  std::string line;
-  int lineno = 0;
-  while (std::getline(f, line)) {
-    ++lineno;
-    strip_cr(&line);
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> fields = split_csv(line);
+  return read_csv_rows(csv_path, "malformed IMU line", error, [&](const std::vector<std::string>& fields) {
     GyroSample g;
     bool ok = fields.size() >= 4 && parse_i64(fields[0], &g.t_ns);
-    for (int i = 0; ok && i < 3; ++i) {
-      const std::string& s = fields[static_cast<std::size_t>(i) + 1];
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), g.w[i]);
-      ok = r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(g.w[i]);
-    }
-    if (!ok) {
-      if (error) *error = csv_path + ":" + std::to_string(lineno) + ": malformed IMU line";
-      return false;
-    }
+    for (int i = 0; ok && i < 3; ++i) ok = parse_f64(fields[static_cast<std::size_t>(i) + 1], &g.w[i]);
+    if (!ok) return false;
     out->push_back(g);
-  }
-  return true;
+    return true;
+  });
 }
 
 bool integrate_gyro(const std::vector<GyroSample>& imu, std::int64_t t_a, std::int64_t t_b, const Eigen::Vector3d& b_g,
