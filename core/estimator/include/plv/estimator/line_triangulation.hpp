@@ -191,19 +191,25 @@ inline bool direction_from_vps(const LineView* views, int n, Vec3& d) {
   return d.allFinite();
 }
 
-/// The point of line L (in G) closest to the ray through uv of a view; false if the ray is parallel
-/// to the line.
+/// Parameters (t, s) of the closest approach between the ray c + t r and the line L = p0 + s d^
+/// (p0 its point closest to the origin, d^ its unit direction): min |c + t r - (p0 + s d^)|^2.
+/// Non-finite when the ray is parallel to the line.
+inline Vec2 ray_line_closest_params(const Vec3& c, const Vec3& r, const PluckerLine& L) {
+  const Vec3 dl = L.d / L.d.norm();
+  const Vec3 q = line_closest_point(L) - c;
+  const Mat2 M = (Mat2() << r.dot(r), -r.dot(dl), -r.dot(dl), 1.0).finished();
+  return M.inverse() * Vec2(r.dot(q), -dl.dot(q));
+}
+
+/// The point of line L (in G) closest to the ray through uv of a view; false if the ray is (nearly)
+/// parallel to the line.
 inline bool point_on_line_seen_at(const PluckerLine& L, const LineView& v, const Vec2& uv, Vec3& p) {
   const Vec3 ray = v.clone->R_G_C * Vec3(uv.x(), uv.y(), 1.0);
-  const Vec3 c = v.clone->p_C_in_G;
   const Vec3 dl = L.d.normalized();
-  const Vec3 p0 = line_closest_point(L);
-  // min over (t, s) |c + t ray - (p0 + s dl)|^2
-  const Mat2 M = (Mat2() << ray.dot(ray), -ray.dot(dl), -ray.dot(dl), 1.0).finished();
-  const Vec2 rhs(ray.dot(p0 - c), -dl.dot(p0 - c));
-  if (!(std::abs(M.determinant()) > 1e-12 * ray.squaredNorm())) return false;
-  const Vec2 ts = M.inverse() * rhs;
-  p = p0 + ts(1) * dl;
+  // det of the 2x2 normal matrix of ray_line_closest_params: |r|^2 - (r . d^)^2
+  if (!(std::abs(ray.squaredNorm() - ray.dot(dl) * ray.dot(dl)) > 1e-12 * ray.squaredNorm())) return false;
+  const Vec2 ts = ray_line_closest_params(v.clone->p_C_in_G, ray, L);
+  p = line_closest_point(L) + ts(1) * dl;
   return p.allFinite();
 }
 
@@ -240,14 +246,8 @@ inline LineTriangulationStatus triangulate_line(const LineView* views, int n, co
     if (dist < opt.min_centre_distance_m) return LineTriangulationStatus::kThroughCameraCentre;
     if (dist > opt.max_distance_m) return LineTriangulationStatus::kOutOfRange;
     for (const Vec2& uv : {views[i].uv_s, views[i].uv_e}) {
-      // Point on the line seen along ray t*(u,v,1): intersect the ray with the line (closest point).
-      const Vec3 ray(uv.x(), uv.y(), 1.0);
-      const Vec3 dl = Lc.d / Lc.d.norm();
-      const Vec3 p0 = line_closest_point(Lc);
-      // min over t,s |t ray - (p0 + s dl)|^2
-      const Mat2 M = (Mat2() << ray.dot(ray), -ray.dot(dl), -ray.dot(dl), 1.0).finished();
-      const Vec2 rhs(ray.dot(p0), -dl.dot(p0));
-      const Vec2 ts = M.inverse() * rhs;
+      // The point of the line seen along the ray t (u, v, 1) must have t > 0.
+      const Vec2 ts = ray_line_closest_params(Vec3::Zero(), Vec3(uv.x(), uv.y(), 1.0), Lc);
       if (!(ts(0) > 0.0)) return LineTriangulationStatus::kBehindCamera;
     }
   }

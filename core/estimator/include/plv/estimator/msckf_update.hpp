@@ -53,11 +53,11 @@ class MsckfUpdate {
   explicit MsckfUpdate(const FilterConfig& cfg)
       : inv_sigma_(1.0 / cfg.pixel_sigma_norm),
         inv_sigma_line_(1.0 / cfg.line_sigma_norm),
-        inv_sigma_vp_(1.0 / cfg.vp_sigma_norm) {
+        vp_sigma_(cfg.vp_sigma_norm),
+        line_sigma_(cfg.line_sigma_norm) {
     line_tri_.max_rms_residual = cfg.max_reprojection_norm * cfg.line_sigma_norm;
     line_tri_.min_centre_distance_m = cfg.min_depth_m;
     line_tri_.max_distance_m = cfg.max_depth_m;
-    line_sigma_ = cfg.line_sigma_norm;
     tri_.min_parallax_rad = cfg.min_parallax_rad;
     tri_.min_depth_m = cfg.min_depth_m;
     tri_.max_depth_m = cfg.max_depth_m;
@@ -120,8 +120,7 @@ class MsckfUpdate {
         const LineMeasurement& ob = tr.obs[s];
         slots_[n] = s;
         // The refinement weighs each VP by its own sigma, as the update whitens it.
-        const double sv = ob.vp_sigma > 0.0 ? ob.vp_sigma : 1.0 / inv_sigma_vp_;
-        const double ratio = line_sigma_ / sv;
+        const double ratio = line_sigma_ / vp_sigma_of(ob);
         line_views_[n] = LineView{&clones[s], ob.uv_s, ob.uv_e, use_vp && ob.has_vp, ob.vp_uv, ratio * ratio};
         ++n;
       }
@@ -142,8 +141,7 @@ class MsckfUpdate {
       }
       set_block(nb++, slots_[i], inv_sigma_line_, r, Hc, Hl);
       if (v.has_vp && vp_residual(*v.clone, lin, v.vp, r, &Hc, &Hl)) {
-        const double sv = tr.obs[slots_[i]].vp_sigma;
-        set_block(nb++, slots_[i], sv > 0.0 ? 1.0 / sv : inv_sigma_vp_, r, Hc, Hl);
+        set_block(nb++, slots_[i], 1.0 / vp_sigma_of(tr.obs[slots_[i]]), r, Hc, Hl);
         ++res.vp_rows;
       }
     }
@@ -336,6 +334,9 @@ class MsckfUpdate {
     return true;
   }
 
+  /// A VP observation's sigma: its own, or FilterConfig::vp_sigma_norm when it gives none.
+  double vp_sigma_of(const LineMeasurement& m) const { return m.vp_sigma > 0.0 ? m.vp_sigma : vp_sigma_; }
+
   template <int K>
   void set_block(int b, int slot, double w, const Vec2& r, const Mat<2, 6>& Hc, const Mat<2, K>& Hf) {
     blk_slot_[b] = slot;
@@ -346,7 +347,7 @@ class MsckfUpdate {
 
   double inv_sigma_;
   double inv_sigma_line_;
-  double inv_sigma_vp_;
+  double vp_sigma_;
   double line_sigma_;
   LineTriangulationOptions line_tri_;
   TriangulationOptions tri_;
