@@ -51,32 +51,36 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::f
 
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && defined(__GLIBC__)
 // glibc exports its allocator as __libc_*; defining malloc & co. in the program interposes them.
+// The parameters carry glibc's own (reserved) names: clang-tidy checks a definition's parameter
+// names against the declaration in <stdlib.h>.
 extern "C" {
 void* __libc_malloc(std::size_t);                 // NOLINT(bugprone-reserved-identifier)
 void* __libc_calloc(std::size_t, std::size_t);    // NOLINT(bugprone-reserved-identifier)
 void* __libc_realloc(void*, std::size_t);         // NOLINT(bugprone-reserved-identifier)
 void* __libc_memalign(std::size_t, std::size_t);  // NOLINT(bugprone-reserved-identifier)
-void* malloc(std::size_t n) {
+// NOLINTBEGIN(bugprone-reserved-identifier)
+void* malloc(std::size_t __size) {
   note_allocation();
-  return __libc_malloc(n);
+  return __libc_malloc(__size);
 }
-void* calloc(std::size_t a, std::size_t b) {
+void* calloc(std::size_t __nmemb, std::size_t __size) {
   note_allocation();
-  return __libc_calloc(a, b);
+  return __libc_calloc(__nmemb, __size);
 }
-void* realloc(void* p, std::size_t n) {
+void* realloc(void* __ptr, std::size_t __size) {
   note_allocation();
-  return __libc_realloc(p, n);
+  return __libc_realloc(__ptr, __size);
 }
-void* aligned_alloc(std::size_t a, std::size_t n) {
+void* aligned_alloc(std::size_t __alignment, std::size_t __size) {
   note_allocation();
-  return __libc_memalign(a, n);
+  return __libc_memalign(__alignment, __size);
 }
-int posix_memalign(void** out, std::size_t a, std::size_t n) {
+int posix_memalign(void** __memptr, std::size_t __alignment, std::size_t __size) {
   note_allocation();
-  *out = __libc_memalign(a, n);
-  return *out != nullptr ? 0 : 12;  // ENOMEM
+  *__memptr = __libc_memalign(__alignment, __size);
+  return *__memptr != nullptr ? 0 : 12;  // ENOMEM
 }
+// NOLINTEND(bugprone-reserved-identifier)
 }
 namespace plv::platform::alloc_counter {
 bool hooks_malloc() { return true; }
