@@ -53,15 +53,21 @@ case "$cmd" in
     # Every preset runs even if an earlier one failed; the exit status says whether all passed.
     setup
     failed=()
+    times=()
     for preset in host host-debug host-tsan aarch64; do
       echo "=== $preset: build"
+      t0=$(date +%s)
       if build "$preset"; then
-        echo "=== $preset: test"
+        t1=$(date +%s)
+        echo "=== $preset: test (build took $((t1 - t0)) s)"
         ctest --preset "$preset" || failed+=("$preset (tests)")
+        times+=("$(printf '%-10s build %4d s  test %4d s' "$preset" $((t1 - t0)) $(($(date +%s) - t1)))")
       else
         failed+=("$preset (build)")
+        times+=("$(printf '%-10s build FAILED after %d s' "$preset" $(($(date +%s) - t0)))")
       fi
     done
+    printf '=== %s\n' "${times[@]}"
     if [ "${#failed[@]}" -gt 0 ]; then
       echo "=== FAILED: ${failed[*]}"
       exit 1
