@@ -6,6 +6,8 @@ add_library(plv_platform STATIC
   src/histogram.cpp
   src/jitter.cpp
   src/rt_setup.cpp
+  src/thread.cpp
+  src/wakeup.cpp
 )
 add_library(plv::platform ALIAS plv_platform)
 target_include_directories(plv_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
