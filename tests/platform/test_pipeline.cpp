@@ -1,0 +1,227 @@
+// The threaded pipeline against the single-threaded replay, with fake sources and a fake engine whose
+// outputs hash every call in order: the estimate (hash chain) must be identical whatever the thread
+// scheduling (random delays in the sources), in fast mode with backpressure and on the fixed-rate loop;
+// without backpressure a slow front end drops frames, and every drop is counted.
+#include "plv/platform/pipeline.hpp"
+
+#include <gtest/gtest.h>
+#include <time.h>
+
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "plv/platform/sequential.hpp"
+
+namespace {
+using namespace plv::platform;  // NOLINT(google-build-using-namespace)
+using plv::TimeNs;
+
+constexpr TimeNs kImuPeriod = 5'000'000;     // 200 Hz
+constexpr TimeNs kFramePeriod = 50'000'000;  // 20 Hz
+constexpr TimeNs kT0 = 1'403'638'538'577'829'376;
+constexpr std::uint32_t kW = 64, kH = 48;
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  h ^= v + 0x9E3779B97F4A7C15ULL + (h << 6) + (h >> 2);
+  return h * 0xFF51AFD7ED558CCDULL;
+}
+std::uint64_t bits(double d) {
+  std::uint64_t u = 0;
+  std::memcpy(&u, &d, sizeof u);
+  return u;
+}
+void jitter(std::mt19937* rng, int max_us) {
+  if (max_us <= 0) return;
+  const int us = static_cast<int>((*rng)() % static_cast<unsigned>(max_us));
+  const timespec ts{0, us * 1000L};
+  nanosleep(&ts, nullptr);
+}
+
+class FakeImu final : public ImuSource {
+ public:
+  FakeImu(int n, int jitter_us, unsigned seed) : n_(n), jitter_us_(jitter_us), rng_(seed) {}
+  SourceStatus read(ImuSample* out, TimeNs) override {
+    if (i_ >= n_) return SourceStatus::kEnd;
+    jitter(&rng_, jitter_us_);
+    out->stamp_ns = kT0 - 20'000'000 + i_ * kImuPeriod + (i_ % 3);  // not on the frame grid
+    out->gyro_rad_s = {0.01 * i_, -0.002 * i_, 0.3};
+    out->accel_m_s2 = {0.0, 0.1 * (i_ % 7), 9.81};
+    out->sequence = static_cast<std::uint64_t>(i_);
+    ++i_;
+    ++stats_.delivered;
+    return SourceStatus::kOk;
+  }
+  SourceStats stats() const override { return stats_; }
+  const char* last_error() const override { return ""; }
+
+ private:
+  int n_, jitter_us_, i_ = 0;
+  std::mt19937 rng_;
+  SourceStats stats_;
+};
+
+class FakeCamera final : public CameraSource {
+ public:
+  FakeCamera(int n, int jitter_us, unsigned seed) : n_(n), jitter_us_(jitter_us), rng_(seed) {}
+  std::size_t max_image_bytes() const override { return kW * kH; }
+  SourceStatus read(ImageBuffer dst, ImageMeta* meta, TimeNs) override {
+    if (k_ >= n_) return SourceStatus::kEnd;
+    if (dst.capacity < kW * kH) return SourceStatus::kError;
+    jitter(&rng_, jitter_us_);
+    for (std::uint32_t i = 0; i < kW * kH; ++i) dst.data[i] = static_cast<std::uint8_t>((i * 31u + k_ * 7u) & 0xFF);
+    meta->stamp_ns = kT0 + k_ * kFramePeriod;
+    meta->width = kW;
+    meta->height = kH;
+    meta->stride = kW;
+    meta->sequence = static_cast<std::uint64_t>(k_);
+    ++k_;
+    return SourceStatus::kOk;
+  }
+  SourceStats stats() const override { return {}; }
+  const char* last_error() const override { return ""; }
+
+ private:
+  int n_, jitter_us_, k_ = 0;
+  std::mt19937 rng_;
+};
+
+struct Packet {
+  TimeNs t_ns = 0;
+  std::uint64_t fe_hash = 0;
+};
+
+// Hashes every call with its data; any change of order or content changes the final hashes.
+class FakeEngine final : public Engine<Packet> {
+ public:
+  explicit FakeEngine(int fe_sleep_us = 0) : fe_sleep_us_(fe_sleep_us) {}
+  void frontend_imu(const ImuSample& s) override {
+    fe_ = mix(mix(fe_, static_cast<std::uint64_t>(s.stamp_ns)), bits(s.gyro_rad_s[0]));
+  }
+  void frontend_frame(const ImageMeta& meta, const std::uint8_t* px, Packet* out) override {
+    std::uint64_t h = mix(fe_, static_cast<std::uint64_t>(meta.stamp_ns));
+    for (std::uint32_t i = 0; i < meta.width * meta.height; i += 17) h = mix(h, px[i]);
+    fe_ = h;
+    out->t_ns = meta.stamp_ns;
+    out->fe_hash = h;
+    if (fe_sleep_us_ > 0) {
+      const timespec ts{0, fe_sleep_us_ * 1000L};
+      nanosleep(&ts, nullptr);
+    }
+  }
+  void estimator_imu(const ImuSample& s) override {
+    est_ = mix(mix(est_, static_cast<std::uint64_t>(s.stamp_ns)), bits(s.accel_m_s2[1]));
+    last_imu_ = s.stamp_ns;
+  }
+  void estimator_frame(const Packet& p) override {
+    est_ = mix(mix(est_, static_cast<std::uint64_t>(p.t_ns)), p.fe_hash);
+    frames_.push_back(p.t_ns);
+    hashes_.push_back(est_);
+  }
+  bool predict(const ImuSample* newer, std::size_t n, PoseStamped* out) override {
+    if (frames_.empty()) return false;
+    out->t_ns = n > 0 ? newer[n - 1].stamp_ns : last_imu_;
+    out->p_I_in_G = {static_cast<double>(est_ % 1000), static_cast<double>(n), 0.0};
+    return true;
+  }
+  std::uint64_t fe_ = 1, est_ = 2;
+  TimeNs last_imu_ = 0;
+  std::vector<TimeNs> frames_;
+  std::vector<std::uint64_t> hashes_;
+
+ private:
+  int fe_sleep_us_;
+};
+
+constexpr int kFrames = 60;
+constexpr int kImu = kFrames * 10 + 10;
+
+FakeEngine sequential_reference() {
+  FakeImu imu(kImu, 0, 1);
+  FakeCamera cam(kFrames, 0, 2);
+  FakeEngine engine;
+  std::vector<std::uint8_t> img(cam.max_image_bytes());
+  Packet pkt;
+  const SequentialStats st = run_sequential(imu, cam, engine, ImageBuffer{img.data(), img.size()}, &pkt,
+                                            [](const Packet&, const PoseStamped*) {});
+  EXPECT_EQ(st.frames, static_cast<std::uint64_t>(kFrames));
+  EXPECT_EQ(st.camera_end, SourceStatus::kEnd);
+  EXPECT_EQ(st.imu_queue_drops, 0u);
+  return engine;
+}
+
+TEST(Pipeline, SequentialReplayIsDeterministic) {
+  const FakeEngine a = sequential_reference();
+  const FakeEngine b = sequential_reference();
+  EXPECT_EQ(a.est_, b.est_);
+  EXPECT_EQ(a.hashes_, b.hashes_);
+  EXPECT_EQ(a.frames_.size(), static_cast<std::size_t>(kFrames));
+}
+
+void expect_same_as_sequential(const PipelineConfig& cfg, int imu_jitter_us, int cam_jitter_us, unsigned seed) {
+  const FakeEngine ref = sequential_reference();
+  FakeImu imu(kImu, imu_jitter_us, seed);
+  FakeCamera cam(kFrames, cam_jitter_us, seed + 1);
+  FakeEngine engine;
+  auto pipe = std::make_unique<Pipeline<Packet>>(cfg, imu, cam, engine);
+  pipe->run();
+  const PipelineStats& st = pipe->stats();
+  EXPECT_EQ(st.frames_read, static_cast<std::uint64_t>(kFrames));
+  EXPECT_EQ(st.frames_updated, static_cast<std::uint64_t>(kFrames));
+  EXPECT_EQ(st.ring_overflows(), 0u);
+  EXPECT_EQ(st.imu_end, SourceStatus::kEnd);
+  EXPECT_EQ(st.camera_end, SourceStatus::kEnd);
+  EXPECT_EQ(engine.fe_, ref.fe_);
+  EXPECT_EQ(engine.hashes_, ref.hashes_);  // every update, in order, to the bit
+  EXPECT_EQ(pipe->num_timings(), static_cast<std::size_t>(kFrames));
+  EXPECT_GT(st.poses_published, 0u);
+  PoseStamped pose;
+  EXPECT_TRUE(pipe->latest_pose(&pose));
+  EXPECT_EQ(pose.frames, static_cast<std::uint64_t>(kFrames));
+}
+
+TEST(Pipeline, FastReplayWithBackpressureEqualsSequential) {
+  PipelineConfig cfg;
+  cfg.backpressure = true;
+  cfg.fixed_rate = false;
+  expect_same_as_sequential(cfg, 0, 0, 11);
+}
+
+TEST(Pipeline, RandomSchedulingDoesNotChangeTheEstimate) {
+  PipelineConfig cfg;
+  cfg.backpressure = true;
+  cfg.fixed_rate = false;
+  for (unsigned seed = 20; seed < 23; ++seed) {
+    SCOPED_TRACE(seed);
+    expect_same_as_sequential(cfg, 300, 3000, seed);  // IMU and camera threads stall at random
+  }
+}
+
+TEST(Pipeline, FixedRateLoopEqualsSequential) {
+  PipelineConfig cfg;
+  cfg.backpressure = true;
+  cfg.fixed_rate = true;
+  cfg.rate_hz = 1000.0;
+  expect_same_as_sequential(cfg, 50, 500, 31);
+}
+
+TEST(Pipeline, SlowFrontEndWithoutBackpressureDropsAndCountsFrames) {
+  PipelineConfig cfg;
+  cfg.backpressure = false;
+  cfg.fixed_rate = false;
+  FakeImu imu(kImu, 0, 5);
+  FakeCamera cam(kFrames, 0, 6);
+  FakeEngine engine(20'000);  // 20 ms per frame, sources unpaced: the pool (8 buffers) runs full
+  auto pipe = std::make_unique<Pipeline<Packet>>(cfg, imu, cam, engine);
+  pipe->run();
+  const PipelineStats& st = pipe->stats();
+  EXPECT_EQ(st.frames_read, static_cast<std::uint64_t>(kFrames));
+  EXPECT_GT(st.frames_dropped_pool, 0u);
+  // Nothing lost silently: every frame read was either updated or counted as dropped.
+  EXPECT_EQ(st.frames_updated + st.frames_dropped_pool + st.packets_dropped, st.frames_read);
+  EXPECT_EQ(engine.frames_.size(), st.frames_updated);
+  for (std::size_t i = 1; i < engine.frames_.size(); ++i) EXPECT_LT(engine.frames_[i - 1], engine.frames_[i]);
+}
+}  // namespace
