@@ -23,7 +23,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/video/tracking.hpp>
-#include "plv/frontend/euroc_dataset.hpp"
+#include "plv/drivers/euroc/dataset.hpp"
 #include "plv/frontend/evaluation.hpp"
 #include "plv/frontend/frontend.hpp"
 #include "plv/platform/alloc_counter.hpp"
@@ -110,7 +110,7 @@ void draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::Camera
 
 // Heap allocations of each OpenCV call the front end makes, on warm buffers shaped as in the front
 // end, averaged over frames (frames k-1, k of the sequence).
-void alloc_breakdown(const plv::frontend::EurocSequence& s, std::size_t nf) {
+void alloc_breakdown(const plv::drivers::euroc::EurocSequence& s, std::size_t nf) {
   const auto count = [](const auto& fn) {
     plv::platform::alloc_counter::start();
     fn();
@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  plv::frontend::EurocSequence s;
+  plv::drivers::euroc::EurocSequence s;
   std::string err;
   if (!s.load(seq, &err)) {
     std::fprintf(stderr, "cannot load %s: %s\n", seq.c_str(), err.c_str());

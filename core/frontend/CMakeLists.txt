@@ -13,7 +13,6 @@ add_library(plv_frontend STATIC
   src/camera_model.cpp
   src/camera_yaml.cpp
   src/undistort.cpp
-  src/euroc_dataset.cpp
   src/point_tracker.cpp
   src/line_detector.cpp
   src/line_descriptor.cpp

@@ -16,13 +16,14 @@
 #include <string>
 #include <vector>
 
-#include "plv/frontend/euroc_dataset.hpp"
+#include "plv/drivers/euroc/dataset.hpp"
 #include "plv/frontend/evaluation.hpp"
 #include "plv/frontend/frontend.hpp"
 
 namespace {
 
 using namespace plv::frontend;
+using plv::drivers::euroc::EurocSequence;
 
 struct ClipRun {
   EurocSequence seq;

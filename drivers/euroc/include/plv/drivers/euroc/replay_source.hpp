@@ -1,0 +1,73 @@
+#pragma once
+// The EuRoC replay as a driver: an ImuSource and a CameraSource (plv/platform/sensor_source.hpp) over a
+// loaded EurocSequence, so a replay feeds the same messages into the same code as the live sensors.
+//
+// Two modes, chosen by the ReplayPacer both sources share:
+//   fast:     every read returns the next sample at once; the output depends only on the files, so
+//             two runs are bit-identical;
+//   realtime: a sample is released when CLOCK_MONOTONIC has advanced as far past the first release as
+//             its stamp is past the first stamp; a read whose sample is not due within its timeout
+//             returns kTimeout (and releases it on a later call).
+// Stamps are the dataset's own (plv time in replay). The camera source decodes each PNG (OpenCV
+// imgcodecs, which allocates: the replay is a host tool); a frame that cannot be decoded or has the
+// wrong size is a counted drop with last_error() naming the file, and the source moves on to the next.
+#include <cstdint>
+#include <string>
+
+#include "plv/drivers/euroc/dataset.hpp"
+#include "plv/platform/sensor_source.hpp"
+
+namespace plv::drivers::euroc {
+
+class ReplayPacer {
+ public:
+  explicit ReplayPacer(bool realtime) : realtime_(realtime) {}
+  bool realtime() const { return realtime_; }
+  /// True when a sample stamped stamp_ns may be released now, waiting at most timeout_ns for it.
+  bool wait_until_due(std::int64_t stamp_ns, std::int64_t timeout_ns);
+
+ private:
+  bool realtime_;
+  bool anchored_ = false;
+  std::int64_t stamp0_ns_ = 0;  ///< dataset stamp of the first release
+  std::int64_t wall0_ns_ = 0;   ///< CLOCK_MONOTONIC at the first release
+};
+
+class EurocImuSource final : public plv::platform::ImuSource {
+ public:
+  /// seq and pacer must outlive the source. Drops counted while reading imu0/data.csv are reported in
+  /// stats().dropped from the start.
+  EurocImuSource(const EurocSequence& seq, ReplayPacer* pacer, std::uint64_t rows_dropped_by_reader = 0);
+  plv::platform::SourceStatus read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) override;
+  plv::platform::SourceStats stats() const override { return stats_; }
+  const char* last_error() const override { return last_error_.c_str(); }
+
+ private:
+  const EurocSequence& seq_;
+  ReplayPacer* pacer_;
+  std::size_t next_ = 0;
+  plv::platform::SourceStats stats_;
+  std::string last_error_;
+};
+
+class EurocCameraSource final : public plv::platform::CameraSource {
+ public:
+  EurocCameraSource(const EurocSequence& seq, ReplayPacer* pacer, std::uint64_t frames_dropped_by_reader = 0);
+  std::size_t max_image_bytes() const override;
+  plv::platform::SourceStatus read(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
+                                   plv::TimeNs timeout_ns) override;
+  plv::platform::SourceStats stats() const override { return stats_; }
+  const char* last_error() const override { return last_error_.c_str(); }
+  /// Index in seq.images of the frame the last kOk returned.
+  std::size_t last_index() const { return last_index_; }
+
+ private:
+  const EurocSequence& seq_;
+  ReplayPacer* pacer_;
+  std::size_t next_ = 0;
+  std::size_t last_index_ = 0;
+  plv::platform::SourceStats stats_;
+  std::string last_error_;
+};
+
+}  // namespace plv::drivers::euroc

@@ -1,0 +1,121 @@
+#include "plv/drivers/euroc/replay_source.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <system_error>
+
+#include "plv/platform/clock.hpp"
+
+namespace plv::drivers::euroc {
+
+using plv::platform::SourceStatus;
+
+bool ReplayPacer::wait_until_due(std::int64_t stamp_ns, std::int64_t timeout_ns) {
+  if (!realtime_) return true;
+  const std::int64_t now = plv::platform::now_ns();
+  if (!anchored_) {
+    anchored_ = true;
+    stamp0_ns_ = stamp_ns;
+    wall0_ns_ = now;
+    return true;
+  }
+  const std::int64_t due = wall0_ns_ + (stamp_ns - stamp0_ns_);
+  if (due <= now) return true;
+  if (due - now > timeout_ns) {
+    if (timeout_ns > 0) {
+      const timespec ts = plv::platform::to_timespec(now + timeout_ns);
+      clock_nanosleep(plv::platform::Clock::kId, TIMER_ABSTIME, &ts, nullptr);
+    }
+    return false;
+  }
+  const timespec ts = plv::platform::to_timespec(due);
+  while (clock_nanosleep(plv::platform::Clock::kId, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+  return true;
+}
+
+EurocImuSource::EurocImuSource(const EurocSequence& seq, ReplayPacer* pacer, std::uint64_t rows_dropped_by_reader)
+    : seq_(seq), pacer_(pacer) {
+  stats_.dropped = rows_dropped_by_reader;
+}
+
+SourceStatus EurocImuSource::read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) {
+  if (next_ >= seq_.imu.size()) return SourceStatus::kEnd;
+  const ImuRow& r = seq_.imu[next_];
+  if (!pacer_->wait_until_due(r.t_ns, timeout_ns)) return SourceStatus::kTimeout;
+  out->stamp_ns = r.t_ns;
+  for (int i = 0; i < 3; ++i) {
+    out->gyro_rad_s[static_cast<std::size_t>(i)] = r.gyro_rad_s[i];
+    out->accel_m_s2[static_cast<std::size_t>(i)] = r.accel_m_s2[i];
+  }
+  out->sequence = static_cast<std::uint64_t>(r.line);
+  ++next_;
+  ++stats_.delivered;
+  return SourceStatus::kOk;
+}
+
+EurocCameraSource::EurocCameraSource(const EurocSequence& seq, ReplayPacer* pacer,
+                                     std::uint64_t frames_dropped_by_reader)
+    : seq_(seq), pacer_(pacer) {
+  stats_.dropped = frames_dropped_by_reader;
+}
+
+std::size_t EurocCameraSource::max_image_bytes() const {
+  return static_cast<std::size_t>(std::max(seq_.cam.width, 0)) * static_cast<std::size_t>(std::max(seq_.cam.height, 0));
+}
+
+SourceStatus EurocCameraSource::read(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
+                                     plv::TimeNs timeout_ns) {
+  while (next_ < seq_.images.size()) {
+    const ImageEntry& e = seq_.images[next_];
+    if (!pacer_->wait_until_due(e.t_ns, timeout_ns)) return SourceStatus::kTimeout;
+    const std::size_t k = next_++;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(e.path, ec)) {
+      ++stats_.dropped;
+      last_error_ =
+          e.path + ": no such file (listed in cam0/data.csv line " + std::to_string(e.line) + "); frame dropped";
+      continue;
+    }
+    const cv::Mat img = cv::imread(e.path, cv::IMREAD_GRAYSCALE);
+    if (img.empty() || img.type() != CV_8UC1) {
+      ++stats_.dropped;
+      last_error_ = e.path + ": cannot read or decode the PNG (missing, truncated or corrupt); frame dropped";
+      continue;
+    }
+    if (img.cols != seq_.cam.width || img.rows != seq_.cam.height) {
+      ++stats_.dropped;
+      last_error_ = e.path + ": image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                    ", cam0/sensor.yaml says " + std::to_string(seq_.cam.width) + "x" +
+                    std::to_string(seq_.cam.height) + "; frame dropped";
+      continue;
+    }
+    const std::size_t bytes = static_cast<std::size_t>(img.cols) * static_cast<std::size_t>(img.rows);
+    if (dst.data == nullptr || dst.capacity < bytes) {
+      ++stats_.errors;
+      last_error_ = "camera buffer of " + std::to_string(dst.capacity) + " bytes is too small for " + e.path;
+      --next_;  // not consumed: the caller's configuration is wrong
+      return SourceStatus::kError;
+    }
+    for (int r = 0; r < img.rows; ++r) {
+      std::memcpy(dst.data + static_cast<std::size_t>(r) * static_cast<std::size_t>(img.cols), img.ptr<std::uint8_t>(r),
+                  static_cast<std::size_t>(img.cols));
+    }
+    meta->stamp_ns = e.t_ns;
+    meta->width = static_cast<std::uint32_t>(img.cols);
+    meta->height = static_cast<std::uint32_t>(img.rows);
+    meta->stride = static_cast<std::uint32_t>(img.cols);
+    meta->sequence = static_cast<std::uint64_t>(e.line);
+    last_index_ = k;
+    ++stats_.delivered;
+    return SourceStatus::kOk;
+  }
+  return SourceStatus::kEnd;
+}
+
+}  // namespace plv::drivers::euroc
