@@ -2,6 +2,7 @@
 # never includes.
 add_subdirectory(estimator)
 add_subdirectory(eval)
+add_subdirectory(init)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)
 endif()

@@ -1,0 +1,135 @@
+// plv_replay: replay an ASL / EuRoC sequence through the drivers -> front end -> filter path and score it
+// against the ground truth.
+//
+//   plv_replay --dataset DIR [--variant plv-iekf|pl-iekf|iekf|plv-msckf|msckf] [--init static|gt]
+//              [--realtime] [--out DIR] [--max-frames N]
+//
+// Writes to --out (default plv_replay_out): trajectory.tum, timing.csv, summary.json, trajectory.png, and
+// prints the summary table. Progress (frames, rate, running drift) goes to stderr on a terminal only.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "plv/eval/tum_io.hpp"
+#include "replay_metrics.hpp"
+#include "replay_pipeline.hpp"
+#include "replay_report.hpp"
+
+namespace {
+
+int usage(const char* argv0) {
+  std::fprintf(stderr,
+               "usage: %s --dataset DIR [--variant plv-iekf|pl-iekf|iekf|plv-msckf|pl-msckf|msckf] "
+               "[--init static|gt] [--realtime] [--out DIR] [--max-frames N]\n",
+               argv0);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  plv::replay::ReplayOptions opt;
+  std::string dataset, out = "plv_replay_out", init = "gt";
+  bool init_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    const char* v = nullptr;
+    if (a == "--dataset" && (v = value())) {
+      dataset = v;
+    } else if (a == "--variant" && (v = value())) {
+      opt.variant = v;
+    } else if (a == "--init" && (v = value())) {
+      init = v;
+      init_given = true;
+    } else if (a == "--out" && (v = value())) {
+      out = v;
+    } else if (a == "--max-frames" && (v = value())) {
+      opt.max_frames = std::atoi(v);
+    } else if (a == "--realtime") {
+      opt.realtime = true;
+    } else if (a == "-h" || a == "--help") {
+      usage(argv[0]);
+      return 0;
+    } else {
+      std::fprintf(stderr, "unknown or incomplete argument '%s'\n", a.c_str());
+      return usage(argv[0]);
+    }
+  }
+  if (dataset.empty()) return usage(argv[0]);
+  if (!plv::replay::known_variant(opt.variant)) {
+    std::fprintf(stderr, "unknown variant '%s'\n", opt.variant.c_str());
+    return usage(argv[0]);
+  }
+  if (init != "gt" && init != "static") {
+    std::fprintf(stderr, "--init must be static or gt\n");
+    return usage(argv[0]);
+  }
+  plv::drivers::euroc::EurocSequence seq;
+  std::string err;
+  if (!seq.load(dataset, &err)) {
+    std::fprintf(stderr, "plv_replay: %s\n", err.c_str());
+    return 1;
+  }
+  if (!init_given && seq.gt.empty()) init = "static";
+  opt.init = init == "gt" ? plv::replay::InitMode::kGroundTruth : plv::replay::InitMode::kStatic;
+  if (opt.init == plv::replay::InitMode::kGroundTruth && seq.gt.empty()) {
+    std::fprintf(stderr, "plv_replay: --init gt needs state_groundtruth_estimate0/data.csv in %s\n", dataset.c_str());
+    return 1;
+  }
+
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  const auto t_start = std::chrono::steady_clock::now();
+  auto progress = [&](std::size_t k, std::size_t n, const plv::eval::Trajectory& est) {
+    if (!tty || est.empty()) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    plv::eval::StampedPose g;
+    std::string e = "-";
+    plv::eval::StampedPose g0;
+    if (plv::eval::interpolate(seq.gt_poses, est.back().t_ns, 100'000'000, g) &&
+        plv::eval::interpolate(seq.gt_poses, est.front().t_ns, 100'000'000, g0)) {
+      const plv::Mat3 R0 = est.front().R_W_I * g0.R_W_I.transpose();
+      const double d = ((est.back().p_I_in_W - est.front().p_I_in_W) - R0 * (g.p_I_in_W - g0.p_I_in_W)).norm();
+      char b[32];
+      std::snprintf(b, sizeof b, "%.3f m", d);
+      e = b;
+    }
+    std::fprintf(stderr, "\r  frame %zu/%zu  %.1f frames/s  drift %s   ", k, n, static_cast<double>(k) / s, e.c_str());
+    std::fflush(stderr);
+  };
+  const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt, progress);
+  if (tty) std::fprintf(stderr, "\n");
+
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) {
+    std::fprintf(stderr, "plv_replay: cannot create %s: %s\n", out.c_str(), ec.message().c_str());
+    return 1;
+  }
+  plv::replay::RunInfo info{seq.mav0_dir, opt.variant, init, opt.realtime};
+  plv::replay::TrajectoryMetrics m;
+  const bool have_gt = !seq.gt.empty();
+  if (have_gt && !r.est.empty()) m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
+  bool io_ok = plv::eval::write_tum(out + "/trajectory.tum", r.est, &err) &&
+               plv::replay::write_timing_csv(out + "/timing.csv", r.timing, &err) &&
+               plv::replay::write_summary_json(out + "/summary.json", info, r, have_gt ? &m : nullptr, &err);
+  if (!io_ok) std::fprintf(stderr, "plv_replay: %s\n", err.c_str());
+  if (have_gt && m.ok &&
+      !plv::replay::write_trajectory_png(out + "/trajectory.png", r.est, seq.gt_poses, m,
+                                         opt.variant + ": X-Y, estimate against ground truth", &err)) {
+    std::fprintf(stderr, "plv_replay: trajectory.png: %s\n", err.c_str());
+  }
+  plv::replay::print_summary(info, r, have_gt ? &m : nullptr);
+  std::printf("  outputs in %s/ (trajectory.tum, timing.csv, summary.json%s)\n", out.c_str(),
+              have_gt && m.ok ? ", trajectory.png" : "");
+  if (!r.ok) {
+    std::fprintf(stderr, "plv_replay: %s\n", r.message.c_str());
+    return 1;
+  }
+  return io_ok ? 0 : 1;
+}

@@ -1,0 +1,56 @@
+#pragma once
+// One replay of an ASL sequence through the robot's path: the EuRoC replay sources (drivers/euroc) ->
+// front end (core/frontend) -> estimator adapter -> plv::Filter<20> (core/estimator), with the
+// initializer (core/init) in front of the filter. The only translation unit that instantiates the filter
+// is replay_pipeline.cpp.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "plv/drivers/euroc/dataset.hpp"
+#include "plv/eval/trajectory.hpp"
+
+namespace plv::replay {
+
+inline constexpr int kReplayWindow = 20;  ///< sliding window (the issue's acceptance setting)
+
+enum class InitMode { kStatic, kGroundTruth };
+
+struct ReplayOptions {
+  std::string variant = "plv-iekf";  ///< plv-iekf | pl-iekf | iekf | plv-msckf | pl-msckf | msckf
+  InitMode init = InitMode::kGroundTruth;
+  bool realtime = false;
+  int max_frames = 0;  ///< 0: all
+};
+
+/// Per-frame cost [ms] (wall clock).
+struct FrameTiming {
+  std::int64_t t_ns = 0;
+  double decode_ms = 0, points_ms = 0, lines_ms = 0, vps_ms = 0, frontend_ms = 0, backend_ms = 0, total_ms = 0;
+};
+
+struct ReplayResult {
+  bool ok = false;
+  std::string message;        ///< why not ok, or a note (e.g. where static initialization happened)
+  plv::eval::Trajectory est;  ///< IMU pose per processed frame, in the filter's G
+  std::vector<FrameTiming> timing;
+  std::uint64_t frames_read = 0;         ///< frames the camera source delivered
+  std::uint64_t frames_dropped = 0;      ///< camera-source drops (bad PNG) + missing frames (gaps in data.csv)
+  std::uint64_t frames_before_init = 0;  ///< read but not given to the filter (before initialization)
+  std::uint64_t imu_dropped = 0;         ///< IMU rows dropped by the reader + samples the filter rejected
+  std::int64_t t_init_ns = 0;
+  std::vector<std::string> warnings;  ///< drop reasons (file:line) from the reader and the sources
+  // Filter counters over the run.
+  std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
+};
+
+/// Run the replay. progress(frames_done, frames_total, est_so_far) is called after each frame.
+ReplayResult run_replay(
+    const plv::drivers::euroc::EurocSequence& seq, const ReplayOptions& opt,
+    const std::function<void(std::size_t, std::size_t, const plv::eval::Trajectory&)>& progress = {});
+
+/// True if name is a variant run_replay knows.
+bool known_variant(const std::string& name);
+
+}  // namespace plv::replay
