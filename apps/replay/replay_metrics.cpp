@@ -34,13 +34,18 @@ TrajectoryMetrics evaluate_trajectory(const plv::eval::Trajectory& est, const pl
     m.drift_end_m = d;
   }
   m.ok = m.ate_se3.ok;
-  if (!m.ok) m.message = "alignment failed (degenerate trajectory)";
+  if (!m.ok) m.message = "no SE3 alignment (the estimate does not move: degenerate), ATE not defined";
   return m;
 }
 
 void print_metrics(const TrajectoryMetrics& m) {
   if (!m.ok) {
-    std::printf("evaluation failed: %s\n", m.message.c_str());
+    std::printf("  evaluation: %s\n", m.message.c_str());
+    if (m.pairs >= 3) {
+      std::printf("  poses evaluated          %d, %.1f s, ground-truth path %.3f m\n", m.pairs, m.duration_s,
+                  m.path_length_m);
+      std::printf("  drift from start         max %.4f m, end %.4f m\n", m.drift_max_m, m.drift_end_m);
+    }
     return;
   }
   std::printf("  poses evaluated          %d (%d outside the ground truth), %.1f s, path %.2f m\n", m.pairs,

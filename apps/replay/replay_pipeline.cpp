@@ -155,7 +155,7 @@ class Pipeline {
       }
       if (progress) progress(k, total, r.est);
     }
-    if (!filter_->initialized()) {
+    if (!filter_->initialized() && r.frames_static_hold == 0) {
       r.message = opt_.init == InitMode::kStatic ? "static initialization never succeeded: " + init_reason_
                                                  : "no frame inside the ground truth to initialize from";
       return finish(false);
@@ -175,6 +175,11 @@ class Pipeline {
     r.vp_rows = s.vp_rows;
     r.updates = s.updates;
     r.update_failures = s.update_failures;
+    r.tracks_too_short = s.tracks_too_short;
+    r.tracks_chi2 = s.tracks_chi2;
+    for (auto g : s.tracks_geometry) r.tracks_geometry += g;
+    r.lines_chi2 = s.lines_chi2;
+    for (auto g : s.lines_geometry) r.lines_geometry += g;
     r.warnings = seq_.log.messages;
     if (cam_src_.stats().dropped > 0) r.warnings.emplace_back(cam_src_.last_error());
     return r;
@@ -273,23 +278,43 @@ class Pipeline {
     buffered_.push_back(std::move(frame));
     const std::int64_t t_now = buffered_.back()->t_ns;
     const plv::init::StaticInitResult r = init_.try_initialize(t_now);
-    bias_guess_ = r.status == plv::init::StaticInitStatus::kOk ? r.x0.b_g : bias_guess_;
+    if (r.status == plv::init::StaticInitStatus::kOk) {
+      // At rest (IMU and images): hold the static estimate (zero velocity, position at the origin,
+      // attitude and gyro bias from the window) and start the filter when the platform moves, from the
+      // last standstill estimate (as OpenVINS's static initializer waits for motion).
+      last_static_ = r;
+      have_static_ = true;
+      bias_guess_ = r.x0.b_g;
+      for (const auto& f : buffered_) {
+        plv::eval::StampedPose p;
+        p.t_ns = f->t_ns;
+        p.R_W_I = r.x0.R_G_I;
+        res_.est.push_back(p);
+        FrameTiming t = f->timing;
+        record(t);
+        ++res_.frames_static_hold;
+      }
+      last_static_t_ = t_now;
+      buffered_.clear();
+      // Only the samples from the newest held frame on are needed to start the filter later.
+      while (pre_init_imu_.size() > 1 && pre_init_imu_[1].t_ns <= t_now) pre_init_imu_.erase(pre_init_imu_.begin());
+      return false;
+    }
+    if (have_static_) {
+      ImuState x_start = last_static_.x0;
+      x_start.t_ns = last_static_t_;
+      start_filter(x_start, last_static_.P0);
+      flush_buffered();
+      return true;
+    }
     // Frames older than the window can no longer be part of the standstill: they are dropped.
     const std::int64_t t_window = t_now - s_to_ns(plv::init::StaticInitConfig{}.window_s);
     while (buffered_.size() > 1 && buffered_.front()->t_ns < t_window) {
       buffered_.erase(buffered_.begin());
       ++res_.frames_before_init;
     }
-    if (r.status != plv::init::StaticInitStatus::kOk) {
-      init_reason_ = plv::init::to_string(r.status);
-      return false;
-    }
-    // At rest over the window: the state at its first buffered frame is the same; start there.
-    x0 = r.x0;
-    x0.t_ns = buffered_.front()->t_ns;
-    start_filter(x0, r.P0);
-    flush_buffered();
-    return true;
+    init_reason_ = plv::init::to_string(r.status);
+    return false;
   }
 
   void start_filter(const ImuState& x0, const Mat<15, 15>& P0) {
@@ -331,6 +356,9 @@ class Pipeline {
   std::vector<plv::ImuSample> recent_imu_, pre_init_imu_;
   plv::init::StaticInitializer init_;
   Vec3 bias_guess_ = Vec3::Zero();
+  plv::init::StaticInitResult last_static_;
+  bool have_static_ = false;
+  std::int64_t last_static_t_ = 0;
   std::vector<std::unique_ptr<PendingFrame>> buffered_;
   std::string init_reason_;
   ReplayResult res_;

@@ -43,6 +43,9 @@ struct ReplayResult {
   std::vector<std::string> warnings;  ///< drop reasons (file:line) from the reader and the sources
   // Filter counters over the run.
   std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
+  std::uint64_t tracks_too_short = 0, tracks_chi2 = 0, tracks_geometry = 0, lines_chi2 = 0, lines_geometry = 0;
+  /// Frames output as the held standstill estimate (static init: at rest, the filter not yet started).
+  std::uint64_t frames_static_hold = 0;
 };
 
 /// Run the replay. progress(frames_done, frames_total, est_so_far) is called after each frame.

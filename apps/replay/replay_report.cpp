@@ -105,6 +105,7 @@ bool write_summary_json(const std::string& path, const RunInfo& info, const Repl
   std::fprintf(f, "  \"frames\": %zu,\n  \"frames_dropped\": %llu,\n  \"frames_before_init\": %llu,\n", r.est.size(),
                static_cast<unsigned long long>(r.frames_dropped),
                static_cast<unsigned long long>(r.frames_before_init));
+  std::fprintf(f, "  \"frames_static_hold\": %llu,\n", static_cast<unsigned long long>(r.frames_static_hold));
   std::fprintf(f, "  \"imu_dropped\": %llu,\n  \"t_init_ns\": %lld,\n", static_cast<unsigned long long>(r.imu_dropped),
                static_cast<long long>(r.t_init_ns));
   std::fprintf(f, "  \"ate_se3_m\": %s,\n  \"ate_posyaw_m\": %s,\n  \"rotation_rmse_deg\": %s,\n",
@@ -168,6 +169,15 @@ void print_summary(const RunInfo& info, const ReplayResult& r, const TrajectoryM
   std::printf("  filter                   %llu point tracks, %llu line tracks, %llu VP rows, %llu updates\n",
               static_cast<unsigned long long>(r.tracks_used), static_cast<unsigned long long>(r.lines_used),
               static_cast<unsigned long long>(r.vp_rows), static_cast<unsigned long long>(r.updates));
+  std::printf(
+      "  rejected tracks          points: %llu short, %llu chi2, %llu geometry; lines: %llu chi2, %llu geometry\n",
+      static_cast<unsigned long long>(r.tracks_too_short), static_cast<unsigned long long>(r.tracks_chi2),
+      static_cast<unsigned long long>(r.tracks_geometry), static_cast<unsigned long long>(r.lines_chi2),
+      static_cast<unsigned long long>(r.lines_geometry));
+  if (r.frames_static_hold > 0) {
+    std::printf("  standstill               %llu frames held at the static estimate before the filter started\n",
+                static_cast<unsigned long long>(r.frames_static_hold));
+  }
   if (m) {
     print_metrics(*m);
   } else {

@@ -1,0 +1,87 @@
+// The whole replay path (EuRoC sources -> front end -> Filter<20>) on the real clips:
+//   MH_05 (in flight, ground-truth start, PLV-IEKF): SE3-aligned ATE RMSE under 0.30 m over the 20 s
+//     clip (the measured value is ~0.18 m; dead reckoning or a broken update drifts by metres);
+//   V1_01 (standstill, static initialization): initialization succeeds and the estimate drifts at most
+//     2 cm from its start against the ground truth;
+//   two fast replays give bit-identical trajectories.
+// Skips when ../shared/data/euroc is absent, and the long runs skip in unoptimised, sanitizer and
+// emulator builds (they are accuracy checks of the algorithm, not of the platform).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+
+#include "replay_metrics.hpp"
+#include "replay_pipeline.hpp"
+
+namespace {
+
+#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSlowBuild = true;
+#else
+constexpr bool kSlowBuild = false;
+#endif
+
+bool load(const char* clip, plv::drivers::euroc::EurocSequence* seq) {
+  const std::string dir = std::string(PLV_EUROC_DIR) + "/" + clip;
+  if (!std::ifstream(dir + "/mav0/cam0/data.csv")) return false;
+  std::string err;
+  EXPECT_TRUE(seq->load(dir, &err)) << err;
+  return true;
+}
+
+TEST(Replay, Mh05PlvIekfAccuracy) {
+  if (kSlowBuild) GTEST_SKIP() << "400-frame replay skipped in unoptimised / sanitizer / emulator builds";
+  plv::drivers::euroc::EurocSequence seq;
+  if (!load("MH_05_difficult_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  plv::replay::ReplayOptions opt;
+  opt.variant = "plv-iekf";
+  opt.init = plv::replay::InitMode::kGroundTruth;
+  const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.est.size(), seq.images.size());
+  EXPECT_EQ(r.frames_dropped, 0u);
+  EXPECT_GT(r.tracks_used, 1000u);
+  const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
+  ASSERT_TRUE(m.ok) << m.message;
+  EXPECT_GT(m.path_length_m, 15.0);
+  EXPECT_LT(m.ate_se3.position_rmse_m, 0.30);
+  EXPECT_LT(m.ate_se3.rotation_rmse_deg, 3.0);
+}
+
+TEST(Replay, V101StaticInitDrift) {
+  if (kSlowBuild) GTEST_SKIP() << "95-frame replay skipped in unoptimised / sanitizer / emulator builds";
+  plv::drivers::euroc::EurocSequence seq;
+  if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  plv::replay::ReplayOptions opt;
+  opt.variant = "plv-iekf";
+  opt.init = plv::replay::InitMode::kStatic;
+  const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_GT(r.est.size(), 70u);  // the 1 s window is found in the first second
+  const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
+  ASSERT_GT(m.pairs, 70);
+  EXPECT_LE(m.drift_max_m, 0.02);
+}
+
+TEST(Replay, FastReplayIsBitIdentical) {
+  plv::drivers::euroc::EurocSequence seq;
+  if (!load("MH_05_difficult_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  plv::replay::ReplayOptions opt;
+  opt.variant = "plv-iekf";
+  opt.max_frames = kSlowBuild ? 15 : 60;
+  const plv::replay::ReplayResult a = plv::replay::run_replay(seq, opt);
+  const plv::replay::ReplayResult b = plv::replay::run_replay(seq, opt);
+  ASSERT_TRUE(a.ok && b.ok) << a.message << b.message;
+  ASSERT_EQ(a.est.size(), b.est.size());
+  ASSERT_EQ(a.est.size(), static_cast<std::size_t>(opt.max_frames));
+  for (std::size_t i = 0; i < a.est.size(); ++i) {
+    ASSERT_EQ(a.est[i].t_ns, b.est[i].t_ns);
+    ASSERT_EQ(std::memcmp(a.est[i].R_W_I.data(), b.est[i].R_W_I.data(), sizeof(double) * 9), 0) << i;
+    ASSERT_EQ(std::memcmp(a.est[i].p_I_in_W.data(), b.est[i].p_I_in_W.data(), sizeof(double) * 3), 0) << i;
+  }
+  // The filter moved: the clip is in flight.
+  EXPECT_GT((a.est.back().p_I_in_W - a.est.front().p_I_in_W).norm(), 0.5);
+}
+
+}  // namespace
