@@ -1,5 +1,7 @@
 #include "replay_pipeline.hpp"
 
+#include "vio_config.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -31,26 +33,6 @@ plv::ImuSample to_estimator(const plv::platform::ImuSample& s) {
   o.gyro_rad_s = Vec3(s.gyro_rad_s[0], s.gyro_rad_s[1], s.gyro_rad_s[2]);
   o.accel_m_s2 = Vec3(s.accel_m_s2[0], s.accel_m_s2[1], s.accel_m_s2[2]);
   return o;
-}
-
-/// The filter configuration for a sequence: IMU noise from imu0/sensor.yaml, T_I_C from cam0/sensor.yaml,
-/// a one-pixel measurement sigma; the variant picks the error form and the measurements.
-FilterConfig filter_config(const EurocSequence& seq, const plv::sim::Variant& v) {
-  FilterConfig c;
-  c.error_form = v.form;
-  c.use_lines = v.use_lines;
-  c.use_vps = v.use_vps;
-  c.imu_noise.gyro_noise_density = seq.imu_calib.gyro_noise_density;
-  c.imu_noise.gyro_random_walk = seq.imu_calib.gyro_random_walk;
-  c.imu_noise.accel_noise_density = seq.imu_calib.accel_noise_density;
-  c.imu_noise.accel_random_walk = seq.imu_calib.accel_random_walk;
-  c.T_I_C.R_I_C = seq.cam.R_I_C;
-  c.T_I_C.p_C_in_I = seq.cam.p_C_in_I;
-  const double f = seq.cam.focal();
-  c.pixel_sigma_norm = 1.0 / f;
-  c.line_sigma_norm = 1.0 / f;
-  c.vp_sigma_norm = 2.0 / f;
-  return c;
 }
 
 /// Median pixel motion of the point tracks of `cur` that were in `prev` (0 if none).
@@ -91,10 +73,7 @@ class Pipeline {
         image_(cam_src_.max_image_bytes()),
         prev_pkt_(std::make_unique<plv::frontend::FramePacket>()),
         pkt_(std::make_unique<plv::frontend::FramePacket>()) {
-    plv::frontend::FrontendConfig fc;
-    fc.enable_lines = v.use_lines;
-    fc.enable_vps = v.use_vps;
-    fe_ = std::make_unique<plv::frontend::Frontend>(seq.cam, fc);
+    fe_ = std::make_unique<plv::frontend::Frontend>(seq.cam, frontend_config(seq, v));
   }
 
   ReplayResult run(const std::function<void(std::size_t, std::size_t, const plv::eval::Trajectory&)>& progress) {
