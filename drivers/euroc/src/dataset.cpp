@@ -155,7 +155,7 @@ bool read_imu(const std::string& csv_path, double rate_hz, std::vector<ImuRow>* 
         return {};
       });
   if (!opened || !nonempty(!out->empty(), csv_path, "IMU", error)) return false;
-  std::int64_t period = rate_hz > 0.0 ? static_cast<std::int64_t>(1e9 / rate_hz + 0.5) : 0;
+  std::int64_t period = rate_hz > 0.0 ? static_cast<std::int64_t>(std::llround(1e9 / rate_hz)) : 0;
   if (period == 0) {
     std::vector<std::int64_t> t(out->size());
     for (std::size_t i = 0; i < out->size(); ++i) t[i] = (*out)[i].t_ns;

@@ -71,7 +71,8 @@ bool tokenize(std::string_view text, std::string_view name, std::map<std::string
     if (key.empty() || key.find_first_of(" []{},") != std::string::npos) return fail(lineno, "invalid key");
     if (indented && parent.empty()) return fail(lineno, "indented key '" + key + "' outside a block");
     if (!indented) parent.clear();
-    const std::string full = indented ? parent + "." + key : key;
+    std::string full = indented ? parent : key;
+    if (indented) full.append(".").append(key);
     if (value.empty()) {
       if (indented) return fail(lineno, "nested block '" + key + "' (only one level is supported)");
       parent = key;
@@ -146,7 +147,9 @@ bool parse_imu_yaml(std::string_view text, std::string_view name, ImuCalibration
     }
     if (vals.size() != 16) return fail(it->second.line, "T_BS.data: expected 16 numbers");
     for (int r = 0; r < 4; ++r) {
-      for (int col = 0; col < 4; ++col) c.T_B_S(r, col) = vals[static_cast<std::size_t>(4 * r + col)];
+      for (int col = 0; col < 4; ++col)
+        c.T_B_S(r, col) =
+            vals[static_cast<std::size_t>(4) * static_cast<std::size_t>(r) + static_cast<std::size_t>(col)];
     }
     const Eigen::Matrix3d R = c.T_B_S.topLeftCorner<3, 3>();
     if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 ||
