@@ -2,6 +2,7 @@
 find_package(Threads REQUIRED)
 
 add_library(plv_platform STATIC
+  src/clock_sync.cpp
   src/fixed_rate_loop.cpp
   src/histogram.cpp
   src/jitter.cpp
