@@ -2,6 +2,7 @@
 add_library(plv_can_imu STATIC
   src/can_imu_protocol.cpp
   src/can_imu_source.cpp
+  src/can_sender.cpp
 )
 add_library(plv::can_imu ALIAS plv_can_imu)
 target_include_directories(plv_can_imu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

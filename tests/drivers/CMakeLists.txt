@@ -3,3 +3,24 @@
 # QEMU target (qemu/) runs them inside a guest.
 plv_add_test(test_drivers_can SOURCES test_can_imu_protocol.cpp test_can_imu_source.cpp
              LIBS plv::can_imu TIMEOUT 120)
+
+# Kernel tests in a QEMU guest (x86_64 host, non-sanitizer builds): one static test binary, compiled
+# for the baseline x86-64 ISA (the guest CPU is QEMU's TCG model, without AVX-512), with the driver
+# sources compiled in rather than linked from the -march=native libraries.
+if(NOT CMAKE_CROSSCOMPILING AND NOT PLV_SANITIZE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(_drv ${PROJECT_SOURCE_DIR}/drivers)
+  add_executable(test_drivers_kernel
+    kernel/test_can_kernel.cpp
+    ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp ${_drv}/can/src/can_sender.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp)
+  plv_set_warnings(test_drivers_kernel)
+  target_include_directories(test_drivers_kernel PRIVATE
+    ${_drv}/can/include ${_drv}/common/include ${PROJECT_SOURCE_DIR}/platform/include)
+  target_compile_options(test_drivers_kernel PRIVATE -march=x86-64 -mtune=generic)
+  target_link_libraries(test_drivers_kernel PRIVATE GTest::gtest GTest::gtest_main)
+  target_link_options(test_drivers_kernel PRIVATE -static)
+  add_test(NAME drivers_qemu_x86_64
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu/run_qemu.sh x86_64 ${CMAKE_BINARY_DIR}/qemu-x86_64
+                   $<TARGET_FILE:test_drivers_kernel>)
+  set_tests_properties(drivers_qemu_x86_64 PROPERTIES LABELS qemu SKIP_RETURN_CODE 77 TIMEOUT 240)
+endif()

@@ -5,6 +5,7 @@
 #include <linux/can/raw.h>
 #include <linux/errqueue.h>
 #include <linux/net_tstamp.h>
+#include <linux/sock_diag.h>
 #include <net/if.h>
 #include <poll.h>
 #include <sys/ioctl.h>
@@ -143,6 +144,25 @@ TimeNs CanImuSource::realtime_to_monotonic(TimeNs realtime_ns) {
 
 platform::SourceStats CanImuSource::stats() const { return stats_; }
 
+void CanImuSource::update_overflow(std::uint32_t drops) {
+  // The socket's drop counter (sk_drops) only grows; it wraps at 2^32.
+  if (drops == last_overflow_) return;
+  can_.kernel_overflow += static_cast<std::uint32_t>(drops - last_overflow_);
+  last_overflow_ = drops;
+  error_.set("CAN IMU on '%s': kernel receive queue overflowed (%llu frames so far)", cfg_.interface.c_str(),
+             static_cast<unsigned long long>(can_.kernel_overflow));
+}
+
+void CanImuSource::poll_overflow() {
+  // SO_RXQ_OVFL stamps a frame with the drop count at the time it was queued, so drops after the last
+  // queued frame show only with the next frame; when the queue is empty, ask the socket directly.
+  std::uint32_t meminfo[SK_MEMINFO_VARS] = {};
+  socklen_t len = sizeof meminfo;
+  if (::getsockopt(fd_, SOL_SOCKET, SO_MEMINFO, meminfo, &len) == 0 && len > SK_MEMINFO_DROPS * sizeof(std::uint32_t)) {
+    update_overflow(meminfo[SK_MEMINFO_DROPS]);
+  }
+}
+
 SourceStatus CanImuSource::read(ImuSample* out, TimeNs timeout_ns) {
   if (fatal_) {
     ++stats_.errors;
@@ -159,6 +179,7 @@ SourceStatus CanImuSource::read(ImuSample* out, TimeNs timeout_ns) {
       return SourceStatus::kError;
     }
     if (g == Got::kNothing) continue;  // consumed a frame that did not complete a sample
+    poll_overflow();
     const TimeNs now = Clock::now();
     if (now - last_valid_mono_ > cfg_.silence_ns && !silent_reported_) {
       silent_reported_ = true;
@@ -216,15 +237,7 @@ CanImuSource::Got CanImuSource::receive_one(ImuSample* out) {
     } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
       std::uint32_t drops = 0;
       std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
-      if (have_overflow_ && drops != last_overflow_) {
-        can_.kernel_overflow += static_cast<std::uint32_t>(drops - last_overflow_);
-        error_.set("CAN IMU on '%s': kernel receive queue overflowed (%llu frames so far)", cfg_.interface.c_str(),
-                   static_cast<unsigned long long>(can_.kernel_overflow));
-      } else if (!have_overflow_ && drops != 0) {
-        can_.kernel_overflow += drops;
-      }
-      have_overflow_ = true;
-      last_overflow_ = drops;
+      update_overflow(drops);
     }
   }
   if (rx_mono == 0) {

@@ -75,6 +75,8 @@ class CanImuSource final : public platform::ImuSource {
   Got handle_frame(const canimu::Frame& f, TimeNs rx_mono, platform::ImuSample* out);
   Got deliver(const canimu::WireSample& s, TimeNs rx_mono, bool fd, platform::ImuSample* out);
   TimeNs realtime_to_monotonic(TimeNs realtime_ns);
+  void update_overflow(std::uint32_t drops);
+  void poll_overflow();
 
   int fd_ = -1;
   CanImuConfig cfg_;
@@ -97,7 +99,6 @@ class CanImuSource final : public platform::ImuSource {
   TimeNs last_valid_mono_ = 0;
   bool silent_reported_ = false;
   std::uint32_t last_overflow_ = 0;
-  bool have_overflow_ = false;
   TimeNs rt_offset_ = 0;  // monotonic - realtime
   TimeNs rt_offset_at_ = 0;
 };
