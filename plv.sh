@@ -14,6 +14,7 @@ PKGS=(
   libgtest-dev googletest libbenchmark-dev
   g++-aarch64-linux-gnu qemu-user
   clang-format clang-tidy
+  qemu-system-x86 busybox-static kmod cpio
 )
 
 setup() {
