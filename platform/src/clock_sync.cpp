@@ -67,6 +67,7 @@ void ClockSync::reset() {
   have_pending_ = false;
   have_last_ = false;
   outlier_run_ = 0;
+  accepted_since_reset_ = 0;
   have_model_ = false;
   skew_estimated_ = false;
   skew_ = 0.0;
@@ -107,7 +108,8 @@ bool ClockSync::add(TimeNs device_ns, TimeNs host_ns) {
   if (have_last_ && device_ns <= last_d_) {
     ++stats_.non_monotonic;
     inconsistent = true;
-  } else if (have_model_ && host_ns < line_host(device_ns) - cfg_.outlier_below_ns) {
+  } else if (have_model_ && accepted_since_reset_ >= cfg_.outlier_min_points &&
+             host_ns < line_host(device_ns) - cfg_.outlier_below_ns) {
     ++stats_.outliers;
     inconsistent = true;
   }
@@ -120,6 +122,7 @@ bool ClockSync::add(TimeNs device_ns, TimeNs host_ns) {
   have_last_ = true;
   last_d_ = device_ns;
   ++stats_.accepted;
+  ++accepted_since_reset_;
 
   const Point p{device_ns, y};
   if (cfg_.bucket_ns == 0) {

@@ -213,3 +213,17 @@ TEST(ClockSync, ImplausibleSkewIsRejected) {
 }
 
 }  // namespace
+
+namespace {
+TEST(ClockSync, ADelayedFirstPointDoesNotRejectTheNext) {
+  // The first arrival came 5 ms late; the next ones are on time. A line resting on one point is not
+  // a reference to reject others against.
+  plv::platform::ClockSync sync;
+  EXPECT_TRUE(sync.add(0, 5 * plv::platform::kNsPerMs));
+  for (plv::TimeNs d = plv::platform::kNsPerMs; d < 40 * plv::platform::kNsPerMs; d += plv::platform::kNsPerMs) {
+    EXPECT_TRUE(sync.add(d, d));
+  }
+  EXPECT_EQ(sync.stats().outliers, 0U);
+  EXPECT_EQ(sync.to_host(100 * plv::platform::kNsPerMs), 100 * plv::platform::kNsPerMs);
+}
+}  // namespace

@@ -57,6 +57,8 @@ struct ClockSyncConfig {
   double max_abs_skew = 1e-3;              ///< a fitted |skew| above this is rejected (1000 ppm)
   TimeNs outlier_below_ns = 2 * kNsPerMs;  ///< a point this far below the line is an outlier
   std::uint32_t reset_after_outliers = 8;  ///< this many outliers in a row: the device clock stepped
+  std::uint32_t outlier_min_points = 16;   ///< no outlier test before this many points (a young line
+                                           ///< rests on few points and may itself sit too high)
   TimeNs known_min_delay_ns = 0;           ///< the transport's minimum delay, if known (subtracted)
 };
 
@@ -116,6 +118,7 @@ class ClockSync {
   bool have_last_ = false;
   TimeNs last_d_ = 0;
   std::uint32_t outlier_run_ = 0;
+  std::uint64_t accepted_since_reset_ = 0;
 
   bool have_model_ = false;
   bool skew_estimated_ = false;
