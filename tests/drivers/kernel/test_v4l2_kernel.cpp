@@ -159,6 +159,8 @@ TEST(V4l2Kernel, Y10IsUsedOrRefusedByName) {
   ImageMeta m;
   EXPECT_EQ(cam->read(ImageBuffer{img.data(), img.size()}, &m, 1000 * kNsPerMs), SourceStatus::kOk)
       << cam->last_error();
+  EXPECT_GT(*std::max_element(img.begin(), img.end()), *std::min_element(img.begin(), img.end()));
+  std::printf("  Y10 accepted and streamed through the 10-bit converter\n");
 }
 
 TEST(V4l2Kernel, StartOfExposureStampsAreMovedToMidExposure) {
