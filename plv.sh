@@ -14,7 +14,7 @@ PKGS=(
   libgtest-dev googletest libbenchmark-dev
   g++-aarch64-linux-gnu qemu-user
   clang-format clang-tidy
-  qemu-system-x86 busybox-static kmod cpio
+  qemu-system-x86 qemu-system-arm busybox-static kmod cpio
 )
 
 setup() {

@@ -5,10 +5,11 @@
 #
 #   run_qemu.sh ARCH WORKDIR TEST_BINARY...
 #
-# ARCH is x86_64 (aarch64 is not wired up yet). WORKDIR caches the kernel .deb, its unpacked tree and
-# the initramfs. Exit status: 0 all guest tests passed, 1 a guest test failed (or the guest did not
-# finish), 77 skipped (a tool or the kernel package is unavailable, e.g. offline) -- ctest treats 77
-# as "skipped" (SKIP_RETURN_CODE).
+# ARCH is x86_64 or aarch64 (QEMU virt board, cortex-a72; no SPI master there, so only vcan and vivid).
+# WORKDIR caches the kernel .deb, its unpacked tree and the initramfs. Exit status: 0 all guest tests
+# passed, 1 a guest test failed (or the guest did not finish), 77 skipped (a tool or the kernel package
+# is unavailable, e.g. offline or no arm64 apt architecture) -- ctest treats 77 as "skipped"
+# (SKIP_RETURN_CODE).
 set -uo pipefail
 
 skip() { echo "SKIP: $*"; exit 77; }
@@ -18,29 +19,60 @@ die() { echo "FAIL: $*"; exit 1; }
 arch=$1; work=$2; shift 2
 tests=()
 for t in "$@"; do tests+=("$(realpath "$t")"); done
-[ "$arch" = x86_64 ] || skip "arch $arch is not supported by this harness yet"
+case "$arch" in
+  x86_64)
+    qemu=qemu-system-x86_64; qemu_pkg=qemu-system-x86; flavour=amd64; apt_arch=""
+    mods=(vcan can-raw vivid parport_pc spi-lm70llp)
+    qemu_args=(-accel tcg,thread=multi -cpu max -smp 2 -m 512M
+               -chardev file,id=pp,path=parport.out -parallel chardev:pp)
+    console=ttyS0 ;;
+  aarch64)
+    qemu=qemu-system-aarch64; qemu_pkg=qemu-system-arm; flavour=arm64; apt_arch=":arm64"
+    mods=(vcan can-raw vivid)
+    qemu_args=(-M virt -cpu cortex-a72 -accel tcg,thread=multi -smp 2 -m 512M)
+    console=ttyAMA0 ;;
+  *) skip "arch $arch is not supported by this harness" ;;
+esac
 
-for tool in qemu-system-x86_64 busybox depmod modprobe cpio gzip dpkg-deb apt-cache; do
+for tool in "$qemu" depmod modprobe cpio gzip dpkg-deb apt-cache apt-get; do
   command -v "$tool" >/dev/null 2>&1 || PATH="$PATH:/sbin:/usr/sbin" command -v "$tool" >/dev/null 2>&1 ||
-    skip "$tool not found (./plv.sh setup installs qemu-system-x86 busybox-static kmod cpio)"
+    skip "$tool not found (./plv.sh setup installs $qemu_pkg busybox-static kmod cpio)"
 done
 export PATH="$PATH:/sbin:/usr/sbin"
-busybox_bin=$(command -v busybox)
-file -L "$busybox_bin" 2>/dev/null | grep -q "statically linked" ||
-  ldd "$busybox_bin" 2>&1 | grep -q "not a dynamic" || skip "busybox is not statically linked (install busybox-static)"
 
 mkdir -p "$work" || die "cannot create $work"
 cd "$work" || die "cannot enter $work"
 
-# The kernel: the version linux-image-amd64 depends on, fetched as a .deb (never installed).
-deb=$(ls linux-image-*-amd64_*.deb 2>/dev/null | head -n 1)
+fetch() {  # fetch PATTERN PACKAGE: a .deb matching PATTERN in WORKDIR, else apt-get download PACKAGE
+  local f
+  f=$(ls $1 2>/dev/null | head -n 1)
+  if [ -z "$f" ]; then
+    echo "fetching $2 with apt-get download" >&2
+    apt-get download "$2" >download.log 2>&1 || return 1
+    f=$(ls $1 2>/dev/null | head -n 1)
+  fi
+  [ -n "$f" ] && echo "$f"
+}
+
+# Static busybox for the guest: the host's for x86_64, the arm64 package's for aarch64.
+if [ "$arch" = x86_64 ]; then
+  busybox_bin=$(command -v busybox) || skip "busybox not found (install busybox-static)"
+  file -L "$busybox_bin" 2>/dev/null | grep -q "statically linked" ||
+    ldd "$busybox_bin" 2>&1 | grep -q "not a dynamic" || skip "busybox is not statically linked (install busybox-static)"
+else
+  bdeb=$(fetch 'busybox-static_*_arm64.deb' "busybox-static:arm64") ||
+    skip "cannot download busybox-static:arm64 (dpkg --add-architecture arm64 && apt-get update?): $(tail -n 1 download.log)"
+  rm -rf bbroot && dpkg-deb -x "$bdeb" bbroot || die "dpkg-deb -x $bdeb failed"
+  busybox_bin=$PWD/bbroot/bin/busybox
+fi
+
+# The kernel: the version linux-image-$flavour depends on, fetched as a .deb (never installed).
+deb=$(ls linux-image-*-${flavour}_*.deb 2>/dev/null | head -n 1)
 if [ -z "$deb" ]; then
-  pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | grep -o 'linux-image-[0-9][^ ]*-amd64' | head -n 1)
-  [ -n "$pkg" ] || skip "apt-cache does not know linux-image-amd64 (run apt-get update)"
-  echo "fetching $pkg with apt-get download"
-  apt-get download "$pkg" >download.log 2>&1 || skip "cannot download $pkg (offline?): $(tail -n 1 download.log)"
-  deb=$(ls linux-image-*-amd64_*.deb 2>/dev/null | head -n 1)
-  [ -n "$deb" ] || skip "apt-get download produced no .deb"
+  pkg=$(apt-cache depends "linux-image-${flavour}${apt_arch}" 2>/dev/null | grep -o "linux-image-[0-9][^ :]*-${flavour}" | head -n 1)
+  [ -n "$pkg" ] || skip "apt-cache does not know linux-image-${flavour}${apt_arch} (apt-get update; arm64: dpkg --add-architecture arm64)"
+  deb=$(fetch "linux-image-*-${flavour}_*.deb" "${pkg}${apt_arch}") ||
+    skip "cannot download ${pkg}${apt_arch} (offline?): $(tail -n 1 download.log)"
 fi
 if [ ! -f kroot/.unpacked ] || [ "$(cat kroot/.unpacked)" != "$deb" ]; then
   rm -rf kroot
@@ -53,7 +85,6 @@ vmlinuz=kroot/boot/vmlinuz-$kver
 [ -f kroot/lib/modules/$kver/modules.dep ] || depmod -b kroot "$kver" || die "depmod failed"
 
 # Modules and their dependencies, in load order.
-mods=(vcan can-raw vivid parport_pc spi-lm70llp)
 modprobe -a -d kroot -S "$kver" --show-depends "${mods[@]}" >modules.order 2>modprobe.err ||
   die "modprobe --show-depends: $(cat modprobe.err)"
 
@@ -102,12 +133,10 @@ INIT
 chmod +x initrd/init
 (cd initrd && find . | cpio -o -H newc --quiet | gzip -1) >initrd.img || die "cpio failed"
 
-echo "booting $kver under qemu-system-x86_64 (TCG)"
+echo "booting $kver under $qemu (TCG)"
 start=$(date +%s)
-timeout 150 qemu-system-x86_64 -accel tcg,thread=multi -cpu max -smp 2 -m 512M -nographic -no-reboot \
-  -kernel "$vmlinuz" -initrd initrd.img -net none \
-  -chardev file,id=pp,path=parport.out -parallel chardev:pp \
-  -append "console=ttyS0 quiet loglevel=4 panic=-1 rdinit=/init" >guest.log 2>&1
+timeout 150 "$qemu" "${qemu_args[@]}" -nographic -no-reboot -kernel "$vmlinuz" -initrd initrd.img -net none \
+  -append "console=$console quiet loglevel=4 panic=-1 rdinit=/init" >guest.log 2>&1
 qrc=$?
 cat guest.log
 echo "qemu exit $qrc after $(( $(date +%s) - start )) s"
