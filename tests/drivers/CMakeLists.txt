@@ -5,6 +5,8 @@ plv_add_test(test_drivers_can SOURCES test_can_imu_protocol.cpp test_can_imu_sou
              LIBS plv::can_imu TIMEOUT 120)
 plv_add_test(test_drivers_adis16448 SOURCES test_adis16448.cpp adis16448_model.cpp LIBS plv::spi_imu TIMEOUT 120)
 plv_add_test(test_drivers_v4l2 SOURCES test_v4l2.cpp LIBS plv::v4l2_camera TIMEOUT 120)
+plv_add_test(test_drivers_no_alloc SOURCES test_no_alloc.cpp adis16448_model.cpp
+             LIBS plv::can_imu plv::spi_imu plv::alloc_counter TIMEOUT 120)
 
 # Kernel tests in a QEMU guest (non-sanitizer builds; x86_64 natively, aarch64 in the cross build):
 # one static test binary with the driver sources compiled in (not linked from the -march=native
