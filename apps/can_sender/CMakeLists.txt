@@ -2,3 +2,4 @@
 add_executable(plv_can_imu_sender plv_can_imu_sender.cpp)
 plv_set_warnings(plv_can_imu_sender)
 target_link_libraries(plv_can_imu_sender PRIVATE plv::can_imu)
+set_target_properties(plv_can_imu_sender PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/apps)

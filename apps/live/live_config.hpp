@@ -1,0 +1,33 @@
+#pragma once
+// plv_live's configuration file: a small YAML subset (two levels of "key: value", '#' comments,
+// optional quotes). Unknown keys, malformed lines and out-of-range values are errors naming file:line
+// or the key.
+#include <map>
+#include <string>
+
+#include "plv/drivers/adis16448.hpp"
+#include "plv/drivers/can_imu_source.hpp"
+#include "plv/drivers/spidev_transport.hpp"
+#include "plv/drivers/v4l2_camera.hpp"
+
+namespace plv::live {
+
+enum class ImuKind { kCan, kAdis16448 };
+
+struct LiveConfig {
+  drivers::V4l2Config camera;
+  std::string camera_calibration;  ///< Kalibr/EuRoC-style cam0 sensor.yaml, copied into the recording
+  ImuKind imu = ImuKind::kCan;
+  drivers::CanImuConfig can;
+  drivers::SpidevConfig spi;
+  drivers::Adis16448Config adis;
+  std::string imu_calibration;  ///< imu0 sensor.yaml
+  std::string record_path;      ///< empty: do not record
+  double duration_s = 10.0;
+};
+
+/// Parses `text` (from `name`, used in messages). Returns false with *error on any problem.
+bool parse_live_config(const std::string& text, const std::string& name, LiveConfig* out, std::string* error);
+bool load_live_config(const std::string& path, LiveConfig* out, std::string* error);
+
+}  // namespace plv::live

@@ -1,0 +1,155 @@
+// plv_live's YAML configuration (every malformed input a file:line error) and the ASL recorder
+// (layout, exact round trip of the IMU rows, refusal to overwrite).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "asl_recorder.hpp"
+#include "live_config.hpp"
+
+namespace {
+using namespace plv::live;
+
+const char* kGood = R"(# live rig
+camera:
+  device: /dev/video2
+  width: 752
+  height: 480
+  fps: 20
+  format: Y10
+  exposure_us: 2000   # 2 ms
+imu:
+  type: adis16448
+  spi_device: "/dev/spidev1.0"
+  rate_hz: 400
+record:
+  path: /tmp/run
+run:
+  duration_s: 3.5
+)";
+
+TEST(LiveConfig, ReadsAllSections) {
+  LiveConfig c;
+  std::string err;
+  ASSERT_TRUE(parse_live_config(kGood, "good.yaml", &c, &err)) << err;
+  EXPECT_EQ(c.camera.device, "/dev/video2");
+  EXPECT_EQ(c.camera.width, 752U);
+  EXPECT_EQ(c.camera.n_formats, 1U);
+  EXPECT_EQ(c.camera.formats[0], plv::drivers::v4l2::PixelFormat::kY10);
+  EXPECT_EQ(c.camera.exposure_ns, 2'000'000);
+  EXPECT_EQ(c.imu, ImuKind::kAdis16448);
+  EXPECT_EQ(c.spi.path, "/dev/spidev1.0");
+  EXPECT_EQ(c.adis.poll_period_ns, 2'500'000);
+  EXPECT_EQ(c.record_path, "/tmp/run");
+  EXPECT_DOUBLE_EQ(c.duration_s, 3.5);
+}
+
+TEST(LiveConfig, ErrorsNameFileLineAndKey) {
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"camera:\n  widht: 10\n", "bad.yaml:2: unknown key 'camera.widht'"},
+      {"camera:\n  width: ten\n", "bad.yaml:2: camera.width: expected a number"},
+      {"camera:\n  width: 0\n", "camera.width: expected a number in [1, 16384]"},
+      {"camera:\n  format: RGB3\n", "camera.format: expected GREY, Y10, YUYV or auto"},
+      {"imu:\n  type: serial\n", "imu.type: expected can or adis16448"},
+      {"imu:\n  fd: yes\n", "imu.fd: expected true or false"},
+      {"imu:\n  base_id: 0x800\n", "imu.base_id: expected a number"},
+      {"width: 5\n", "bad.yaml:1: top-level 'width' must be a section"},
+      {"  width: 5\n", "bad.yaml:1: indented key outside a section"},
+      {"camera:\n  just text\n", "bad.yaml:2: expected 'key: value'"},
+      {"camera:\n  width: 5\n  width: 6\n", "bad.yaml:3: 'camera.width' given twice"},
+  };
+  for (const Case& k : cases) {
+    LiveConfig c;
+    std::string err;
+    EXPECT_FALSE(parse_live_config(k.text, "bad.yaml", &c, &err)) << k.text;
+    EXPECT_NE(err.find(k.expect), std::string::npos) << "got: " << err << "\nfor: " << k.text;
+  }
+  LiveConfig c;
+  std::string err;
+  EXPECT_FALSE(load_live_config("/nonexistent/live.yaml", &c, &err));
+  EXPECT_NE(err.find("/nonexistent/live.yaml: cannot open"), std::string::npos) << err;
+}
+
+TEST(LiveConfig, FuzzedInputNeverCrashes) {
+  std::mt19937 rng(7);
+  const std::string alphabet = "camera:imu \n\t#\"'0x12.5-e_abcdefwidth";
+  int accepted = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string t = kGood;
+    for (int k = 0; k < 4; ++k) t[rng() % t.size()] = alphabet[rng() % alphabet.size()];
+    LiveConfig c;
+    std::string err;
+    if (parse_live_config(t, "fuzz.yaml", &c, &err)) {
+      ++accepted;
+    } else {
+      EXPECT_EQ(err.rfind("fuzz.yaml:", 0), 0U) << err;
+    }
+  }
+  EXPECT_LT(accepted, 3000);
+}
+
+bool fake_png(const std::string& path, const std::uint8_t* grey, std::uint32_t w, std::uint32_t h, std::string* error) {
+  std::ofstream f(path, std::ios::binary);
+  f.write(reinterpret_cast<const char*>(grey), static_cast<std::streamsize>(w) * h);
+  if (!f) *error = path + ": write failed";
+  return static_cast<bool>(f);
+}
+
+std::string read_all(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(AslRecorder, WritesTheAslLayoutExactly) {
+  char tmpl[] = "/tmp/plv_live_testXXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::string root = tmpl;
+  std::string err;
+  auto rec = AslRecorder::create(root, fake_png, "", "", &err);
+  ASSERT_NE(rec, nullptr) << err;
+  plv::platform::ImuSample s;
+  s.stamp_ns = 1403636579758555392;
+  s.gyro_rad_s = {0.1, -1.0 / 3.0, 2e-9};
+  s.accel_m_s2 = {9.80665, 0.0, -1e300};
+  ASSERT_TRUE(rec->add_imu(s, &err)) << err;
+  const std::uint8_t px[6] = {1, 2, 3, 4, 5, 6};
+  plv::platform::ImageMeta m{1403636579763555584, 3, 2, 3, 7};
+  ASSERT_TRUE(rec->add_image(m, px, &err)) << err;
+  m.stride = 4;
+  EXPECT_FALSE(rec->add_image(m, px, &err));
+  ASSERT_TRUE(rec->finish(&err)) << err;
+  const std::string imu = read_all(root + "/mav0/imu0/data.csv");
+  const std::string cam = read_all(root + "/mav0/cam0/data.csv");
+  EXPECT_EQ(cam, "#timestamp [ns],filename\n1403636579763555584,1403636579763555584.png\n");
+  EXPECT_EQ(read_all(root + "/mav0/cam0/data/1403636579763555584.png"), std::string("\1\2\3\4\5\6"));
+  // The IMU row parses back to the very same doubles.
+  const std::string row = imu.substr(imu.find('\n') + 1);
+  long long t = 0;
+  double v[6];
+  ASSERT_EQ(std::sscanf(row.c_str(), "%lld,%lf,%lf,%lf,%lf,%lf,%lf", &t, &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]), 7);
+  EXPECT_EQ(t, s.stamp_ns);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(v[i], s.gyro_rad_s[i]);
+    EXPECT_EQ(v[3 + i], s.accel_m_s2[i]);
+  }
+  // Never overwrites a recording.
+  EXPECT_EQ(AslRecorder::create(root, fake_png, "", "", &err), nullptr);
+  EXPECT_NE(err.find("exists already"), std::string::npos) << err;
+  EXPECT_EQ(AslRecorder::create(root + "/other", fake_png, "/nonexistent/cam.yaml", "", &err), nullptr);
+  EXPECT_NE(err.find("cannot open calibration file"), std::string::npos) << err;
+  std::system(("rm -rf " + root).c_str());
+}
+
+}  // namespace
