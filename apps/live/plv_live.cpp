@@ -13,8 +13,6 @@
 #include <cstring>
 #include <ctime>
 #include <memory>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,6 +22,7 @@
 #include "plv/platform/buffer_pool.hpp"
 #include "plv/platform/histogram.hpp"
 #include "plv/platform/spsc_ring.hpp"
+#include "png_writer.hpp"
 
 namespace {
 
@@ -32,19 +31,6 @@ using plv::platform::SourceStatus;
 
 std::atomic<bool> g_stop{false};
 void on_signal(int /*sig*/) { g_stop.store(true); }
-
-bool write_png(const std::string& path, const std::uint8_t* grey, std::uint32_t w, std::uint32_t h,
-               std::string* error) {
-  const cv::Mat img(static_cast<int>(h), static_cast<int>(w), CV_8UC1, const_cast<std::uint8_t*>(grey));
-  try {
-    if (cv::imwrite(path, img)) return true;
-  } catch (const cv::Exception& e) {
-    *error = path + ": " + e.what();
-    return false;
-  }
-  *error = path + ": cv::imwrite failed";
-  return false;
-}
 
 void print_latency(const char* what, const plv::platform::LatencyHistogram& h) {
   if (h.count() == 0) {
@@ -101,7 +87,8 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<plv::live::AslRecorder> rec;
   if (!cfg.record_path.empty()) {
-    rec = plv::live::AslRecorder::create(cfg.record_path, write_png, cfg.camera_calibration, cfg.imu_calibration, &err);
+    rec = plv::live::AslRecorder::create(cfg.record_path, plv::live::write_grey_png, cfg.camera_calibration,
+                                         cfg.imu_calibration, &err);
     if (!rec) {
       std::fprintf(stderr, "error: %s\n", err.c_str());
       return 1;
@@ -171,7 +158,9 @@ int main(int argc, char** argv) {
       if (rec && !rec->add_imu(s, &err)) failed = true;
     }
     plv::platform::FrameInfo f;
-    while (pool->try_take(f)) {
+    // At most two images per pass, so a slow disk shows as pool starvation (counted), never as a
+    // main loop that stops checking the time.
+    for (int k = 0; k < 2 && pool->try_take(f); ++k) {
       cam_lat.record(Clock::now() - f.stamp_ns);
       plv::platform::ImageMeta m{f.stamp_ns, f.width, f.height, f.stride, f.sequence};
       if (rec && !rec->add_image(m, pool->data(f.index), &err)) failed = true;

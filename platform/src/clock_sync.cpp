@@ -59,6 +59,7 @@ ClockSync::ClockSync(const ClockSyncConfig& config) : cfg_(config) {
   cfg_.bucket_ns = std::max<TimeNs>(cfg_.bucket_ns, 0);
   cfg_.max_abs_skew = std::fabs(cfg_.max_abs_skew);
   cfg_.reset_after_outliers = std::max<std::uint32_t>(cfg_.reset_after_outliers, 1);
+  cfg_.confirm_below_after = std::max<std::uint32_t>(cfg_.confirm_below_after, 1);
 }
 
 void ClockSync::reset() {
@@ -66,7 +67,8 @@ void ClockSync::reset() {
   count_ = 0;
   have_pending_ = false;
   have_last_ = false;
-  outlier_run_ = 0;
+  below_run_ = 0;
+  backward_run_ = 0;
   accepted_since_reset_ = 0;
   have_model_ = false;
   skew_estimated_ = false;
@@ -96,29 +98,36 @@ void ClockSync::push_window(const Point& p) {
 }
 
 bool ClockSync::add(TimeNs device_ns, TimeNs host_ns) {
+  last_rejection_ = Rejection::kNone;
   TimeNs y = 0;
   if (__builtin_sub_overflow(host_ns, device_ns, &y)) {
     ++stats_.outliers;
+    last_rejection_ = Rejection::kOutlier;
     return false;
   }
-  // A point inconsistent with the current estimate (device time going backwards, or arriving far
-  // earlier than the minimum-delay line allows) is rejected; a run of them means the device clock
+  // Device time going backwards: a run of reset_after_outliers such points means the device clock
   // stepped (reset, counter reload), and the estimator restarts from the newest point.
-  bool inconsistent = false;
   if (have_last_ && device_ns <= last_d_) {
     ++stats_.non_monotonic;
-    inconsistent = true;
-  } else if (have_model_ && accepted_since_reset_ >= cfg_.outlier_min_points &&
-             host_ns < line_host(device_ns) - cfg_.outlier_below_ns) {
-    ++stats_.outliers;
-    inconsistent = true;
-  }
-  if (inconsistent) {
-    if (++outlier_run_ < cfg_.reset_after_outliers) return false;
+    last_rejection_ = Rejection::kNonMonotonic;
+    below_run_ = 0;
+    if (++backward_run_ < cfg_.reset_after_outliers) return false;
     reset();
     ++stats_.resets;
+  } else if (have_model_ && accepted_since_reset_ >= cfg_.outlier_min_points &&
+             host_ns < line_host(device_ns) - cfg_.outlier_below_ns) {
+    // Far earlier than the minimum-delay line allows: an isolated point is a bogus stamp; a run of
+    // confirm_below_after of them means the line sat too high (it rested on delayed points) or the
+    // device clock jumped ahead, and the newest point is taken.
+    ++stats_.outliers;
+    if (++below_run_ < cfg_.confirm_below_after) {
+      last_rejection_ = Rejection::kOutlier;
+      return false;
+    }
+    ++stats_.floor_shifts;
   }
-  outlier_run_ = 0;
+  below_run_ = 0;
+  backward_run_ = 0;
   have_last_ = true;
   last_d_ = device_ns;
   ++stats_.accepted;

@@ -36,8 +36,36 @@ if(_plv_qemu_arch)
   endif()
   target_link_libraries(test_drivers_kernel PRIVATE GTest::gtest GTest::gtest_main)
   target_link_options(test_drivers_kernel PRIVATE -static)
+  # plv_live and plv_can_imu_sender, static, for the end-to-end script (qemu/e2e_live.sh).
+  set(_app ${PROJECT_SOURCE_DIR}/apps)
+  add_executable(plv_live_guest ${_app}/live/plv_live.cpp ${_app}/live/live_config.cpp ${_app}/live/asl_recorder.cpp
+    ${_app}/live/png_writer.cpp
+    ${_drv}/v4l2/src/frame_convert.cpp ${_drv}/v4l2/src/v4l2_camera.cpp
+    ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp
+    ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/histogram.cpp)
+  add_executable(plv_can_imu_sender_guest ${_app}/can_sender/plv_can_imu_sender.cpp
+    ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_sender.cpp)
+  foreach(_t plv_live_guest plv_can_imu_sender_guest)
+    plv_set_warnings(${_t})
+    target_include_directories(${_t} PRIVATE ${_app}/live
+      ${_drv}/can/include ${_drv}/spi/include ${_drv}/v4l2/include ${_drv}/common/include
+      ${PROJECT_SOURCE_DIR}/platform/include)
+    if(_plv_qemu_arch STREQUAL x86_64)
+      target_compile_options(${_t} PRIVATE -march=x86-64 -mtune=generic)
+    endif()
+    find_package(Threads REQUIRED)
+    target_link_libraries(${_t} PRIVATE Threads::Threads)
+    target_link_options(${_t} PRIVATE -static)
+  endforeach()
+  set_target_properties(plv_live_guest PROPERTIES OUTPUT_NAME plv_live RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
+  set_target_properties(plv_can_imu_sender_guest PROPERTIES OUTPUT_NAME plv_can_imu_sender
+                        RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
   add_test(NAME drivers_qemu_${_plv_qemu_arch}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu/run_qemu.sh ${_plv_qemu_arch}
-                   ${CMAKE_BINARY_DIR}/qemu-${_plv_qemu_arch} $<TARGET_FILE:test_drivers_kernel>)
+                   ${CMAKE_BINARY_DIR}/qemu-${_plv_qemu_arch} $<TARGET_FILE:test_drivers_kernel>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/qemu/e2e_live.sh
+                   --support $<TARGET_FILE:plv_live_guest> $<TARGET_FILE:plv_can_imu_sender_guest>)
   set_tests_properties(drivers_qemu_${_plv_qemu_arch} PROPERTIES LABELS qemu SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()

@@ -9,9 +9,13 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "asl_recorder.hpp"
 #include "live_config.hpp"
+#include "png_writer.hpp"
 
 namespace {
 using namespace plv::live;
@@ -150,6 +154,31 @@ TEST(AslRecorder, WritesTheAslLayoutExactly) {
   EXPECT_EQ(AslRecorder::create(root + "/other", fake_png, "/nonexistent/cam.yaml", "", &err), nullptr);
   EXPECT_NE(err.find("cannot open calibration file"), std::string::npos) << err;
   std::system(("rm -rf " + root).c_str());
+}
+
+TEST(PngWriter, DecodesToTheSamePixels) {
+  char tmpl[] = "/tmp/plv_png_testXXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  // 400 x 300 = 120 300 raw bytes: two stored deflate blocks.
+  const std::uint32_t w = 400, h = 300;
+  std::vector<std::uint8_t> img(w * h);
+  std::mt19937 rng(3);
+  for (auto& p : img) p = static_cast<std::uint8_t>(rng());
+  const std::string path = std::string(tmpl) + "/a.png";
+  std::string err;
+  ASSERT_TRUE(write_grey_png(path, img.data(), w, h, &err)) << err;
+  const cv::Mat back = cv::imread(path, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(back.empty()) << "OpenCV could not decode " << path;
+  ASSERT_EQ(back.type(), CV_8UC1);
+  ASSERT_EQ(back.cols, static_cast<int>(w));
+  ASSERT_EQ(back.rows, static_cast<int>(h));
+  for (std::uint32_t y = 0; y < h; ++y) {
+    for (std::uint32_t x = 0; x < w; ++x) ASSERT_EQ(back.at<std::uint8_t>(y, x), img[y * w + x]) << x << "," << y;
+  }
+  EXPECT_FALSE(write_grey_png(std::string(tmpl) + "/no/such/dir.png", img.data(), w, h, &err));
+  EXPECT_NE(err.find("cannot create"), std::string::npos) << err;
+  EXPECT_FALSE(write_grey_png(path, img.data(), 0, h, &err));
+  std::system(("rm -rf " + std::string(tmpl)).c_str());
 }
 
 }  // namespace

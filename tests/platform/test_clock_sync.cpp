@@ -227,3 +227,27 @@ TEST(ClockSync, ADelayedFirstPointDoesNotRejectTheNext) {
   EXPECT_EQ(sync.to_host(100 * plv::platform::kNsPerMs), 100 * plv::platform::kNsPerMs);
 }
 }  // namespace
+
+namespace {
+TEST(ClockSync, ARunOfEarlyArrivalsLowersTheLineInsteadOfBeingDropped) {
+  // The first 40 points arrive 10 ms late (start-up load), then on time: after confirm_below_after
+  // points the lower floor is taken, without a reset, and the mapping follows it.
+  plv::platform::ClockSyncConfig c;
+  c.bucket_ns = 0;
+  plv::platform::ClockSync sync(c);
+  const plv::TimeNs ms = plv::platform::kNsPerMs;
+  plv::TimeNs d = 0;
+  for (int i = 0; i < 40; ++i, d += 5 * ms) ASSERT_TRUE(sync.add(d, d + 10 * ms));
+  int rejected = 0;
+  for (int i = 0; i < 40; ++i, d += 5 * ms) {
+    if (!sync.add(d, d)) {
+      ++rejected;
+      EXPECT_EQ(sync.last_rejection(), plv::platform::ClockSync::Rejection::kOutlier);
+    }
+  }
+  EXPECT_EQ(rejected, static_cast<int>(c.confirm_below_after) - 1);
+  EXPECT_EQ(sync.stats().floor_shifts, 1U);
+  EXPECT_EQ(sync.stats().resets, 0U);
+  EXPECT_EQ(sync.to_host(d), d);
+}
+}  // namespace

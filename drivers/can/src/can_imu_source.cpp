@@ -342,11 +342,16 @@ CanImuSource::Got CanImuSource::deliver(const canimu::WireSample& s, TimeNs rx_m
   }
   const TimeNs device_ns = device_us * 1000;
   if (!sync_.add(device_ns, rx_mono)) {
-    ++can_.sync_rejected;
-    ++stats_.dropped;
-    error_.set("CAN IMU on '%s': sample %lld has a device time inconsistent with the clock mapping",
-               cfg_.interface.c_str(), static_cast<long long>(seq));
-    return Got::kNothing;
+    // An implausibly early arrival only keeps the point out of the clock fit: the sample's own device
+    // time is fine and is mapped as usual. A device time that does not increase is not.
+    if (sync_.last_rejection() != platform::ClockSync::Rejection::kOutlier || !sync_.has_offset()) {
+      ++can_.sync_rejected;
+      ++stats_.dropped;
+      error_.set("CAN IMU on '%s': sample %lld has a device time that does not increase (dropped)",
+                 cfg_.interface.c_str(), static_cast<long long>(seq));
+      return Got::kNothing;
+    }
+    ++can_.sync_outliers;
   }
   TimeNs stamp = sync_.to_host(device_ns);
   if (stats_.delivered > 0 && stamp <= last_stamp_) stamp = last_stamp_ + 1;  // strictly increasing

@@ -3,7 +3,10 @@
 # devices the tests need: vcan (SocketCAN), vivid (V4L2) and, on x86_64, parport_pc + spi-lm70llp
 # (an SPI master on the emulated parallel port) with spidev bound to spi0.0.
 #
-#   run_qemu.sh ARCH WORKDIR TEST_BINARY...
+#   run_qemu.sh ARCH WORKDIR TEST... [--support FILE...]
+#
+# Each TEST (a static binary or a busybox sh script) is run in the guest; it passes with exit status 0.
+# Support files (programs the tests call) are copied to /opt in the guest.
 #
 # ARCH is x86_64 or aarch64 (QEMU virt board, cortex-a72; no SPI master there, so only vcan and vivid).
 # WORKDIR caches the kernel .deb, its unpacked tree and the initramfs. Exit status: 0 all guest tests
@@ -18,7 +21,12 @@ die() { echo "FAIL: $*"; exit 1; }
 [ $# -ge 3 ] || { echo "usage: $0 ARCH WORKDIR TEST_BINARY..."; exit 2; }
 arch=$1; work=$2; shift 2
 tests=()
-for t in "$@"; do tests+=("$(realpath "$t")"); done
+support=()
+dest=tests
+for t in "$@"; do
+  if [ "$t" = --support ]; then dest=support; continue; fi
+  if [ "$dest" = tests ]; then tests+=("$(realpath "$t")"); else support+=("$(realpath "$t")"); fi
+done
 case "$arch" in
   x86_64)
     qemu=qemu-system-x86_64; qemu_pkg=qemu-system-x86; flavour=amd64; apt_arch=""
@@ -88,7 +96,7 @@ vmlinuz=kroot/boot/vmlinuz-$kver
 modprobe -a -d kroot -S "$kver" --show-depends "${mods[@]}" >modules.order 2>modprobe.err ||
   die "modprobe --show-depends: $(cat modprobe.err)"
 
-rm -rf initrd && mkdir -p initrd/bin initrd/tests initrd/proc initrd/sys initrd/dev initrd/tmp initrd/mods
+rm -rf initrd && mkdir -p initrd/bin initrd/tests initrd/opt initrd/proc initrd/sys initrd/dev initrd/tmp initrd/mods
 cp "$busybox_bin" initrd/bin/busybox
 : >initrd/modules.list
 while read -r cmd path args; do
@@ -99,8 +107,12 @@ while read -r cmd path args; do
   echo "/mods/$base" >>initrd/modules.list
 done <modules.order
 for t in "${tests[@]}"; do
-  [ -x "$t" ] || die "test binary $t missing"
+  [ -x "$t" ] || die "test $t missing"
   cp "$t" initrd/tests/
+done
+for f in "${support[@]}"; do
+  [ -e "$f" ] || die "support file $f missing"
+  cp "$f" initrd/opt/
 done
 cat >initrd/init <<'INIT'
 #!/bin/busybox sh

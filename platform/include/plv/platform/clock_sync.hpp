@@ -56,15 +56,16 @@ struct ClockSyncConfig {
   TimeNs min_span_ns = 2 * kNsPerS;        ///< device-time span before the skew is estimated
   double max_abs_skew = 1e-3;              ///< a fitted |skew| above this is rejected (1000 ppm)
   TimeNs outlier_below_ns = 2 * kNsPerMs;  ///< a point this far below the line is an outlier
-  std::uint32_t reset_after_outliers = 8;  ///< this many outliers in a row: the device clock stepped
-  std::uint32_t outlier_min_points = 16;   ///< no outlier test before this many points (a young line
-                                           ///< rests on few points and may itself sit too high)
+  std::uint32_t reset_after_outliers = 8;  ///< device time backwards this many times in a row: reset
+  std::uint32_t confirm_below_after = 3;   ///< this many points in a row far below the line: accepted
+  std::uint32_t outlier_min_points = 16;   ///< no outlier test before this many points
   TimeNs known_min_delay_ns = 0;           ///< the transport's minimum delay, if known (subtracted)
 };
 
 struct ClockSyncStats {
   std::uint64_t accepted = 0;       ///< points used
   std::uint64_t outliers = 0;       ///< points far below the line (rejected)
+  std::uint64_t floor_shifts = 0;   ///< runs of points below the line accepted as a new delay floor
   std::uint64_t non_monotonic = 0;  ///< device time not after the previous point (rejected)
   std::uint64_t resets = 0;         ///< restarts after a device clock step
   std::uint64_t skew_rejected = 0;  ///< fits whose skew exceeded max_abs_skew
@@ -93,6 +94,10 @@ class ClockSync {
   double skew() const { return skew_; }
 
   const ClockSyncStats& stats() const { return stats_; }
+  /// Why the last add() returned false: an outlier (the device time itself may be fine: the arrival
+  /// was implausibly early) or a device time that did not increase.
+  enum class Rejection : std::uint8_t { kNone, kOutlier, kNonMonotonic };
+  Rejection last_rejection() const { return last_rejection_; }
   void reset();
 
  private:
@@ -117,7 +122,9 @@ class ClockSync {
   TimeNs bucket_start_ = 0;
   bool have_last_ = false;
   TimeNs last_d_ = 0;
-  std::uint32_t outlier_run_ = 0;
+  std::uint32_t below_run_ = 0;
+  std::uint32_t backward_run_ = 0;
+  Rejection last_rejection_ = Rejection::kNone;
   std::uint64_t accepted_since_reset_ = 0;
 
   bool have_model_ = false;

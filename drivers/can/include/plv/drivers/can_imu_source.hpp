@@ -42,7 +42,8 @@ struct CanImuStats {
   std::uint64_t error_frames = 0;       ///< controller error frames (reported in last_error)
   std::uint64_t incomplete_groups = 0;  ///< classic samples missing a frame
   std::uint64_t flagged = 0;            ///< samples the device marked saturated / faulty
-  std::uint64_t sync_rejected = 0;      ///< samples whose device time ClockSync rejected
+  std::uint64_t sync_rejected = 0;      ///< samples dropped: device time not increasing
+  std::uint64_t sync_outliers = 0;      ///< samples delivered whose arrival was kept out of the clock fit
   std::uint64_t sequence_gaps = 0;      ///< samples missing from the sequence counter
   std::uint64_t kernel_overflow = 0;    ///< frames the kernel dropped (SO_RXQ_OVFL)
   std::uint64_t no_rx_timestamp = 0;    ///< frames without a kernel stamp (the read time was used)
