@@ -77,7 +77,9 @@ void round_trip(bool fd) {
   ImuSample s;
   plv::TimeNs last = 0;
   const int n = 150;
+  std::uint64_t unstamped_at_half = 0;
   for (int i = 0; i < n; ++i) {
+    if (i == n / 2) unstamped_at_half = rx->can_stats().no_rx_timestamp;
     const plv::TimeNs sent = Clock::now();
     send_sample(*tx, sample(static_cast<std::uint16_t>(i)), fd);
     ASSERT_EQ(rx->read(&s, 200 * kNsPerMs), SourceStatus::kOk) << rx->last_error();
@@ -94,7 +96,11 @@ void round_trip(bool fd) {
   EXPECT_EQ(rx->stats().delivered, static_cast<std::uint64_t>(n));
   EXPECT_EQ(rx->stats().dropped, 0U);
   EXPECT_EQ(cs.unknown_id, 0U) << "CAN_RAW_FILTER let foreign frames through";
-  EXPECT_EQ(cs.no_rx_timestamp, 0U) << "SO_TIMESTAMPING gave no stamps";
+  // The kernel turns receive stamping on through deferred work (net_enable_timestamp), so the first
+  // frames after the first SO_TIMESTAMPING socket may come unstamped (counted, read time used);
+  // from then on every frame must carry a stamp.
+  EXPECT_LE(unstamped_at_half, 9U);
+  EXPECT_EQ(cs.no_rx_timestamp, unstamped_at_half) << "SO_TIMESTAMPING stopped stamping";
   EXPECT_EQ(cs.kernel_overflow, 0U);
   std::printf("  %s: %d samples, sync skew %.1f ppm\n", fd ? "CAN FD" : "classic", n, rx->clock_sync().skew() * 1e6);
 }
