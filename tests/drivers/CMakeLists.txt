@@ -1,3 +1,75 @@
+# drivers/: protocol decoders (fuzz-style), driver logic against fakes and device models. The *_kernel
+# tests need the real kernel's devices (vcan, vivid, spidev): on the host they skip themselves; the
+# QEMU target (qemu/) runs them inside a guest.
+plv_add_test(test_drivers_can SOURCES test_can_imu_protocol.cpp test_can_imu_source.cpp
+             LIBS plv::can_imu TIMEOUT 120)
+plv_add_test(test_drivers_adis16448 SOURCES test_adis16448.cpp adis16448_model.cpp LIBS plv::spi_imu TIMEOUT 120)
+plv_add_test(test_drivers_v4l2 SOURCES test_v4l2.cpp LIBS plv::v4l2_camera TIMEOUT 120)
+plv_add_test(test_drivers_no_alloc SOURCES test_no_alloc.cpp adis16448_model.cpp
+             LIBS plv::can_imu plv::spi_imu plv::alloc_counter TIMEOUT 120)
+
+# Kernel tests in a QEMU guest (non-sanitizer builds; x86_64 natively, aarch64 in the cross build):
+# one static test binary with the driver sources compiled in (not linked from the -march=native
+# libraries: the x86_64 TCG guest CPU has no AVX-512, so that binary targets baseline x86-64).
+set(_plv_qemu_arch "")
+if(NOT PLV_SANITIZE)
+  if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    set(_plv_qemu_arch x86_64)
+  elseif(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
+    set(_plv_qemu_arch aarch64)
+  endif()
+endif()
+if(_plv_qemu_arch)
+  set(_drv ${PROJECT_SOURCE_DIR}/drivers)
+  add_executable(test_drivers_kernel
+    kernel/test_can_kernel.cpp kernel/test_spi_kernel.cpp kernel/test_v4l2_kernel.cpp
+    ${_drv}/v4l2/src/frame_convert.cpp ${_drv}/v4l2/src/v4l2_camera.cpp
+    ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp ${_drv}/can/src/can_sender.cpp
+    ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp)
+  plv_set_warnings(test_drivers_kernel)
+  target_include_directories(test_drivers_kernel PRIVATE
+    ${_drv}/can/include ${_drv}/spi/include ${_drv}/v4l2/include ${_drv}/common/include
+    ${PROJECT_SOURCE_DIR}/platform/include)
+  if(_plv_qemu_arch STREQUAL x86_64)
+    target_compile_options(test_drivers_kernel PRIVATE -march=x86-64 -mtune=generic)
+  endif()
+  target_link_libraries(test_drivers_kernel PRIVATE GTest::gtest GTest::gtest_main)
+  target_link_options(test_drivers_kernel PRIVATE -static)
+  # plv_live and plv_can_imu_sender, static, for the end-to-end script (qemu/e2e_live.sh).
+  set(_app ${PROJECT_SOURCE_DIR}/apps)
+  add_executable(plv_live_guest ${_app}/live/plv_live.cpp ${_app}/live/live_config.cpp ${_app}/live/asl_recorder.cpp
+    ${_app}/live/png_writer.cpp
+    ${_drv}/v4l2/src/frame_convert.cpp ${_drv}/v4l2/src/v4l2_camera.cpp
+    ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp
+    ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/histogram.cpp)
+  add_executable(plv_can_imu_sender_guest ${_app}/can_sender/plv_can_imu_sender.cpp
+    ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_sender.cpp)
+  foreach(_t plv_live_guest plv_can_imu_sender_guest)
+    plv_set_warnings(${_t})
+    target_include_directories(${_t} PRIVATE ${_app}/live
+      ${_drv}/can/include ${_drv}/spi/include ${_drv}/v4l2/include ${_drv}/common/include
+      ${PROJECT_SOURCE_DIR}/platform/include)
+    if(_plv_qemu_arch STREQUAL x86_64)
+      target_compile_options(${_t} PRIVATE -march=x86-64 -mtune=generic)
+    endif()
+    find_package(Threads REQUIRED)
+    target_link_libraries(${_t} PRIVATE Threads::Threads)
+    target_link_options(${_t} PRIVATE -static)
+  endforeach()
+  set_target_properties(plv_live_guest PROPERTIES OUTPUT_NAME plv_live RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
+  set_target_properties(plv_can_imu_sender_guest PROPERTIES OUTPUT_NAME plv_can_imu_sender
+                        RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
+  add_test(NAME drivers_qemu_${_plv_qemu_arch}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu/run_qemu.sh ${_plv_qemu_arch}
+                   ${CMAKE_BINARY_DIR}/qemu-${_plv_qemu_arch} $<TARGET_FILE:test_drivers_kernel>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/qemu/e2e_live.sh
+                   --support $<TARGET_FILE:plv_live_guest> $<TARGET_FILE:plv_can_imu_sender_guest>)
+  set_tests_properties(drivers_qemu_${_plv_qemu_arch} PROPERTIES LABELS qemu SKIP_RETURN_CODE 77 TIMEOUT 240)
+endif()
+
 # Drivers (drivers/). The EuRoC replay driver is host only (it needs the front end and OpenCV).
 if(TARGET plv_drivers_euroc)
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)

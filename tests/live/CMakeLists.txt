@@ -1,0 +1,11 @@
+# apps/live: plv_live's configuration reader and ASL recorder (built only with the apps).
+if(NOT TARGET plv_live_lib)
+  return()
+endif()
+find_package(OpenCV QUIET COMPONENTS core imgcodecs)
+if(NOT OpenCV_FOUND)
+  message(STATUS "tests/live: OpenCV imgcodecs not found (used to decode the written PNGs), test_live skipped")
+  return()
+endif()
+plv_add_test(test_live SOURCES test_live.cpp LIBS plv_live_lib opencv_core opencv_imgcodecs TIMEOUT 120)
+target_include_directories(test_live SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
