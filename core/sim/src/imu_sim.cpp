@@ -11,6 +11,12 @@ void ideal_imu(const TrajectoryState& s, const Vec3& gravity_in_G, Vec3& w_I, Ve
 
 std::vector<ImuSample> simulate_imu(const CircleTrajectory& traj, const ImuSimConfig& cfg, TimeNs t0_ns, int count,
                                     Rng& noise_rng, Rng& walk_rng, std::vector<ImuBias>* biases) {
+  return simulate_imu([&traj](double t_s) { return traj.at(t_s); }, cfg, t0_ns, count, noise_rng, walk_rng, biases);
+}
+
+std::vector<ImuSample> simulate_imu(const std::function<TrajectoryState(double)>& truth, const ImuSimConfig& cfg,
+                                    TimeNs t0_ns, int count, Rng& noise_rng, Rng& walk_rng,
+                                    std::vector<ImuBias>* biases) {
   const TimeNs dt_ns = cfg.dt_ns();
   const double dt = ns_to_s(dt_ns);
   const double sg = cfg.noise.gyro_noise_density / std::sqrt(dt);
@@ -24,7 +30,7 @@ std::vector<ImuSample> simulate_imu(const CircleTrajectory& traj, const ImuSimCo
   Vec3 ba = cfg.b_a0;
   for (int k = 0; k < count; ++k) {
     const TimeNs dk = dt_ns * static_cast<TimeNs>(k);
-    const TrajectoryState s = traj.at(ns_to_s(dk));
+    const TrajectoryState s = truth(ns_to_s(dk));
     Vec3 w, f;
     ideal_imu(s, cfg.gravity_in_G, w, f);
     ImuSample& m = out[static_cast<std::size_t>(k)];

@@ -4,6 +4,7 @@
 //   a_k = R_G_I(t_k)^T (a_true(t_k) - g) + b_a,k + n_a,   n_a ~ N(0, sigma_a^2 / dt I)
 //   b_g,k+1 = b_g,k + N(0, sigma_wg^2 dt I),   b_a,k+1 = b_a,k + N(0, sigma_wa^2 dt I)
 // with the EuRoC ADIS16448 values (mav0/imu0/sensor.yaml) as defaults (plv::ImuNoise).
+#include <functional>
 #include <vector>
 
 #include "plv/estimator/imu.hpp"
@@ -39,5 +40,11 @@ void ideal_imu(const TrajectoryState& s, const Vec3& gravity_in_G, Vec3& w_I, Ve
 /// sample: gyro xyz then accel xyz), the bias walk from `walk_rng` (6 per sample, same order).
 std::vector<ImuSample> simulate_imu(const CircleTrajectory& traj, const ImuSimConfig& cfg, TimeNs t0_ns, int count,
                                     Rng& noise_rng, Rng& walk_rng, std::vector<ImuBias>* biases = nullptr);
+
+/// The same for any trajectory: `truth(t_s)` gives the state t_s seconds after the first sample
+/// (used by the image-level renderer, core/render, with its room trajectory).
+std::vector<ImuSample> simulate_imu(const std::function<TrajectoryState(double)>& truth, const ImuSimConfig& cfg,
+                                    TimeNs t0_ns, int count, Rng& noise_rng, Rng& walk_rng,
+                                    std::vector<ImuBias>* biases = nullptr);
 
 }  // namespace plv::sim

@@ -1,0 +1,39 @@
+// plv_render: writes a complete synthetic ASL / EuRoC folder, DIR/mav0 (docs/render.md).
+//
+//   plv_render --out DIR [--seconds S] [--seed N] [--threads T] [--force]
+//
+// Deterministic: the same arguments give the same bytes (any thread count). Prints what it wrote and
+// the time taken.
+#include <cstdio>
+#include <string>
+
+#include "plv/render/render_args.hpp"
+#include "plv/render/sequence.hpp"
+
+int main(int argc, char** argv) {
+  plv::render::RenderArgs args;
+  std::string err;
+  if (!plv::render::parse_render_args(argc, argv, &args, &err)) {
+    std::fprintf(stderr, "plv_render: %s\n%s", err.c_str(), plv::render::render_usage(argv[0]).c_str());
+    return 2;
+  }
+  if (args.help) {
+    std::fputs(plv::render::render_usage(argv[0]).c_str(), stdout);
+    return 0;
+  }
+  plv::render::SequenceConfig cfg;
+  cfg.seconds = args.seconds;
+  cfg.seed = args.seed;
+  cfg.threads = args.threads;
+  cfg.overwrite = args.force;
+  plv::render::SequenceStats st;
+  if (!plv::render::write_sequence(args.out, cfg, &st, &err)) {
+    std::fprintf(stderr, "plv_render: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("plv_render: wrote %s/mav0: %d frames (752x480, 20 Hz), %d IMU samples (200 Hz), seed %llu\n",
+              args.out.c_str(), st.frames, st.imu_samples, static_cast<unsigned long long>(cfg.seed));
+  std::printf("plv_render: %.3f s in all, images %.3f s (%.2f ms per frame, %d threads)\n", st.wall_s, st.images_wall_s,
+              1e3 * st.images_wall_s / st.frames, st.threads);
+  return 0;
+}
