@@ -1,5 +1,6 @@
 #include "plv/render/camera.hpp"
 
+#include <Eigen/SVD>
 #include <cmath>
 
 namespace plv::render {
@@ -55,6 +56,10 @@ Camera euroc_cam0() {
   c.R_I_C << 0.0148655429818, -0.999880929698, 0.00414029679422,  //
       0.999557249008, 0.0149672133247, 0.025715529948,            //
       -0.0257744366974, 0.00375618835797, 0.999660727178;
+  // The printed matrix is orthonormal to ~1e-12 only; use the nearest rotation (as the front end's
+  // sensor.yaml reader does), so R_G_C stays a rotation.
+  const Eigen::JacobiSVD<Mat3> svd(c.R_I_C, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  c.R_I_C = svd.matrixU() * svd.matrixV().transpose();
   c.p_C_in_I = Vec3(-0.0216401454975, -0.064676986768, 0.00981073058949);
   return c;
 }

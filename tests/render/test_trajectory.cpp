@@ -1,0 +1,145 @@
+// The room trajectory (exact derivatives, rest, smooth start, range of motion) and the IMU samples
+// derived from it (integrating them reproduces the ground truth).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "plv/estimator/so3.hpp"
+#include "plv/render/room_trajectory.hpp"
+#include "plv/render/scene.hpp"
+#include "plv/render/sequence.hpp"
+
+namespace plv::render {
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+
+TEST(RenderTrajectory, DerivativesMatchFiniteDifferences) {
+  const RoomTrajectory traj(7);
+  const double h = 1e-5;
+  for (const double t : {0.5, 1.3, 2.0, 2.49, 3.7, 11.1, 27.3}) {
+    const sim::TrajectoryState s = traj.at(t), sp = traj.at(t + h), sm = traj.at(t - h);
+    EXPECT_NEAR((s.v_I_in_G - (sp.p_I_in_G - sm.p_I_in_G) / (2 * h)).norm(), 0.0, 1e-7) << t;
+    EXPECT_NEAR((s.a_I_in_G - (sp.v_I_in_G - sm.v_I_in_G) / (2 * h)).norm(), 0.0, 1e-6) << t;
+    // dR/dt = R [w]x  =>  w = vee(R^T dR/dt).
+    const Mat3 W = s.R_G_I.transpose() * (sp.R_G_I - sm.R_G_I) / (2 * h);
+    EXPECT_NEAR((s.w_I - so3::vee(0.5 * (W - W.transpose()))).norm(), 0.0, 1e-7) << t;
+    EXPECT_NEAR((s.R_G_I.transpose() * s.R_G_I - Mat3::Identity()).norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(RenderTrajectory, RestsThenStartsSmoothly) {
+  RoomTrajectoryConfig cfg;
+  const RoomTrajectory traj(2, cfg);
+  const sim::TrajectoryState s0 = traj.at(0.0);
+  for (const double t : {0.1, 0.5, 0.999}) {
+    const sim::TrajectoryState s = traj.at(t);
+    EXPECT_EQ(s.p_I_in_G, s0.p_I_in_G);
+    EXPECT_EQ(s.R_G_I, s0.R_G_I);
+    EXPECT_EQ(s.v_I_in_G.norm(), 0.0);
+    EXPECT_EQ(s.a_I_in_G.norm(), 0.0);
+    EXPECT_EQ(s.w_I.norm(), 0.0);
+  }
+  // C2: acceleration continuous where the ramp starts and ends.
+  for (const double T : {cfg.rest_s, cfg.rest_s + cfg.ramp_s}) {
+    const double e = 1e-7;
+    EXPECT_NEAR((traj.at(T + e).a_I_in_G - traj.at(T - e).a_I_in_G).norm(), 0.0, 1e-5) << T;
+    EXPECT_NEAR((traj.at(T + e).w_I - traj.at(T - e).w_I).norm(), 0.0, 1e-6) << T;
+  }
+  EXPECT_GT(traj.at(cfg.rest_s + cfg.ramp_s + 0.5).v_I_in_G.norm(), 0.1);
+}
+
+TEST(RenderTrajectory, DynamicAndInsideTheFreeZone) {
+  const RoomSpec room;
+  for (const std::uint64_t seed : {1ULL, 2ULL, 3ULL, 12345ULL}) {
+    const RoomTrajectory traj(seed);
+    std::vector<double> speed;
+    double max_rate = 0.0, max_acc = 0.0;
+    for (double t = 3.0; t < 60.0; t += 0.01) {
+      const sim::TrajectoryState s = traj.at(t);
+      speed.push_back(s.v_I_in_G.norm());
+      max_rate = std::max(max_rate, s.w_I.norm());
+      max_acc = std::max(max_acc, s.a_I_in_G.norm());
+      EXPECT_LT(std::abs(s.p_I_in_G.x()), static_cast<double>(room.free_x) - 0.5) << seed << " " << t;
+      EXPECT_LT(std::abs(s.p_I_in_G.y()), static_cast<double>(room.free_y) - 0.5) << seed << " " << t;
+      EXPECT_GT(s.p_I_in_G.z(), static_cast<double>(room.free_z_floor) + 0.4);
+      EXPECT_LT(s.p_I_in_G.z(), static_cast<double>(room.hi.z()) - 1.0);
+    }
+    std::sort(speed.begin(), speed.end());
+    const double median = speed[speed.size() / 2];
+    EXPECT_GT(median, 0.5) << seed;
+    EXPECT_LT(median, 1.5) << seed;
+    EXPECT_GT(max_rate * kRadToDeg, 20.0) << seed;  // tens of degrees per second
+    EXPECT_LT(max_rate * kRadToDeg, 120.0) << seed;
+    EXPECT_LT(max_acc, 5.0) << seed;
+  }
+}
+
+// Integrate the IMU samples (trapezoidal on the rates and on the acceleration in G), with the true
+// biases removed, from the true state at sample k0 for n samples; the pose error at the end.
+void integrate(const SequenceData& d, std::size_t k0, std::size_t n, double* pos_err, double* rot_err_deg) {
+  const Vec3 g(0, 0, -9.81);
+  Mat3 R = d.truth[k0].R_G_I;
+  Vec3 v = d.truth[k0].v_I_in_G, p = d.truth[k0].p_I_in_G;
+  for (std::size_t k = k0; k < k0 + n; ++k) {
+    const double dt = ns_to_s(d.imu[k + 1].t_ns - d.imu[k].t_ns);
+    const Vec3 w0 = d.imu[k].gyro_rad_s - d.bias[k].b_g, w1 = d.imu[k + 1].gyro_rad_s - d.bias[k + 1].b_g;
+    const Vec3 f0 = d.imu[k].accel_m_s2 - d.bias[k].b_a, f1 = d.imu[k + 1].accel_m_s2 - d.bias[k + 1].b_a;
+    const Mat3 R1 = R * so3::Exp(0.5 * (w0 + w1) * dt);
+    const Vec3 a0 = R * f0 + g, a1 = R1 * f1 + g;
+    p += v * dt + (2.0 * a0 + a1) / 6.0 * dt * dt;
+    v += 0.5 * (a0 + a1) * dt;
+    R = R1;
+  }
+  const sim::TrajectoryState& s = d.truth[k0 + n];
+  *pos_err = (p - s.p_I_in_G).norm();
+  *rot_err_deg = so3::Log(R * s.R_G_I.transpose()).norm() * kRadToDeg;
+}
+
+TEST(RenderImu, IntegratingNoiseFreeSamplesReproducesTheTruth) {
+  SequenceConfig cfg;
+  cfg.seconds = 8.0;
+  cfg.seed = 5;
+  cfg.imu_white_noise = false;
+  cfg.imu_bias_walk = false;
+  SequenceData d;
+  std::string err;
+  ASSERT_TRUE(make_sequence_data(cfg, &d, &err)) << err;
+  ASSERT_EQ(d.imu.size(), 1601U);
+  // At rest the accelerometer reads -g rotated into the IMU frame, plus the bias.
+  const Vec3 f_rest = d.truth[0].R_G_I.transpose() * Vec3(0, 0, 9.81) + d.bias[0].b_a;
+  EXPECT_NEAR((d.imu[10].accel_m_s2 - f_rest).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((d.imu[10].gyro_rad_s - d.bias[0].b_g).norm(), 0.0, 1e-15);
+  EXPECT_GT(d.bias[0].b_g.norm(), 0.0);
+  double pe = 0, re = 0;
+  integrate(d, 0, 1600, &pe, &re);  // 8 s of open-loop dead reckoning
+  EXPECT_LT(pe, 0.02);
+  EXPECT_LT(re, 0.02);
+}
+
+TEST(RenderImu, NoisySamplesReproduceTheTruthWithinTheNoise) {
+  SequenceConfig cfg;
+  cfg.seconds = 4.0;
+  cfg.seed = 9;
+  SequenceData d;
+  std::string err;
+  ASSERT_TRUE(make_sequence_data(cfg, &d, &err)) << err;
+  double pe = 0, re = 0;
+  integrate(d, 200, 600, &pe, &re);  // 3 s while moving
+  // ADIS16448 white noise over 3 s: ~1e-3 rad of attitude and a few cm of position at most.
+  EXPECT_LT(pe, 0.1);
+  EXPECT_LT(re, 0.3);
+  // The noise is there and of the right size: per-sample accel noise sigma = 2e-3 * sqrt(200).
+  double ss = 0;
+  for (std::size_t k = 0; k < 180; ++k) {  // at rest
+    const Vec3 f = d.truth[k].R_G_I.transpose() * Vec3(0, 0, 9.81) + d.bias[k].b_a;
+    ss += (d.imu[k].accel_m_s2 - f).squaredNorm();
+  }
+  const double sigma = std::sqrt(ss / (3.0 * 180.0));
+  EXPECT_NEAR(sigma, 2e-3 * std::sqrt(200.0), 0.2 * 2e-3 * std::sqrt(200.0));
+}
+
+}  // namespace
+}  // namespace plv::render
