@@ -57,9 +57,9 @@ struct Piece {
 };
 constexpr int kMaxPieces = 5;
 
-inline int pieces(float a, float b, float c, float m, Piece* out) {
+inline int pieces(float a, float b, float c, float inv_c, float m, Piece* out) {
   int n = 0;
-  auto k = static_cast<std::int64_t>(std::floor(a / c));
+  auto k = static_cast<std::int64_t>(std::floor(a * inv_c));
   float start = static_cast<float>(k) * c;
   float x = a;
   while (x < b && n < kMaxPieces) {
@@ -82,9 +82,9 @@ inline int pieces(float a, float b, float c, float m, Piece* out) {
 }
 
 // Whether [a, b] lies in a single piece of the partition; if so, its cell and kind.
-inline bool single_piece(float a, float b, float c, float m, std::int64_t* cell, bool* mortar) {
-  const float k = std::floor(a / c);
-  if (std::floor(b / c) != k) return false;
+inline bool single_piece(float a, float b, float c, float inv_c, float m, std::int64_t* cell, bool* mortar) {
+  const float k = std::floor(a * inv_c);
+  if (std::floor(b * inv_c) != k) return false;
   const float fa = a - k * c, fb = b - k * c;
   if (fa >= m) {
     *mortar = false;
@@ -101,9 +101,9 @@ inline bool single_piece(float a, float b, float c, float m, std::int64_t* cell,
 
 inline float Material::cell_grey(std::int64_t i, std::int64_t j) const {
   if (pattern == Pattern::kChecker) return ((i + j) & 1) != 0 ? hi : lo;
-  const std::uint64_t h =
-      detail::mix64(detail::mix64(static_cast<std::uint64_t>(seed) ^ static_cast<std::uint64_t>(i) * 0x100000001B3ULL) ^
-                    static_cast<std::uint64_t>(j));
+  const std::uint64_t h = detail::mix64((static_cast<std::uint64_t>(seed) << 32U) ^
+                                        (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL) ^
+                                        (static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4FULL));
   const auto level = static_cast<float>(h >> 62U);  // 0..3
   return lo + (hi - lo) * level * (1.0F / 3.0F);
 }
@@ -113,22 +113,23 @@ inline float Material::filtered(float u, float v, float hu, float hv) const {
   const float min_h = 1e-4F;  // 0.1 mm, well above float resolution at room scale
   if (hu < min_h) hu = min_h;
   if (hv < min_h) hv = min_h;
+  const float iu = 1.0F / cell_u, iv = 1.0F / cell_v;
   // Fast path: the footprint inside one piece along both axes (most pixels).
   std::int64_t kv = 0, ku = 0;
   bool mv = false, mu = false;
-  if (detail::single_piece(v - hv, v + hv, cell_v, mortar, &kv, &mv)) {
+  if (detail::single_piece(v - hv, v + hv, cell_v, iv, mortar, &kv, &mv)) {
     if (mv) return shade * mortar_grey;
     const float shift = (kv & 1) != 0 ? row_shift * cell_u : 0.0F;
-    if (detail::single_piece(u - hu - shift, u + hu - shift, cell_u, mortar, &ku, &mu))
+    if (detail::single_piece(u - hu - shift, u + hu - shift, cell_u, iu, mortar, &ku, &mu))
       return shade * (mu ? mortar_grey : cell_grey(ku, kv));
   }
   detail::Piece pv[detail::kMaxPieces];
   detail::Piece pu[detail::kMaxPieces];
-  const int nv = detail::pieces(v - hv, v + hv, cell_v, mortar, pv);
+  const int nv = detail::pieces(v - hv, v + hv, cell_v, iv, mortar, pv);
   float sum = 0.0F, area = 0.0F;
   for (int a = 0; a < nv; ++a) {
     const float shift = (pv[a].cell & 1) != 0 ? row_shift * cell_u : 0.0F;
-    const int nu = detail::pieces(u - hu - shift, u + hu - shift, cell_u, mortar, pu);
+    const int nu = detail::pieces(u - hu - shift, u + hu - shift, cell_u, iu, mortar, pu);
     float row = 0.0F, row_length = 0.0F;
     for (int b = 0; b < nu; ++b) {
       const float g = (pv[a].mortar || pu[b].mortar) ? mortar_grey : cell_grey(pu[b].cell, pv[a].cell);
