@@ -1,5 +1,6 @@
 #include "plv/render/png.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstdio>
@@ -70,9 +71,12 @@ void encode_png_gray8(const std::uint8_t* pixels, int width, int height, std::ve
 
   start = out.size();
   begin_chunk(&out, "IDAT");
-  out.push_back(0x78);                            // zlib: deflate, 32 KiB window
-  out.push_back(0x01);                            // no preset dictionary, fastest; (0x78 << 8 | 0x01) % 31 == 0
-  std::uint32_t a = 1, b = 0;                     // Adler-32 of the raw stream
+  out.push_back(0x78);  // zlib: deflate, 32 KiB window
+  out.push_back(0x01);  // no preset dictionary, fastest; (0x78 << 8 | 0x01) % 31 == 0
+  // The raw stream (a filter byte 0 before each row) goes out in stored blocks of at most 65535 bytes;
+  // row pieces are copied whole.
+  std::uint32_t a = 1, b = 0;  // Adler-32 of the raw stream, reduced every 5552 bytes (zlib's NMAX)
+  std::uint32_t since_mod = 0;
   std::size_t remaining = raw, row = 0, col = 0;  // col 0 is the filter byte
   while (remaining > 0) {
     const std::size_t n = remaining < 65535 ? remaining : 65535;
@@ -84,17 +88,36 @@ void encode_png_gray8(const std::uint8_t* pixels, int width, int height, std::ve
     out.push_back(static_cast<std::uint8_t>(len >> 8U));
     out.push_back(static_cast<std::uint8_t>(nlen & 0xFFU));
     out.push_back(static_cast<std::uint8_t>(nlen >> 8U));
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint8_t byte = col == 0 ? 0 : pixels[row * W + col - 1];
-      out.push_back(byte);
-      a = (a + byte) % 65521U;
-      b = (b + a) % 65521U;
-      if (++col == W + 1) {
+    std::size_t k = 0;
+    while (k < n) {
+      std::size_t take = 1;
+      const std::uint8_t* src = nullptr;
+      if (col == 0) {
+        out.push_back(0);
+      } else {
+        take = std::min(n - k, W + 1 - col);
+        src = pixels + row * W + (col - 1);
+        out.insert(out.end(), src, src + take);
+      }
+      for (std::size_t i = 0; i < take; ++i) {
+        a += src != nullptr ? src[i] : 0U;
+        b += a;
+        if (++since_mod == 5552) {
+          a %= 65521U;
+          b %= 65521U;
+          since_mod = 0;
+        }
+      }
+      k += take;
+      col += take;
+      if (col == W + 1) {
         col = 0;
         ++row;
       }
     }
   }
+  a %= 65521U;
+  b %= 65521U;
   put32(&out, (b << 16U) | a);
   finish_chunk(&out, start);
 

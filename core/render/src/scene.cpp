@@ -72,9 +72,9 @@ Scene build_room_scene(std::uint64_t seed, const RoomSpec& spec) {
       mat(Pattern::kMosaic, 0.60F, 0.30F, 0.020F, 0.5F, 110, 190, 70, sd(2)),  // concrete block
       mat(Pattern::kChecker, 0.50F, 0.50F, 0.0F, 0.0F, 50, 190, 0, 0),         // floor tiles
       mat(Pattern::kMosaic, 0.60F, 0.60F, 0.040F, 0.0F, 185, 215, 90, sd(3)),  // ceiling panels
-      mat(Pattern::kMosaic, 0.45F, 0.35F, 0.050F, 0.0F, 60, 110, 30, sd(4)),   // panelled door
+      mat(Pattern::kMosaic, 0.45F, 0.35F, 0.050F, 0.0F, 30, 55, 15, sd(4)),    // panelled door, darker than walls
       mat(Pattern::kMosaic, 0.30F, 0.25F, 0.050F, 0.0F, 200, 245, 40, sd(5)),  // window panes, dark frames
-      mat(Pattern::kChecker, 0.20F, 0.20F, 0.0F, 0.0F, 40, 220, 0, 0),         // pillar
+      mat(Pattern::kMosaic, 0.25F, 0.25F, 0.0F, 0.0F, 195, 240, 0, sd(8)),     // pillar, lighter than walls
       mat(Pattern::kMosaic, 0.15F, 0.15F, 0.020F, 0.0F, 70, 200, 40, sd(6)),   // crate
       mat(Pattern::kMosaic, 0.10F, 0.10F, 0.0F, 0.0F, 20, 235, 0, sd(7)),      // poster
       mat(Pattern::kChecker, 1.0F, 1.0F, 0.0F, 0.0F, 45, 45, 45, 0),           // dark trim
