@@ -4,8 +4,11 @@
 //
 // Deterministic: the same arguments give the same bytes (any thread count). Prints what it wrote and
 // the time taken.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "plv/render/render_args.hpp"
 #include "plv/render/sequence.hpp"
@@ -33,7 +36,19 @@ int main(int argc, char** argv) {
   }
   std::printf("plv_render: wrote %s/mav0: %d frames (752x480, 20 Hz), %d IMU samples (200 Hz), seed %llu\n",
               args.out.c_str(), st.frames, st.imu_samples, static_cast<unsigned long long>(cfg.seed));
-  std::printf("plv_render: %.3f s in all, images %.3f s (%.2f ms per frame, %d threads)\n", st.wall_s, st.images_wall_s,
-              1e3 * st.images_wall_s / st.frames, st.threads);
+  std::printf("plv_render: wall time %.3f s in all, images %.3f s (%.2f ms per frame, %d threads)\n", st.wall_s,
+              st.images_wall_s, 1e3 * st.images_wall_s / st.frames, st.threads);
+  const auto pct = [](std::vector<double> v, double p) {
+    std::sort(v.begin(), v.end());
+    const auto i = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
+    return v[std::min(v.size() - 1, i > 0 ? i - 1 : 0)];
+  };
+  double sum = 0.0;
+  for (std::size_t k = 0; k < st.render_cpu_ms.size(); ++k) sum += st.render_cpu_ms[k] + st.png_cpu_ms[k];
+  std::printf(
+      "plv_render: thread CPU time per frame [ms]: render median %.2f p99 %.2f max %.2f, png median %.2f "
+      "p99 %.2f; images %.2f s CPU in all (%.2f s on %d idle cores)\n",
+      pct(st.render_cpu_ms, 50), pct(st.render_cpu_ms, 99), pct(st.render_cpu_ms, 100), pct(st.png_cpu_ms, 50),
+      pct(st.png_cpu_ms, 99), 1e-3 * sum, 1e-3 * sum / st.threads, st.threads);
   return 0;
 }

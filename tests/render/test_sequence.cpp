@@ -60,7 +60,7 @@ std::vector<std::string> split(const std::string& l) {
 
 SequenceConfig small(std::uint64_t seed, int threads) {
   SequenceConfig c;
-  c.seconds = 0.3;  // 6 frames
+  c.seconds = 0.15;  // 3 frames (tests also run under ASan and qemu)
   c.seed = seed;
   c.threads = threads;
   return c;
@@ -71,15 +71,15 @@ TEST(RenderSequence, WritesTheEurocLayoutAndFormats) {
   SequenceStats st;
   std::string err;
   ASSERT_TRUE(write_sequence(dir.string(), small(4, 2), &st, &err)) << err;
-  EXPECT_EQ(st.frames, 6);
-  EXPECT_EQ(st.imu_samples, 61);
+  EXPECT_EQ(st.frames, 3);
+  EXPECT_EQ(st.imu_samples, 31);
   const fs::path m = dir / "mav0";
   for (const char* f : {"body.yaml", "cam0/sensor.yaml", "imu0/sensor.yaml", "state_groundtruth_estimate0/sensor.yaml"})
     EXPECT_TRUE(fs::is_regular_file(m / f)) << f;
 
   // cam0/data.csv: EuRoC's header, CRLF, "<t>,<t>.png", monotonic at 50 ms, every file present.
   const std::vector<std::string> cam = lines(slurp(m / "cam0" / "data.csv"), true);
-  ASSERT_EQ(cam.size(), 7U);
+  ASSERT_EQ(cam.size(), 4U);
   EXPECT_EQ(cam[0], "#timestamp [ns],filename");
   long long prev = -1;
   for (std::size_t k = 1; k < cam.size(); ++k) {
@@ -97,11 +97,11 @@ TEST(RenderSequence, WritesTheEurocLayoutAndFormats) {
   }
   std::size_t n_png = 0;
   for (const auto& e : fs::directory_iterator(m / "cam0" / "data")) n_png += e.path().extension() == ".png" ? 1 : 0;
-  EXPECT_EQ(n_png, 6U);
+  EXPECT_EQ(n_png, 3U);
 
   // imu0/data.csv: EuRoC's header, 7 columns, 5 ms steps covering the frames.
   const std::vector<std::string> imu = lines(slurp(m / "imu0" / "data.csv"), false);
-  ASSERT_EQ(imu.size(), 62U);
+  ASSERT_EQ(imu.size(), 32U);
   EXPECT_EQ(imu[0],
             "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],"
             "a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]");
@@ -170,7 +170,7 @@ TEST(RenderSequence, SameSeedSameBytesWhateverTheThreads) {
   ASSERT_EQ(fa.size(), fc.size());
   int differing = 0;
   for (std::size_t i = 0; i < fa.size(); ++i) differing += fa[i].second != fc[i].second ? 1 : 0;
-  EXPECT_GE(differing, 8);
+  EXPECT_GE(differing, 6);  // 3 PNGs, imu0 and ground-truth data.csv, plv_render.yaml
   for (const auto& d : {a, b, c}) fs::remove_all(d);
 }
 
@@ -182,7 +182,7 @@ TEST(RenderSequence, RefusesToOverwriteUnlessAsked) {
   EXPECT_NE(err.find("already exists"), std::string::npos) << err;
   SequenceConfig c = small(1, 1);
   c.overwrite = true;
-  c.seconds = 0.1;
+  c.seconds = 0.1;  // 2 frames
   ASSERT_TRUE(write_sequence(dir.string(), c, nullptr, &err)) << err;
   std::size_t n_png = 0;
   for (const auto& e : fs::directory_iterator(dir / "mav0" / "cam0" / "data")) n_png += e.is_regular_file() ? 1 : 0;

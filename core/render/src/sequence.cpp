@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <mutex>
 #include <thread>
@@ -31,6 +32,12 @@ void put(std::string* s, TimeNs t) {
   char buf[24];
   const auto r = std::to_chars(buf, buf + sizeof buf, t);
   s->append(buf, r.ptr);
+}
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 bool write_text(const fs::path& path, const std::string& text, std::string* error) {
@@ -285,6 +292,7 @@ bool write_sequence(const std::string& out_dir, const SequenceConfig& c, Sequenc
   int err_frame = -1;
   std::string err_text;
   const fs::path img_dir = mav0 / "cam0" / "data";
+  std::vector<double> render_ms(data.frame_t_ns.size(), 0.0), png_ms(data.frame_t_ns.size(), 0.0);
   const auto worker = [&] {
     Workspace ws = renderer.make_workspace();
     std::vector<std::uint8_t> img(static_cast<std::size_t>(c.camera.width) * c.camera.height);
@@ -295,7 +303,9 @@ bool write_sequence(const std::string& out_dir, const SequenceConfig& c, Sequenc
       Mat3 R_G_C;
       Vec3 p_C;
       camera_pose(c.camera, data.truth[static_cast<std::size_t>(k) * data.imu_per_frame], &R_G_C, &p_C);
+      const double c0 = thread_cpu_ms();
       renderer.render(R_G_C, p_C, static_cast<std::uint64_t>(k), ws, img.data());
+      const double c1 = thread_cpu_ms();
       std::string name;
       put(&name, data.frame_t_ns[static_cast<std::size_t>(k)]);
       std::string e;
@@ -309,6 +319,8 @@ bool write_sequence(const std::string& out_dir, const SequenceConfig& c, Sequenc
         next.store(static_cast<int>(data.frame_t_ns.size()));
         return;
       }
+      render_ms[static_cast<std::size_t>(k)] = c1 - c0;
+      png_ms[static_cast<std::size_t>(k)] = thread_cpu_ms() - c1;
     }
   };
   std::vector<std::thread> pool;
@@ -326,6 +338,8 @@ bool write_sequence(const std::string& out_dir, const SequenceConfig& c, Sequenc
     stats->threads = threads;
     stats->wall_s = std::chrono::duration<double>(t_end - t_start).count();
     stats->images_wall_s = std::chrono::duration<double>(t_end - t_images).count();
+    stats->render_cpu_ms = std::move(render_ms);
+    stats->png_cpu_ms = std::move(png_ms);
   }
   return true;
 }

@@ -61,6 +61,8 @@ struct SequenceStats {
   int threads = 0;
   double wall_s = 0.0;         ///< everything, files included
   double images_wall_s = 0.0;  ///< rendering and writing the PNGs
+  /// Per frame, thread CPU time [ms] (insensitive to other processes): rendering, PNG encode + write.
+  std::vector<double> render_cpu_ms, png_cpu_ms;
 };
 
 /// Write the whole folder under out_dir. False with *error (naming the file or field) on failure.
