@@ -9,7 +9,7 @@ Vec2 Camera::distort(const Vec2& xn, Mat2* J) const {
   const double x = xn.x(), y = xn.y();
   const double r2 = x * x + y * y;
   const double s = 1.0 + k1 * r2 + k2 * r2 * r2;
-  const Vec2 xd(s * x + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x), s * y + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y);
+  Vec2 xd(s * x + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x), s * y + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y);
   if (J != nullptr) {
     const double ds = k1 + 2.0 * k2 * r2;  // ds/dr2; dr2/dx = 2x, dr2/dy = 2y
     (*J)(0, 0) = s + 2.0 * x * x * ds + 2.0 * p1 * y + 6.0 * p2 * x;

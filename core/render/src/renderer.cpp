@@ -112,7 +112,7 @@ Workspace Renderer::make_workspace() const {
 
 Vec3 Renderer::pixel_ray(int u, int v) const {
   const PixelRay& r = rays_[static_cast<std::size_t>(v) * cam_.width + u];
-  return Vec3(r.x, r.y, 1.0);
+  return Vec3(static_cast<double>(r.x), static_cast<double>(r.y), 1.0);
 }
 
 void Renderer::cull(const Frame& f, Workspace& ws) const {
