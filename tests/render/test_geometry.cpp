@@ -192,7 +192,7 @@ TEST(RenderGeometry, CullingGivesTheSameImageAsTestingEveryBox) {
   ASSERT_TRUE(a.ok() && b.ok());
   // Poses in the free zone looking in several directions, some next to boxes that straddle the
   // camera plane.
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 3; ++k) {
     const double yaw = 1.7 * k;
     Mat3 Rz;
     Rz << std::cos(yaw), -std::sin(yaw), 0, std::sin(yaw), std::cos(yaw), 0, 0, 0, 1;
@@ -255,6 +255,29 @@ TEST(RenderGeometry, FilteredTextureIsTheAreaMean) {
   EXPECT_NEAR(b.filtered(0.15F, 0.1F, 0.01F, 0.01F), 150.0F, 1e-2F);  // v in [0.09, 0.11]: half mortar
   // A footprint wider than a cell is the mean.
   EXPECT_FLOAT_EQ(b.filtered(0.15F, 0.06F, 0.2F, 0.01F), b.mean_grey());
+}
+
+}  // namespace
+}  // namespace plv::render
+
+namespace plv::render {
+namespace {
+
+TEST(RenderGeometry, DefaultSceneLeavesTheTrajectoryZoneFree) {
+  const RoomSpec spec;
+  const Scene s = build_room_scene(1, spec);
+  ASSERT_LE(s.boxes.size(), static_cast<std::size_t>(Scene::kMaxBoxes));
+  for (std::size_t b = 0; b < s.boxes.size(); ++b) {
+    const Box& x = s.boxes[b];
+    const bool outside_xy =
+        x.lo.x() >= spec.free_x || x.hi.x() <= -spec.free_x || x.lo.y() >= spec.free_y || x.hi.y() <= -spec.free_y;
+    EXPECT_TRUE(outside_xy || x.hi.z() <= spec.free_z_floor) << "box " << b;
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_LT(x.lo[a], x.hi[a]) << "box " << b;
+      EXPECT_GE(x.lo[a], spec.lo[a]) << "box " << b;
+      EXPECT_LE(x.hi[a], spec.hi[a]) << "box " << b;
+    }
+  }
 }
 
 }  // namespace

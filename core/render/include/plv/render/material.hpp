@@ -109,7 +109,7 @@ inline float Material::cell_grey(std::int64_t i, std::int64_t j) const {
 }
 
 inline float Material::filtered(float u, float v, float hu, float hv) const {
-  if (2.0F * hu >= cell_u || 2.0F * hv >= cell_v) return mean_grey();
+  if (!(2.0F * hu < cell_u) || !(2.0F * hv < cell_v)) return mean_grey();  // also NaN footprints
   const float min_h = 1e-4F;  // 0.1 mm, well above float resolution at room scale
   if (hu < min_h) hu = min_h;
   if (hv < min_h) hv = min_h;
