@@ -16,21 +16,40 @@ PKGS=(
   clang-format clang-tidy
 )
 
+# The aarch64 preset's OpenCV subset, from Debian multiarch (see ../shared/notes/platform-facts.md):
+# core, imgproc (LSD), video (KLT), the features2d/calib3d runtimes, zlib (the tests' PNG reader) and
+# GoogleTest. The full libopencv-dev:arm64 would replace the amd64 OpenCV, so only these, without
+# recommends. No contrib and no imgcodecs on arm64.
+ARM64_PKGS=(
+  libopencv-core-dev:arm64 libopencv-imgproc-dev:arm64 libopencv-video-dev:arm64
+  libopencv-features2d406:arm64 libopencv-calib3d406:arm64 zlib1g-dev:arm64 libgtest-dev:arm64
+)
+
 setup() {
-  local missing=()
-  for p in "${PKGS[@]}"; do
+  local missing=() sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  # arm64 as a foreign architecture (idempotent: skipped when already there).
+  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    echo "setup: dpkg --add-architecture arm64"
+    $sudo dpkg --add-architecture arm64
+  fi
+  for p in "${PKGS[@]}" "${ARM64_PKGS[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ "${#missing[@]}" -eq 0 ]; then
-    echo "setup: all ${#PKGS[@]} packages already installed"
+    echo "setup: all $((${#PKGS[@]} + ${#ARM64_PKGS[@]})) packages already installed"
     return 0
   fi
-  local sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo="sudo"
   echo "setup: installing ${missing[*]}"
   export DEBIAN_FRONTEND=noninteractive
   $sudo apt-get update -qq
-  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  # --no-remove: abort rather than let a conflict take the amd64 OpenCV away.
+  $sudo apt-get install -y -qq --no-install-recommends --no-remove "${missing[@]}"
+  # The arm64 subset must not have displaced the host's OpenCV (contrib included).
+  for p in libopencv-dev libopencv-contrib-dev; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
+      { echo "setup: $p is no longer installed" >&2; return 1; }
+  done
 }
 
 jobs() { nproc 2>/dev/null || echo 2; }
