@@ -53,8 +53,8 @@ struct Stats {
 };
 
 void print_stat(const char* name, const Stats& s, const char* unit) {
-  std::printf("  %-34s mean %8.3f  median %8.3f  p95 %8.3f  p99 %8.3f  max %8.3f %s  (n=%zu)\n", name, s.mean(),
-              s.pct(50), s.pct(95), s.pct(99), s.max(), unit, s.v.size());
+  std::printf("  %-34s mean %8.3f  median %8.3f  p90 %8.3f  p95 %8.3f  p99 %8.3f  max %8.3f %s  (n=%zu)\n", name,
+              s.mean(), s.pct(50), s.pct(90), s.pct(95), s.pct(99), s.max(), unit, s.v.size());
 }
 
 const plv::frontend::LineFeature* find_line(const FramePacket& p, std::uint64_t id) {
@@ -200,7 +200,19 @@ int main(int argc, char** argv) {
     else if (a == "--lsd-level")
       cfg.lines.level = std::atoi(next("a level").c_str());
     else if (a == "--max-lines")
-      cfg.lines.max_lines = std::atoi(next("a count").c_str());
+      cfg.tracks.max_lines = std::atoi(next("a count").c_str());
+    else if (a == "--lsd-quant")
+      cfg.lines.lsd_quant = std::atof(next("a bound").c_str());
+    else if (a == "--no-merge")
+      cfg.lines.merge_gap_px = -1.0;
+    else if (a == "--rematch-distance")
+      cfg.tracks.rematch_descriptor_distance = static_cast<float>(std::atof(next("a distance").c_str()));
+    else if (a == "--rematch-perp")
+      cfg.tracks.rematch_perp_px = std::atof(next("pixels").c_str());
+    else if (a == "--max-perp")
+      cfg.tracks.matcher.max_perp_px = std::atof(next("pixels").c_str());
+    else if (a == "--max-misses")
+      cfg.tracks.max_misses = std::atoi(next("a count").c_str());
     else if (a == "--min-length")
       cfg.lines.min_length_px = std::atof(next("pixels").c_str());
     else if (a == "--desc-samples")
@@ -218,8 +230,9 @@ int main(int argc, char** argv) {
           stderr,
           "usage: %s [--seq MAV0] [--no-prior] [--no-lines] [--no-vps] [--frames N] [--alloc-breakdown] [--png DIR "
           "--png-from A --png-to B]\n  tuning: --max-points N --klt-levels N --klt-window PX "
-          "--klt-iterations N --lsd-level L --max-lines N --min-length PX --desc-samples N "
-          "--vp-hypotheses N\n",
+          "--klt-iterations N --lsd-level L --lsd-quant Q --no-merge --max-misses N --rematch-distance D "
+          "--rematch-perp PX --max-perp PX --max-lines N --min-length PX "
+          "--desc-samples N --vp-hypotheses N\n",
           argv[0]);
       return 2;
     }
@@ -352,9 +365,12 @@ int main(int argc, char** argv) {
       draw(gray, p, s.cam, png_dir + name);
     }
   }
-  Stats plen, llen;
+  Stats plen, llen, llen_obs;
   for (const auto& kv : point_len) plen.add(kv.second);
-  for (const auto& kv : line_len) llen.add(kv.second);
+  for (const auto& kv : line_len) {
+    llen.add(kv.second);
+    for (int i = 0; i < kv.second; ++i) llen_obs.add(kv.second);  // once per observation
+  }
   std::printf("wall time per frame [ms], single thread, frames 1..%zu:\n", nf - 1);
   print_stat("points (pyramid, KLT, RANSAC, FAST)", t_pts, "ms");
   print_stat("lines (LSD, descriptor, matching)", t_lines, "ms");
@@ -370,12 +386,13 @@ int main(int argc, char** argv) {
   print_stat("points", n_pts, "");
   print_stat("points tracked from previous", n_tracked, "");
   print_stat("lines", n_lines, "");
-  print_stat("lines matched to previous", n_matched, "");
+  print_stat("lines continuing a track", n_matched, "");
   print_stat("VPs", n_vps, "");
   print_stat("lines with a VP", n_vp_lines, "");
-  std::printf("track lengths [frames], all tracks:\n");
+  std::printf("track lengths [frames observed], all tracks (and weighted by observations):\n");
   print_stat("point tracks", plen, "");
   print_stat("line tracks", llen, "");
+  print_stat("line track of each observation", llen_obs, "");
   std::printf("ground-truth consistency:\n");
   print_stat("point epipolar distance (b>2cm)", epi, "px");
   print_stat("point rotation residual (b<1mm)", rot_res, "px");

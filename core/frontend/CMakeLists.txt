@@ -18,6 +18,7 @@ add_library(plv_frontend STATIC
   src/line_detector.cpp
   src/line_descriptor.cpp
   src/line_matcher.cpp
+  src/line_tracker.cpp
   src/vanishing_points.cpp
   src/frontend.cpp
   src/estimator_adapter.cpp

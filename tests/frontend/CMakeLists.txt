@@ -9,7 +9,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 plv_add_test(test_frontend_camera SOURCES test_camera_model.cpp test_camera_yaml.cpp test_euroc_dataset.cpp
              LIBS plv::frontend opencv_calib3d)
 plv_add_test(test_frontend_units SOURCES test_point_tracker.cpp test_line_descriptor.cpp test_line_matcher.cpp
-             test_vanishing_points.cpp test_estimator_adapter.cpp LIBS plv::frontend)
+             test_vanishing_points.cpp test_estimator_adapter.cpp test_line_tracker.cpp LIBS plv::frontend)
 plv_add_test(test_frontend_no_alloc SOURCES test_no_alloc.cpp LIBS plv::frontend plv::alloc_counter)
 plv_add_test(test_frontend_euroc SOURCES test_euroc.cpp LIBS plv::frontend opencv_imgcodecs)
 # The real clips live next to the repository (../shared/data/euroc); tests skip when it is absent.

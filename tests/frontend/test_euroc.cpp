@@ -177,7 +177,7 @@ TEST_P(Euroc, LineCountsAndMatching) {
   int frames_30 = 0, frames_30_matched = 0;
   double frac_matched = 0;
   for (std::size_t k = 1; k < pk.size(); ++k) {
-    int matched = 0;
+    int matched = 0;  // lines continuing a track (seen before, possibly a few frames ago)
     for (int i = 0; i < pk[k]->num_lines; ++i) matched += pk[k]->lines[i].age >= 2;
     frames_30 += pk[k]->num_lines >= 30;
     frames_30_matched += matched >= 30;
@@ -189,6 +189,34 @@ TEST_P(Euroc, LineCountsAndMatching) {
   EXPECT_GE(frames_30 / n, 0.95) << "frames with >= 30 lines";
   EXPECT_GE(frames_30_matched / n, 0.9) << "frames with >= 30 lines matched to the previous frame";
   EXPECT_GE(frac_matched / n, 0.6) << "mean fraction of lines matched to the previous frame";
+  // Track lengths [frames observed]: per track, and per observation (the length of the track each
+  // line of each frame belongs to: what the estimator sees). Lines on a track must not repeat an id
+  // within a frame, and ages count observations.
+  std::map<std::uint64_t, int> len, last_age;
+  for (std::size_t k = 0; k < pk.size(); ++k) {
+    for (int i = 0; i < pk[k]->num_lines; ++i) {
+      const LineFeature& l = pk[k]->lines[i];
+      for (int j = 0; j < i; ++j) ASSERT_NE(pk[k]->lines[j].track_id, l.track_id) << "frame " << k;
+      EXPECT_EQ(l.age, ++len[l.track_id]) << "track " << l.track_id << " frame " << k;
+    }
+  }
+  std::vector<double> per_track, per_obs;
+  for (const auto& kv : len) {
+    per_track.push_back(kv.second);
+    for (int i = 0; i < kv.second; ++i) per_obs.push_back(kv.second);
+  }
+  double mean_track = 0;
+  for (double v : per_track) mean_track += v;
+  mean_track /= static_cast<double>(per_track.size());
+  std::printf(
+      "[ figures  ] %s: line track length per track mean %.1f median %.0f p90 %.0f; per observation median %.0f "
+      "p90 %.0f frames (%zu tracks, %zu frames)\n",
+      GetParam(), mean_track, percentile(per_track, 50), percentile(per_track, 90), percentile(per_obs, 50),
+      percentile(per_obs, 90), per_track.size(), pk.size());
+  // Frame-to-frame matching alone gave a mean of 4.5 and a per-observation median well under 20 on
+  // MH_05 (most tracks ended after one frame).
+  EXPECT_GE(mean_track, 8.0) << "mean line track length [frames]";
+  EXPECT_GE(percentile(per_obs, 50), 20.0) << "median track length per observed line [frames]";
 }
 
 // Line tracks: with translation, triangulate from frames k-4 and k and check the segment in k-2
@@ -209,10 +237,10 @@ TEST_P(Euroc, LineTracksAgreeWithGroundTruthMotion) {
     const FramePacket& pp = *r.packets[k - 1];
     for (int i = 0; i < pc.num_lines; ++i) {
       const LineFeature& lc = pc.lines[i];
-      if (base > 0.05 && lc.age >= 5) {
-        const LineFeature* la = find_line(pa, lc.track_id);
-        const LineFeature* lb = find_line(pb, lc.track_id);
-        ASSERT_TRUE(la && lb) << "track " << lc.track_id << " of age " << lc.age << " missing in earlier frames";
+      // (A track may skip a frame or two, so it need not be in k-4 and k-2.)
+      const LineFeature* la = lc.age >= 3 ? find_line(pa, lc.track_id) : nullptr;
+      const LineFeature* lb = lc.age >= 2 ? find_line(pb, lc.track_id) : nullptr;
+      if (base > 0.05 && la && lb) {
         double res = 0;
         if (eval::line_transfer_residual_px(la->uv_s, la->uv_e, r.poses[k - 4], lb->uv_s, lb->uv_e, r.poses[k - 2],
                                             lc.uv_s, lc.uv_e, r.poses[k], f_, 2.0, &res)) {
@@ -224,9 +252,8 @@ TEST_P(Euroc, LineTracksAgreeWithGroundTruthMotion) {
             control.push_back(res);
         }
       }
-      if (t21.norm() < 0.001 && lc.age >= 2) {
-        const LineFeature* lp = find_line(pp, lc.track_id);
-        ASSERT_NE(lp, nullptr);
+      const LineFeature* lp = lc.age >= 2 ? find_line(pp, lc.track_id) : nullptr;
+      if (t21.norm() < 0.001 && lp) {
         rot.push_back(eval::line_rotation_residual_px(lp->uv_s, lp->uv_e, lc.uv_s, lc.uv_e, R21, f_));
       }
     }
@@ -246,6 +273,73 @@ TEST_P(Euroc, LineTracksAgreeWithGroundTruthMotion) {
     EXPECT_LT(percentile(rot, 50), 1.0) << "median rotation-only line transfer [px]";
     EXPECT_LT(percentile(rot, 90), 4.0) << "90th percentile rotation-only line transfer [px]";
   }
+}
+
+// Whole tracks: each track observed in at least 6 frames whose first and last observations are over
+// 10 cm apart is triangulated from those two and every observation in between is checked against
+// it. A track that switched to another line on the way fails this; the control (another line of
+// the same frame in place of each intermediate observation) must fail it.
+TEST_P(Euroc, WholeLineTracksAgreeWithGroundTruthMotion) {
+  const ClipRun& r = *run_;
+  struct Obs {
+    std::size_t k;
+    int i;
+  };
+  std::map<std::uint64_t, std::vector<Obs>> tracks;
+  for (std::size_t k = 0; k < r.packets.size(); ++k)
+    for (int i = 0; i < r.packets[k]->num_lines; ++i) tracks[r.packets[k]->lines[i].track_id].push_back({k, i});
+  std::vector<double> res_all, worst_per_track, control;
+  std::size_t checked_tracks = 0, long_tracks = 0;
+  for (const auto& kv : tracks) {
+    const std::vector<Obs>& o = kv.second;
+    if (o.size() < 6) continue;
+    ++long_tracks;
+    const Obs a = o.front(), c = o.back();
+    if (!r.has_pose[a.k] || !r.has_pose[c.k]) continue;
+    if ((r.poses[c.k].p_C_in_G - r.poses[a.k].p_C_in_G).norm() < 0.10) continue;
+    const LineFeature& la = r.packets[a.k]->lines[a.i];
+    const LineFeature& lc = r.packets[c.k]->lines[c.i];
+    double worst = -1;
+    for (std::size_t m = 1; m + 1 < o.size(); ++m) {
+      if (!r.has_pose[o[m].k]) continue;
+      const FramePacket& pb = *r.packets[o[m].k];
+      const LineFeature& lb = pb.lines[o[m].i];
+      double res = 0;
+      if (!eval::line_transfer_residual_px(la.uv_s, la.uv_e, r.poses[a.k], lb.uv_s, lb.uv_e, r.poses[o[m].k], lc.uv_s,
+                                           lc.uv_e, r.poses[c.k], f_, 2.0, &res))
+        break;  // the planes of a and c are too close: the track's line cannot be triangulated
+      res_all.push_back(res);
+      worst = std::max(worst, res);
+      const LineFeature& other = pb.lines[(o[m].i * 7 + 3) % pb.num_lines];
+      if (other.track_id != kv.first &&
+          eval::line_transfer_residual_px(la.uv_s, la.uv_e, r.poses[a.k], other.uv_s, other.uv_e, r.poses[o[m].k],
+                                          lc.uv_s, lc.uv_e, r.poses[c.k], f_, 2.0, &res))
+        control.push_back(res);
+    }
+    if (worst >= 0) {
+      worst_per_track.push_back(worst);
+      ++checked_tracks;
+    }
+  }
+  std::printf(
+      "[ figures  ] %s: whole tracks (>= 6 frames, > 10 cm): %zu of %zu checked, observation residual median %.3f "
+      "p90 %.3f p99 %.3f px (n=%zu), worst per track median %.3f p90 %.3f px, control median %.1f px\n",
+      GetParam(), checked_tracks, long_tracks, percentile(res_all, 50), percentile(res_all, 90),
+      percentile(res_all, 99), res_all.size(), percentile(worst_per_track, 50), percentile(worst_per_track, 90),
+      percentile(control, 50));
+  if (checked_tracks < 30) {
+    std::printf("[ figures  ] %s: fewer than 30 checkable tracks (little translation), whole-track check not applied\n",
+                GetParam());
+    return;
+  }
+  // Measured (MH_05): median 1.8, p90 6.8 px, worst per track median 4.0 px; frame-to-frame tracking
+  // alone gave 1.5 / 6.3 / 3.3 px on its shorter tracks, so these figures reflect the quarter-
+  // resolution endpoints and edges that are not fixed 3D lines (silhouettes), not identity switches.
+  // Opening the gates (60 deg, 60 px, no descriptor test) fails these bounds.
+  EXPECT_LT(percentile(res_all, 50), 2.5) << "median residual of intermediate observations [px]";
+  EXPECT_LT(percentile(res_all, 90), 10.0) << "90th percentile residual of intermediate observations [px]";
+  EXPECT_LT(percentile(worst_per_track, 50), 6.0) << "median over tracks of the worst observation [px]";
+  EXPECT_GT(percentile(control, 50), 10.0) << "the check does not discriminate wrong lines";
 }
 
 TEST_P(Euroc, VanishingPointsAgreeWithGroundTruthRotation) {

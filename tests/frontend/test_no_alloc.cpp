@@ -10,6 +10,7 @@
 
 #include "plv/frontend/line_descriptor.hpp"
 #include "plv/frontend/line_matcher.hpp"
+#include "plv/frontend/line_tracker.hpp"
 #include "plv/frontend/vanishing_points.hpp"
 #include "plv/platform/alloc_counter.hpp"
 #include "synthetic_image.hpp"
@@ -27,7 +28,7 @@ TEST(NoAlloc, CountersWork) {
   EXPECT_GE(n, 2);
 }
 
-TEST(NoAlloc, DescriptorMatcherAndVpsAllocateNothing) {
+TEST(NoAlloc, DescriptorMatcherTrackerMergeAndVpsAllocateNothing) {
   const cv::Mat img = test::textured_image(640, 480, 21);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ux(40, 600), uy(40, 440), ua(0, 6.28);
@@ -53,6 +54,15 @@ TEST(NoAlloc, DescriptorMatcherAndVpsAllocateNothing) {
     us[i] = {-0.2, y};
     ue[i] = {0.2, y + 0.001 * i};
   }
+  static std::array<Segment, kN> pieces;
+  plv::frontend::CameraModel cam;
+  cam.width = 640;
+  cam.height = 480;
+  cam.fx = cam.fy = 460;
+  cam.cx = 320;
+  cam.cy = 240;
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  static LineTracker tracker(cam, LineTrackerConfig{});
   VanishingPointEstimator vp;
   VpResult r;
   const LineMatcherConfig mc;
@@ -64,6 +74,9 @@ TEST(NoAlloc, DescriptorMatcherAndVpsAllocateNothing) {
   for (int frame = 0; frame < 20; ++frame) {
     for (int i = 0; i < kN; ++i) compute_line_descriptor(img, segs[i], &desc_cur[i]);
     match_lines(segs.data(), desc_prev.data(), kN, segs.data(), desc_cur.data(), kN, mc, match.data());
+    tracker.update(segs.data(), desc_cur.data(), kN - frame, &R);  // some tracks missed, some new
+    pieces = segs;
+    merge_collinear_segments(pieces.data(), kN, LineDetectorConfig{});
     vp.estimate(us.data(), ue.data(), w.data(), kN, nullptr, &r, assoc.data());
   }
   EXPECT_EQ(alloc_counter::stop(), 0);
@@ -71,6 +84,7 @@ TEST(NoAlloc, DescriptorMatcherAndVpsAllocateNothing) {
   int matched = 0;
   for (int m : match) matched += m >= 0;
   EXPECT_GT(matched, kN / 2);
+  EXPECT_GT(tracker.num_out(), kN / 2);
 }
 
 }  // namespace

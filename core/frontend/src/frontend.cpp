@@ -19,7 +19,12 @@ double cpu_ms() {
 }  // namespace
 
 Frontend::Frontend(const CameraModel& cam, const FrontendConfig& cfg)
-    : cam_(cam), cfg_(cfg), points_(cam, cfg.points), detector_(cam.width, cam.height, cfg.lines), vp_(cfg.vps) {}
+    : cam_(cam),
+      cfg_(cfg),
+      points_(cam, cfg.points),
+      detector_(cam.width, cam.height, cfg.lines),
+      lines_(cam, cfg.tracks),
+      vp_(cfg.vps) {}
 
 void Frontend::process(std::int64_t t_ns, const cv::Mat& gray, const Eigen::Matrix3d* R_cur_prev, FramePacket* out) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -47,54 +52,34 @@ void Frontend::process(std::int64_t t_ns, const cv::Mat& gray, const Eigen::Matr
   times_.total_cpu_ms = cpu_ms() - c0;
 }
 
-Eigen::Vector2d Frontend::rotate_pixel(const Eigen::Vector2d& px, const Eigen::Matrix3d& R) const {
-  Eigen::Vector2d xn;
-  if (!cam_.normalised_from_pixel(px, &xn)) return px;
-  const Eigen::Vector3d r = R * xn.homogeneous();
-  if (r.z() < 1e-6) return px;
-  return cam_.pixel_from_normalised(r.hnormalized());
-}
-
 void Frontend::track_lines(const cv::Mat& gray, const Eigen::Matrix3d* R_cur_prev, FramePacket* out) {
-  const int nd = detector_.detect(gray);
+  // LSD on the point tracker's pyramid level when it has that level (no second reduction).
+  const int nd = detector_.detect(gray, points_.pyramid_level(detector_.config().level));
   // Keep the segments whose endpoints undistort; describe them.
   int nc = 0;
   for (int i = 0; i < nd; ++i) {
     const Segment& s = detector_.segments()[i];
-    LineFeature& lf = out->lines[nc];
-    if (!undistort_segment(cam_, s.s, s.e, &lf.uv_s, &lf.uv_e)) continue;
+    if (!undistort_segment(cam_, s.s, s.e, &cur_uv_s_[nc], &cur_uv_e_[nc])) continue;
     compute_line_descriptor(gray, s, &cur_desc_[nc], cfg_.descriptor_samples);
     if (!cur_desc_[nc].valid) continue;
     cur_segs_[nc] = s;
     ++nc;
   }
-  // Previous segments moved by the rotation prior, then matched.
-  for (int j = 0; j < num_prev_lines_; ++j) {
-    pred_segs_[j] = prev_segs_[j];
-    if (R_cur_prev) {
-      pred_segs_[j].s = rotate_pixel(prev_segs_[j].s, *R_cur_prev);
-      pred_segs_[j].e = rotate_pixel(prev_segs_[j].e, *R_cur_prev);
-    }
-  }
-  num_line_matches_ = match_lines(pred_segs_.data(), prev_desc_.data(), num_prev_lines_, cur_segs_.data(),
-                                  cur_desc_.data(), nc, cfg_.matcher, match_.data());
-  out->num_lines = nc;
-  for (int i = 0; i < nc; ++i) {
-    LineFeature& lf = out->lines[i];
-    const int j = match_[i];
-    lf.track_id = j >= 0 ? prev_ids_[j] : next_line_id_++;
-    lf.age = j >= 0 ? prev_ages_[j] + 1 : 1;
-    lf.px_s = cur_segs_[i].s.cast<float>();
-    lf.px_e = cur_segs_[i].e.cast<float>();
+  const int no = lines_.update(cur_segs_.data(), cur_desc_.data(), nc, R_cur_prev);
+  out->num_lines = no;
+  num_line_matches_ = 0;
+  for (int k = 0; k < no; ++k) {
+    const TrackedLine& t = lines_.out()[k];
+    LineFeature& lf = out->lines[k];
+    lf.track_id = t.id;
+    lf.age = t.age;
+    lf.uv_s = cur_uv_s_[t.index];
+    lf.uv_e = cur_uv_e_[t.index];
+    lf.px_s = cur_segs_[t.index].s.cast<float>();
+    lf.px_e = cur_segs_[t.index].e.cast<float>();
     lf.vp = -1;
-  }
-  // This frame becomes the previous one.
-  num_prev_lines_ = nc;
-  for (int i = 0; i < nc; ++i) {
-    prev_segs_[i] = cur_segs_[i];
-    prev_desc_[i] = cur_desc_[i];
-    prev_ids_[i] = out->lines[i].track_id;
-    prev_ages_[i] = out->lines[i].age;
+    out_len_[k] = cur_segs_[t.index].length;
+    num_line_matches_ += t.age > 1;
   }
 }
 
@@ -103,7 +88,7 @@ void Frontend::find_vps(const Eigen::Matrix3d* R_cur_prev, FramePacket* out) {
   for (int i = 0; i < n; ++i) {
     vp_s_[i] = out->lines[i].uv_s;
     vp_e_[i] = out->lines[i].uv_e;
-    vp_w_[i] = cur_segs_[i].length;
+    vp_w_[i] = out_len_[i];
   }
   VpResult r;
   vp_.estimate(vp_s_.data(), vp_e_.data(), vp_w_.data(), n, R_cur_prev, &r, assoc_.data());

@@ -35,26 +35,35 @@ bool gates(const Geo& p, const Geo& c, double cos_max, const LineMatcherConfig& 
 
 }  // namespace
 
+bool line_gates_pass(const Segment& prev, const Segment& cur, const LineMatcherConfig& cfg) {
+  const double cos_max = std::cos(cfg.max_angle_deg * 3.14159265358979323846 / 180.0);
+  return gates(geo(prev), geo(cur), cos_max, cfg);
+}
+
 int match_lines(const Segment* prev, const LineDescriptor* prev_desc, int n_prev, const Segment* cur,
-                const LineDescriptor* cur_desc, int n_cur, const LineMatcherConfig& cfg, int* match) {
-  n_prev = std::min(n_prev, kMaxLines);
+                const LineDescriptor* cur_desc, int n_cur, const LineMatcherConfig& cfg, int* match,
+                const bool* prev_skip, const bool* cur_skip) {
+  n_prev = std::min(n_prev, kMaxMatchPrev);
   n_cur = std::min(n_cur, kMaxLines);
   const double cos_max = std::cos(cfg.max_angle_deg * 3.14159265358979323846 / 180.0);
   // Best current candidate for every previous segment (for the mutual check).
-  std::array<int, kMaxLines> best_cur_of_prev;
-  std::array<float, kMaxLines> best_cur_dist;
+  std::array<int, kMaxMatchPrev> best_cur_of_prev;
+  std::array<float, kMaxMatchPrev> best_cur_dist;
   best_cur_of_prev.fill(-1);
   best_cur_dist.fill(3.0f);
   std::array<int, kMaxLines> best_prev;
   best_prev.fill(-1);
-  std::array<Geo, kMaxLines> gp, gc;
+  std::array<Geo, kMaxMatchPrev> gp;
+  std::array<Geo, kMaxLines> gc;
   for (int j = 0; j < n_prev; ++j) gp[j] = geo(prev[j]);
   for (int i = 0; i < n_cur; ++i) gc[i] = geo(cur[i]);
   for (int i = 0; i < n_cur; ++i) {
+    if (cur_skip != nullptr && cur_skip[i]) continue;
     match[i] = -1;
     float d1 = 3.0f, d2 = 3.0f;
     int j1 = -1;
     for (int j = 0; j < n_prev; ++j) {
+      if (prev_skip != nullptr && prev_skip[j]) continue;
       if (!gates(gp[j], gc[i], cos_max, cfg)) continue;
       const float d = descriptor_distance(prev_desc[j], cur_desc[i]);
       if (d < best_cur_dist[j]) {
@@ -73,6 +82,7 @@ int match_lines(const Segment* prev, const LineDescriptor* prev_desc, int n_prev
   }
   int n = 0;
   for (int i = 0; i < n_cur; ++i) {
+    if (cur_skip != nullptr && cur_skip[i]) continue;
     const int j = best_prev[i];
     if (j >= 0 && best_cur_of_prev[j] == i) {
       match[i] = j;

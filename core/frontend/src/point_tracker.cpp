@@ -237,4 +237,12 @@ void PointTracker::detect_new(const cv::Mat& gray) {
   }
 }
 
+const cv::Mat* PointTracker::pyramid_level(int level) const {
+  // After track() the current frame's pyramid is prev_pyr_; with derivatives the images are at the
+  // even indices.
+  const std::size_t k = 2 * static_cast<std::size_t>(level);
+  if (!has_prev_ || level < 1 || level > cfg_.klt_levels || k >= prev_pyr_.size()) return nullptr;
+  return &prev_pyr_[k];
+}
+
 }  // namespace plv::frontend

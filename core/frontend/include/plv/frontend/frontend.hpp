@@ -8,6 +8,7 @@
 #include "plv/frontend/line_descriptor.hpp"
 #include "plv/frontend/line_detector.hpp"
 #include "plv/frontend/line_matcher.hpp"
+#include "plv/frontend/line_tracker.hpp"
 #include "plv/frontend/packet.hpp"
 #include "plv/frontend/point_tracker.hpp"
 #include "plv/frontend/vanishing_points.hpp"
@@ -17,7 +18,7 @@ namespace plv::frontend {
 struct FrontendConfig {
   PointTrackerConfig points;
   LineDetectorConfig lines;
-  LineMatcherConfig matcher;
+  LineTrackerConfig tracks;  ///< matching gates, misses tolerated, lines output per frame
   VpConfig vps;
   int descriptor_samples = 24;  ///< samples along a segment for its descriptor
   bool enable_lines = true;
@@ -44,28 +45,28 @@ class Frontend {
   const StageTimes& times() const { return times_; }
   const PointTracker& point_tracker() const { return points_; }
   int num_line_matches() const { return num_line_matches_; }
+  const LineDetector& line_detector() const { return detector_; }
+  const LineTracker& line_tracker() const { return lines_; }
   const CameraModel& camera() const { return cam_; }
 
  private:
   void track_lines(const cv::Mat& gray, const Eigen::Matrix3d* R_cur_prev, FramePacket* out);
   void find_vps(const Eigen::Matrix3d* R_cur_prev, FramePacket* out);
-  Eigen::Vector2d rotate_pixel(const Eigen::Vector2d& px, const Eigen::Matrix3d& R) const;
 
   CameraModel cam_;
   FrontendConfig cfg_;
   PointTracker points_;
   LineDetector detector_;
+  LineTracker lines_;
   VanishingPointEstimator vp_;
   StageTimes times_;
-  // Line tracks of the previous frame and scratch for the current one.
-  int num_prev_lines_ = 0;
-  std::array<Segment, kMaxLines> prev_segs_, pred_segs_, cur_segs_;
-  std::array<LineDescriptor, kMaxLines> prev_desc_, cur_desc_;
-  std::array<std::uint64_t, kMaxLines> prev_ids_{};
-  std::array<int, kMaxLines> prev_ages_{}, match_{}, assoc_{};
+  // This frame's described segments (scratch) and the output lines' lengths.
+  std::array<Segment, kMaxLines> cur_segs_;
+  std::array<LineDescriptor, kMaxLines> cur_desc_;
+  std::array<Eigen::Vector2d, kMaxLines> cur_uv_s_, cur_uv_e_;
+  std::array<int, kMaxLines> assoc_{};
   std::array<Eigen::Vector2d, kMaxLines> vp_s_, vp_e_;
-  std::array<double, kMaxLines> vp_w_{};
-  std::uint64_t next_line_id_ = 1;
+  std::array<double, kMaxLines> vp_w_{}, out_len_{};
   int num_line_matches_ = 0;
 };
 

@@ -44,6 +44,9 @@ class PointTracker {
   int num_lost_klt() const { return num_lost_klt_; }
   int num_rejected_ransac() const { return num_rejected_; }
   int num_new() const { return num_new_; }
+  /// The last tracked frame's pyramid image at `level` (1..klt_levels; the size pyrDown gives), or
+  /// nullptr; the line detector reuses it instead of reducing the image again.
+  const cv::Mat* pyramid_level(int level) const;
   void reset();
 
  private:
