@@ -254,8 +254,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 5; ++i) ring.push_back(std::make_unique<FramePacket>());
   std::vector<ev::CamPose> poses(nf);
   std::vector<bool> has_pose(nf, false);
-  Stats c_pts, c_lines, c_vps, c_total, t_pts, t_lines, t_vps, t_total, n_pts, n_tracked, n_lines, n_matched, n_vps,
-      n_vp_lines, allocs;
+  Stats c_lsd, c_desc, c_track, c_pts, c_lines, c_vps, c_total, t_pts, t_lines, t_vps, t_total, n_pts, n_tracked,
+      n_lines, n_matched, n_vps, n_vp_lines, allocs;
   Stats epi, rot_res, line3, line_rot, vp_f2f, vp_world;
   std::map<std::uint64_t, int> point_len, line_len;
   std::map<std::uint32_t, Eigen::Vector3d> vp_world_first;
@@ -282,6 +282,9 @@ int main(int argc, char** argv) {
       t_total.add(tm.total_ms);
       c_pts.add(tm.points_cpu_ms);
       c_lines.add(tm.lines_cpu_ms);
+      c_lsd.add(tm.lsd_cpu_ms);
+      c_desc.add(tm.describe_cpu_ms);
+      c_track.add(tm.track_cpu_ms);
       c_vps.add(tm.vps_cpu_ms);
       c_total.add(tm.total_cpu_ms);
     }
@@ -379,6 +382,9 @@ int main(int argc, char** argv) {
   std::printf("thread CPU time per frame [ms] (excludes preemption by other processes):\n");
   print_stat("points", c_pts, "ms");
   print_stat("lines", c_lines, "ms");
+  print_stat("  of which LSD (+ merge)", c_lsd, "ms");
+  print_stat("  of which undistort + describe", c_desc, "ms");
+  print_stat("  of which tracking", c_track, "ms");
   print_stat("vanishing points", c_vps, "ms");
   print_stat("total", c_total, "ms");
   print_stat("heap allocations (OpenCV)", allocs, "");

@@ -71,7 +71,12 @@ void run(bool with_prior, double angle_deg) {
   }
   EXPECT_GE(tracked, 0.8 * cfg.max_points);
   EXPECT_EQ(checked, tracked);
-  EXPECT_EQ(p1.num_points, cfg.max_points);  // refilled
+  // Refilled to max_points when fewer than redetect_below survived, otherwise left as tracked (FAST
+  // over the image is skipped).
+  if (tracked < cfg.redetect_below)
+    EXPECT_EQ(p1.num_points, cfg.max_points);
+  else
+    EXPECT_EQ(p1.num_points, tracked);
   EXPECT_EQ(tr.num_tracked(), tracked);
   EXPECT_EQ(tr.num_new(), p1.num_points - tracked);
 }
@@ -81,5 +86,31 @@ void run(bool with_prior, double angle_deg) {
 // coarse levels, so the unaided case is tested at 1 degree (~7 px).
 TEST(PointTracker, FollowsRotationWithPrior) { run(true, 3.0); }
 TEST(PointTracker, FollowsRotationWithoutPrior) { run(false, 1.0); }
+
+TEST(PointTracker, RedetectsOnlyBelowTheThreshold) {
+  const CameraModel cam = pinhole();
+  const cv::Mat img = test::textured_image(640, 480, 78);
+  cv::Mat half = img.clone();  // the left half blacked out: its tracks are lost
+  half(cv::Rect(0, 0, 320, 480)).setTo(cv::Scalar(0));
+  static FramePacket p0, p1;
+  // Survivors below the threshold: new corners.
+  PointTrackerConfig cfg;
+  PointTracker tr(cam, cfg);
+  tr.track(img, nullptr, &p0);
+  ASSERT_EQ(p0.num_points, cfg.max_points) << "the first frame always detects";
+  tr.track(half, nullptr, &p1);
+  ASSERT_LT(tr.num_tracked(), cfg.redetect_below) << "test premise";
+  EXPECT_GT(tr.num_new(), 0);
+  EXPECT_EQ(p1.num_points, tr.num_tracked() + tr.num_new());
+  // Survivors above the threshold: none.
+  PointTrackerConfig lazy;
+  lazy.redetect_below = 10;
+  PointTracker tl(cam, lazy);
+  tl.track(img, nullptr, &p0);
+  tl.track(half, nullptr, &p1);
+  ASSERT_GE(tl.num_tracked(), lazy.redetect_below);
+  EXPECT_EQ(tl.num_new(), 0);
+  EXPECT_EQ(p1.num_points, tl.num_tracked());
+}
 
 }  // namespace

@@ -54,7 +54,9 @@ void Frontend::process(std::int64_t t_ns, const cv::Mat& gray, const Eigen::Matr
 
 void Frontend::track_lines(const cv::Mat& gray, const Eigen::Matrix3d* R_cur_prev, FramePacket* out) {
   // LSD on the point tracker's pyramid level when it has that level (no second reduction).
+  const double c0 = cpu_ms();
   const int nd = detector_.detect(gray, points_.pyramid_level(detector_.config().level));
+  const double c1 = cpu_ms();
   // Keep the segments whose endpoints undistort; describe them.
   int nc = 0;
   for (int i = 0; i < nd; ++i) {
@@ -65,7 +67,11 @@ void Frontend::track_lines(const cv::Mat& gray, const Eigen::Matrix3d* R_cur_pre
     cur_segs_[nc] = s;
     ++nc;
   }
+  const double c2 = cpu_ms();
   const int no = lines_.update(cur_segs_.data(), cur_desc_.data(), nc, R_cur_prev);
+  times_.lsd_cpu_ms = c1 - c0;
+  times_.describe_cpu_ms = c2 - c1;
+  times_.track_cpu_ms = cpu_ms() - c2;
   out->num_lines = no;
   num_line_matches_ = 0;
   for (int k = 0; k < no; ++k) {

@@ -46,37 +46,34 @@ void compute_line_descriptor(const cv::Mat& gray, const Segment& seg, LineDescri
   int used = 0;
   const float dx = static_cast<float>(d.x()), dy = static_cast<float>(d.y());
   const float nx = static_cast<float>(n.x()), ny = static_cast<float>(n.y());
+  const std::size_t step = gray.step[0];
+  const unsigned char* data = gray.data;
+  const auto in_x = [&](int x) { return x >= 1 && x < gray.cols - 1; };
+  const auto in_y = [&](int y) { return y >= 1 && y < gray.rows - 1; };
   for (int k = 0; k < ns; ++k) {
     const double t = (k + 0.5) / ns * len;
-    const Eigen::Vector2d c = seg.s + t * d;
+    const double cx = seg.s.x() + t * d.x(), cy = seg.s.y() + t * d.y();
+    // The sample's rows lie on a line across the segment, so they are all inside the image when the
+    // two outermost are (rounding is monotonic along it).
+    if (!in_x(cvRound(cx - kHalf * n.x())) || !in_x(cvRound(cx + kHalf * n.x())) ||
+        !in_y(cvRound(cy - kHalf * n.y())) || !in_y(cvRound(cy + kHalf * n.y())))
+      continue;
     std::array<float, 4 * kLbdBands> bd{};
-    bool inside = true;
-    for (int r = 0; r < kRows && inside; ++r) {
+    for (int r = 0; r < kRows; ++r) {
       const double o = r - kHalf;
-      const int x = cvRound(c.x() + o * n.x());
-      const int y = cvRound(c.y() + o * n.y());
-      if (x < 1 || y < 1 || x >= gray.cols - 1 || y >= gray.rows - 1) {
-        inside = false;
-        break;
-      }
-      const unsigned char* row = gray.ptr<unsigned char>(y);
-      const float gx = static_cast<float>(row[x + 1]) - static_cast<float>(row[x - 1]);
-      const float gy =
-          static_cast<float>(gray.ptr<unsigned char>(y + 1)[x]) - static_cast<float>(gray.ptr<unsigned char>(y - 1)[x]);
+      const unsigned char* p =
+          data + static_cast<std::size_t>(cvRound(cy + o * n.y())) * step + cvRound(cx + o * n.x());
+      const float gx = static_cast<float>(p[1]) - static_cast<float>(p[-1]);
+      const float gy = static_cast<float>(p[step]) - static_cast<float>(*(p - step));
       const float w = kWeights.w[r];
       const float gd = w * (gx * dx + gy * dy);
       const float gn = w * (gx * nx + gy * ny);
-      float* b = &bd[4 * (r / kLbdBandWidth)];
-      if (gd > 0)
-        b[0] += gd;
-      else
-        b[1] -= gd;
-      if (gn > 0)
-        b[2] += gn;
-      else
-        b[3] -= gn;
+      float* bb = &bd[4 * (r / kLbdBandWidth)];
+      bb[0] += std::max(gd, 0.0f);
+      bb[1] += std::max(-gd, 0.0f);
+      bb[2] += std::max(gn, 0.0f);
+      bb[3] += std::max(-gn, 0.0f);
     }
-    if (!inside) continue;
     for (int i = 0; i < 4 * kLbdBands; ++i) {
       const double v = static_cast<double>(bd[i]);
       sum[i] += v;

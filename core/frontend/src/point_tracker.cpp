@@ -129,7 +129,9 @@ void PointTracker::track(const cv::Mat& gray, const Eigen::Matrix3d* R_cur_prev,
     reset();
   }
 
-  if (static_cast<int>(pts_.size()) < cfg_.max_points) detect_new(gray);
+  // FAST over the whole image costs ~0.8 ms: only when enough tracks were lost (or at the start).
+  const int n_live = static_cast<int>(pts_.size());
+  if (n_live < std::min(cfg_.redetect_below, cfg_.max_points) || n_live == 0) detect_new(gray);
 
   out->num_points = static_cast<int>(pts_.size());
   for (int i = 0; i < out->num_points; ++i) {

@@ -31,6 +31,7 @@ struct FrontendConfig {
 struct StageTimes {
   double points_ms = 0, lines_ms = 0, vps_ms = 0, total_ms = 0;
   double points_cpu_ms = 0, lines_cpu_ms = 0, vps_cpu_ms = 0, total_cpu_ms = 0;
+  double lsd_cpu_ms = 0, describe_cpu_ms = 0, track_cpu_ms = 0;  ///< parts of lines_cpu_ms
 };
 
 class Frontend {

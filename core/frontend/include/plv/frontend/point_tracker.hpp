@@ -15,12 +15,14 @@ namespace plv::frontend {
 
 struct PointTrackerConfig {
   int max_points = 150;        ///< tracks kept per frame (<= kMaxPoints)
+  int redetect_below = 135;    ///< new corners (FAST over the image) only when fewer tracks survive
+                               ///< than this; then topped up to max_points
   int min_distance_px = 15;    ///< no new corner closer than this to any track
   int cell_px = 24;            ///< grid cell: at most one new candidate per cell
   int fast_threshold = 15;     ///< FAST intensity threshold ...
   int fast_threshold_low = 6;  ///< ... and the retry threshold when too few corners are found
   int border_px = 10;          ///< corners and tracks stay this far inside the image
-  int klt_window = 15;         ///< [px] LK window
+  int klt_window = 11;         ///< [px] LK window (15 tracks the same here at twice the cost)
   int klt_levels = 2;          ///< pyramid levels above the base image
   int klt_iterations = 15;
   double klt_epsilon = 0.03;
