@@ -3,11 +3,17 @@
 # Only OpenCV core, imgproc, video, calib3d and features2d are used, the subset the aarch64 target has
 # (no contrib, no imgcodecs); reading PNGs is left to tests and programs.
 if(CMAKE_CROSSCOMPILING)
-  message(STATUS "core/frontend: cross build, front end skipped for now (no arm64 OpenCVConfig.cmake; "
-                 "the library needs only OpenCV core, imgproc, video, calib3d, features2d)")
-  return()
+  # Debian multiarch libraries by explicit path (no target OpenCVConfig.cmake), see the module.
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/opencv_multiarch.cmake)
+  plv_import_multiarch_opencv(_plv_have_opencv core imgproc video calib3d features2d)
+  if(NOT _plv_have_opencv)
+    message(STATUS "core/frontend: cross build without the target's OpenCV subset, front end skipped")
+    return()
+  endif()
+  set(OpenCV_INCLUDE_DIRS "")  # carried by the imported targets
+else()
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc video calib3d features2d)
 endif()
-find_package(OpenCV REQUIRED COMPONENTS core imgproc video calib3d features2d)
 
 add_library(plv_frontend STATIC
   src/camera_model.cpp
@@ -26,7 +32,9 @@ add_library(plv_frontend STATIC
 )
 add_library(plv::frontend ALIAS plv_frontend)
 target_include_directories(plv_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(plv_frontend SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+if(OpenCV_INCLUDE_DIRS)
+  target_include_directories(plv_frontend SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+endif()
 # The estimator's headers give the observation types the adapter fills (the dependency goes this way
 # only: the estimator never sees the front end).
 target_link_libraries(plv_frontend PUBLIC plv::estimator opencv_core opencv_imgproc opencv_video opencv_calib3d

@@ -1,18 +1,49 @@
-# Vision front end (core/frontend). Skipped when the library is not built (cross builds for now).
+# Vision front end (core/frontend). Skipped when the library is not built (a cross build without
+# the target's OpenCV subset).
 if(NOT TARGET plv_frontend)
   message(STATUS "tests/frontend: plv_frontend not built, front-end tests skipped")
   return()
 endif()
-# Tests read the EuRoC PNGs (imgcodecs is a test-only dependency; the library does not use it).
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+
+# The tests' own PNG reader (zlib only: the aarch64 target has no opencv_imgcodecs).
+if(CMAKE_CROSSCOMPILING)
+  find_library(PLV_ZLIB_LIB NAMES z PATHS "${PLV_CROSS_MULTIARCH_LIBDIR}" NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
+  if(NOT PLV_ZLIB_LIB)
+    message(STATUS "tests/frontend: no target zlib in ${PLV_CROSS_MULTIARCH_LIBDIR} (./plv.sh setup), "
+                   "front-end tests skipped")
+    return()
+  endif()
+  add_library(plv_test_zlib SHARED IMPORTED)
+  set_target_properties(plv_test_zlib PROPERTIES IMPORTED_LOCATION "${PLV_ZLIB_LIB}")
+  set(_zlib plv_test_zlib)
+else()
+  find_package(ZLIB REQUIRED)
+  set(_zlib ZLIB::ZLIB)
+endif()
+add_library(plv_test_png STATIC png_gray.cpp)
+target_include_directories(plv_test_png PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(plv_test_png PUBLIC ${_zlib} opencv_core)
+plv_set_warnings(plv_test_png)
 
 plv_add_test(test_frontend_camera SOURCES test_camera_model.cpp test_camera_yaml.cpp test_euroc_dataset.cpp
              LIBS plv::frontend opencv_calib3d)
 plv_add_test(test_frontend_units SOURCES test_point_tracker.cpp test_line_descriptor.cpp test_line_matcher.cpp
-             test_vanishing_points.cpp test_estimator_adapter.cpp test_line_tracker.cpp LIBS plv::frontend)
+             test_vanishing_points.cpp test_estimator_adapter.cpp test_line_tracker.cpp test_png_gray.cpp
+             LIBS plv::frontend plv_test_png)
 plv_add_test(test_frontend_no_alloc SOURCES test_no_alloc.cpp LIBS plv::frontend plv::alloc_counter)
-plv_add_test(test_frontend_euroc SOURCES test_euroc.cpp LIBS plv::frontend opencv_imgcodecs)
+# A few real frames through the whole front end on every target (host and aarch64 under qemu),
+# checked against invariants and the host's figures stored in data/portable_golden.txt.
+plv_add_test(test_frontend_portable SOURCES test_portable.cpp LIBS plv::frontend plv_test_png)
+target_compile_definitions(test_frontend_portable PRIVATE
+                           PLV_PORTABLE_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/data/portable_golden.txt")
+set(_euroc_tests test_frontend_camera test_frontend_portable)
+if(NOT CMAKE_CROSSCOMPILING)
+  # The whole clips (too slow under qemu); they read PNGs with imgcodecs, a host-only test dependency.
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+  plv_add_test(test_frontend_euroc SOURCES test_euroc.cpp LIBS plv::frontend opencv_imgcodecs plv_test_png)
+  list(APPEND _euroc_tests test_frontend_euroc)
+endif()
 # The real clips live next to the repository (../shared/data/euroc); tests skip when it is absent.
-foreach(_t test_frontend_camera test_frontend_euroc)
+foreach(_t ${_euroc_tests})
   target_compile_definitions(${_t} PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")
 endforeach()

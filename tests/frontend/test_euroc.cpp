@@ -19,6 +19,7 @@
 #include "plv/frontend/euroc_dataset.hpp"
 #include "plv/frontend/evaluation.hpp"
 #include "plv/frontend/frontend.hpp"
+#include "png_gray.hpp"
 
 namespace {
 
@@ -418,6 +419,20 @@ TEST_P(Euroc, PointsWithoutRotationPrior) {
     frames_100 += tracked >= 100;
   }
   EXPECT_GE(static_cast<double>(frames_100) / static_cast<double>(r->packets.size() - 1), 0.95);
+}
+
+// The tests' own PNG reader (used where imgcodecs is absent, e.g. aarch64) against cv::imread.
+TEST_P(Euroc, PngReaderMatchesImread) {
+  const auto& images = run_->seq.images;
+  for (std::size_t k = 0; k < images.size(); k += images.size() / 7 + 1) {
+    const cv::Mat ref = cv::imread(images[k].path, cv::IMREAD_UNCHANGED);
+    cv::Mat ours;
+    std::string err;
+    ASSERT_TRUE(plv::frontend::test::read_png_gray(images[k].path, &ours, &err)) << err;
+    ASSERT_EQ(ref.type(), CV_8UC1) << images[k].path;
+    ASSERT_EQ(ours.size(), ref.size());
+    EXPECT_EQ(cv::countNonZero(ours != ref), 0) << images[k].path;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Clips, Euroc, ::testing::Values("MH_05_difficult_clip", "V1_01_easy_clip"),
