@@ -110,7 +110,7 @@ void draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::Camera
 
 // Heap allocations of each OpenCV call the front end makes, on warm buffers shaped as in the front
 // end, averaged over frames (frames k-1, k of the sequence).
-void alloc_breakdown(const plv::frontend::EurocSequence& s, std::size_t nf) {
+void alloc_breakdown(const plv::frontend::EurocSequence& s, std::size_t nf, const plv::frontend::FrontendConfig& cfg) {
   const auto count = [](const auto& fn) {
     plv::platform::alloc_counter::start();
     fn();
@@ -130,19 +130,21 @@ void alloc_breakdown(const plv::frontend::EurocSequence& s, std::size_t nf) {
   inl.reserve(256);
   kps.reserve(8192);
   segs.reserve(4096);
-  const cv::Size win(15, 15);
-  cv::Mat half(s.cam.height / 2, s.cam.width / 2, CV_8UC1), quarter(s.cam.height / 4, s.cam.width / 4, CV_8UC1);
-  const cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector(cv::LSD_REFINE_NONE, 1.0);
+  const cv::Size win(cfg.points.klt_window, cfg.points.klt_window);
+  const int levels = cfg.points.klt_levels;
+  // The line detector reuses the KLT pyramid's level (no pyrDown of its own).
+  const cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector(
+      cv::LSD_REFINE_NONE, cfg.lines.lsd_scale, 0.6, cfg.lines.lsd_quant, 22.5, 0.0, 0.7, cfg.lines.lsd_bins);
   for (std::size_t k = 0; k < nf; ++k) {
     const cv::Mat gray = cv::imread(s.images[k].path, cv::IMREAD_GRAYSCALE);
-    st["buildOpticalFlowPyramid"].add(count([&] { cv::buildOpticalFlowPyramid(gray, cur_pyr, win, 2, true); }));
+    st["buildOpticalFlowPyramid"].add(count([&] { cv::buildOpticalFlowPyramid(gray, cur_pyr, win, levels, true); }));
     st["FAST"].add(count([&] { cv::FAST(gray, kps, 15, true); }));
     if (k > 0) {
       p0.clear();
       for (std::size_t i = 0; i < kps.size() && p0.size() < 150; i += 3) p0.push_back(kps[i].pt);
       p1 = p0;
       st["calcOpticalFlowPyrLK"].add(count([&] {
-        cv::calcOpticalFlowPyrLK(prev_pyr, cur_pyr, p0, p1, status, err, win, 2,
+        cv::calcOpticalFlowPyrLK(prev_pyr, cur_pyr, p0, p1, status, err, win, levels,
                                  cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 15, 0.03),
                                  cv::OPTFLOW_USE_INITIAL_FLOW);
       }));
@@ -150,11 +152,8 @@ void alloc_breakdown(const plv::frontend::EurocSequence& s, std::size_t nf) {
       st["findFundamentalMat (RANSAC)"].add(
           count([&] { cv::findFundamentalMat(p0, p1, cv::FM_RANSAC, 1.0, 0.99, 200, inl); }));
     }
-    st["pyrDown x2"].add(count([&] {
-      cv::pyrDown(gray, half, half.size());
-      cv::pyrDown(half, quarter, quarter.size());
-    }));
-    st["LineSegmentDetector::detect"].add(count([&] { lsd->detect(quarter, segs); }));
+    const cv::Mat& level = cur_pyr[2 * static_cast<std::size_t>(std::min(cfg.lines.level, levels))];
+    st["LineSegmentDetector::detect"].add(count([&] { lsd->detect(level, segs); }));
     std::swap(prev_pyr, cur_pyr);
   }
   std::printf("heap allocations per call (OpenCV, warm buffers):\n");
@@ -406,6 +405,6 @@ int main(int argc, char** argv) {
   print_stat("line rotation residual (b<1mm)", line_rot, "px");
   print_stat("VP angle frame to frame", vp_f2f, "deg");
   print_stat("VP angle to first sighting (G)", vp_world, "deg");
-  if (alloc_breakdown_frames > 0) alloc_breakdown(s, std::min(nf, alloc_breakdown_frames));
+  if (alloc_breakdown_frames > 0) alloc_breakdown(s, std::min(nf, alloc_breakdown_frames), cfg);
   return 0;
 }

@@ -145,15 +145,18 @@ TEST(LineTracker, DifferentAppearanceStartsANewTrackAndRetiresTheOld) {
   t.update(f.segs.data(), f.desc.data(), n, nullptr);
   const auto ids0 = ids_by_index(t);
   const int live0 = t.num_live();
-  // Segment 3 keeps its place but now lies on a step edge: too different to continue its track.
+  // Segment 3 keeps its place but now lies on a clean step edge along it (bright on its right):
+  // too different to continue its track.
   cv::Mat other(480, 640, CV_8UC1, cv::Scalar(30));
   const Eigen::Vector2d mid = 0.5 * (f.segs[3].s + f.segs[3].e);
   const Eigen::Vector2d dir = (f.segs[3].e - f.segs[3].s).normalized();
+  const Eigen::Vector2d nrm(-dir.y(), dir.x());
   for (int y = 0; y < other.rows; ++y)
     for (int x = 0; x < other.cols; ++x)
-      if ((Eigen::Vector2d(x, y) - mid).dot(dir) > 0) other.at<unsigned char>(y, x) = 230;
+      if ((Eigen::Vector2d(x, y) - mid).dot(nrm) < 0) other.at<unsigned char>(y, x) = 230;
   std::vector<LineDescriptor> d = f.desc;
   compute_line_descriptor(other, f.segs[3], &d[3]);
+  ASSERT_TRUE(d[3].valid);
   ASSERT_GT(descriptor_distance(d[3], f.desc[3]), LineTrackerConfig{}.rematch_descriptor_distance) << "premise";
   t.update(f.segs.data(), d.data(), n, nullptr);
   const auto ids1 = ids_by_index(t);

@@ -25,7 +25,7 @@ PointTracker::PointTracker(const CameraModel& cam, const PointTrackerConfig& cfg
   keypoints_.reserve(8192);
   const int gx = (cam_.width + cfg_.cell_px - 1) / cfg_.cell_px;
   const int gy = (cam_.height + cfg_.cell_px - 1) / cfg_.cell_px;
-  cell_best_.assign(static_cast<std::size_t>(gx * gy), -1);
+  cell_best_.assign(static_cast<std::size_t>(gx) * static_cast<std::size_t>(gy), -1);
   candidates_.reserve(cell_best_.size());
   mask_.create(cam_.height, cam_.width, CV_8UC1);
   // Pyramids at their final size, so that steady-state frames reuse the buffers.
