@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 PKGS=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev
-  libopencv-dev libopencv-contrib-dev
+  libopencv-dev libopencv-contrib-dev zlib1g-dev
   libgtest-dev googletest libbenchmark-dev
   g++-aarch64-linux-gnu qemu-user
   clang-format clang-tidy

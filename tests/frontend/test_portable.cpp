@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <ostream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -38,6 +39,8 @@ struct Clip {
   std::size_t first;  // a stretch with motion and structure
 };
 constexpr Clip kClips[] = {{"MH_05_difficult_clip", 150}, {"V1_01_easy_clip", 40}};
+// gtest prints parameters into the test names ctest shows.
+void PrintTo(const Clip& c, std::ostream* os) { *os << c.name << " from frame " << c.first; }
 
 std::string clip_dir(const std::string& clip) { return std::string(PLV_EUROC_DIR) + "/" + clip + "/mav0"; }
 
