@@ -53,8 +53,8 @@ struct Stats {
 };
 
 void print_stat(const char* name, const Stats& s, const char* unit) {
-  std::printf("  %-34s mean %8.3f  median %8.3f  p95 %8.3f  p99 %8.3f  max %8.3f %s  (n=%zu)\n", name, s.mean(),
-              s.pct(50), s.pct(95), s.pct(99), s.max(), unit, s.v.size());
+  std::printf("  %-34s mean %8.3f  median %8.3f  p90 %8.3f  p95 %8.3f  p99 %8.3f  max %8.3f %s  (n=%zu)\n", name,
+              s.mean(), s.pct(50), s.pct(90), s.pct(95), s.pct(99), s.max(), unit, s.v.size());
 }
 
 const plv::frontend::LineFeature* find_line(const FramePacket& p, std::uint64_t id) {
@@ -110,7 +110,7 @@ void draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::Camera
 
 // Heap allocations of each OpenCV call the front end makes, on warm buffers shaped as in the front
 // end, averaged over frames (frames k-1, k of the sequence).
-void alloc_breakdown(const plv::drivers::euroc::EurocSequence& s, std::size_t nf) {
+void alloc_breakdown(const plv::drivers::euroc::EurocSequence& s, std::size_t nf, const plv::frontend::FrontendConfig& cfg) {
   const auto count = [](const auto& fn) {
     plv::platform::alloc_counter::start();
     fn();
@@ -130,19 +130,21 @@ void alloc_breakdown(const plv::drivers::euroc::EurocSequence& s, std::size_t nf
   inl.reserve(256);
   kps.reserve(8192);
   segs.reserve(4096);
-  const cv::Size win(15, 15);
-  cv::Mat half(s.cam.height / 2, s.cam.width / 2, CV_8UC1), quarter(s.cam.height / 4, s.cam.width / 4, CV_8UC1);
-  const cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector(cv::LSD_REFINE_NONE, 1.0);
+  const cv::Size win(cfg.points.klt_window, cfg.points.klt_window);
+  const int levels = cfg.points.klt_levels;
+  // The line detector reuses the KLT pyramid's level (no pyrDown of its own).
+  const cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector(
+      cv::LSD_REFINE_NONE, cfg.lines.lsd_scale, 0.6, cfg.lines.lsd_quant, 22.5, 0.0, 0.7, cfg.lines.lsd_bins);
   for (std::size_t k = 0; k < nf; ++k) {
     const cv::Mat gray = cv::imread(s.images[k].path, cv::IMREAD_GRAYSCALE);
-    st["buildOpticalFlowPyramid"].add(count([&] { cv::buildOpticalFlowPyramid(gray, cur_pyr, win, 2, true); }));
+    st["buildOpticalFlowPyramid"].add(count([&] { cv::buildOpticalFlowPyramid(gray, cur_pyr, win, levels, true); }));
     st["FAST"].add(count([&] { cv::FAST(gray, kps, 15, true); }));
     if (k > 0) {
       p0.clear();
       for (std::size_t i = 0; i < kps.size() && p0.size() < 150; i += 3) p0.push_back(kps[i].pt);
       p1 = p0;
       st["calcOpticalFlowPyrLK"].add(count([&] {
-        cv::calcOpticalFlowPyrLK(prev_pyr, cur_pyr, p0, p1, status, err, win, 2,
+        cv::calcOpticalFlowPyrLK(prev_pyr, cur_pyr, p0, p1, status, err, win, levels,
                                  cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 15, 0.03),
                                  cv::OPTFLOW_USE_INITIAL_FLOW);
       }));
@@ -150,11 +152,8 @@ void alloc_breakdown(const plv::drivers::euroc::EurocSequence& s, std::size_t nf
       st["findFundamentalMat (RANSAC)"].add(
           count([&] { cv::findFundamentalMat(p0, p1, cv::FM_RANSAC, 1.0, 0.99, 200, inl); }));
     }
-    st["pyrDown x2"].add(count([&] {
-      cv::pyrDown(gray, half, half.size());
-      cv::pyrDown(half, quarter, quarter.size());
-    }));
-    st["LineSegmentDetector::detect"].add(count([&] { lsd->detect(quarter, segs); }));
+    const cv::Mat& level = cur_pyr[2 * static_cast<std::size_t>(std::min(cfg.lines.level, levels))];
+    st["LineSegmentDetector::detect"].add(count([&] { lsd->detect(level, segs); }));
     std::swap(prev_pyr, cur_pyr);
   }
   std::printf("heap allocations per call (OpenCV, warm buffers):\n");
@@ -200,7 +199,19 @@ int main(int argc, char** argv) {
     else if (a == "--lsd-level")
       cfg.lines.level = std::atoi(next("a level").c_str());
     else if (a == "--max-lines")
-      cfg.lines.max_lines = std::atoi(next("a count").c_str());
+      cfg.tracks.max_lines = std::atoi(next("a count").c_str());
+    else if (a == "--lsd-quant")
+      cfg.lines.lsd_quant = std::atof(next("a bound").c_str());
+    else if (a == "--no-merge")
+      cfg.lines.merge_gap_px = -1.0;
+    else if (a == "--rematch-distance")
+      cfg.tracks.rematch_descriptor_distance = static_cast<float>(std::atof(next("a distance").c_str()));
+    else if (a == "--rematch-perp")
+      cfg.tracks.rematch_perp_px = std::atof(next("pixels").c_str());
+    else if (a == "--max-perp")
+      cfg.tracks.matcher.max_perp_px = std::atof(next("pixels").c_str());
+    else if (a == "--max-misses")
+      cfg.tracks.max_misses = std::atoi(next("a count").c_str());
     else if (a == "--min-length")
       cfg.lines.min_length_px = std::atof(next("pixels").c_str());
     else if (a == "--desc-samples")
@@ -218,8 +229,9 @@ int main(int argc, char** argv) {
           stderr,
           "usage: %s [--seq MAV0] [--no-prior] [--no-lines] [--no-vps] [--frames N] [--alloc-breakdown] [--png DIR "
           "--png-from A --png-to B]\n  tuning: --max-points N --klt-levels N --klt-window PX "
-          "--klt-iterations N --lsd-level L --max-lines N --min-length PX --desc-samples N "
-          "--vp-hypotheses N\n",
+          "--klt-iterations N --lsd-level L --lsd-quant Q --no-merge --max-misses N --rematch-distance D "
+          "--rematch-perp PX --max-perp PX --max-lines N --min-length PX "
+          "--desc-samples N --vp-hypotheses N\n",
           argv[0]);
       return 2;
     }
@@ -241,8 +253,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 5; ++i) ring.push_back(std::make_unique<FramePacket>());
   std::vector<ev::CamPose> poses(nf);
   std::vector<bool> has_pose(nf, false);
-  Stats c_pts, c_lines, c_vps, c_total, t_pts, t_lines, t_vps, t_total, n_pts, n_tracked, n_lines, n_matched, n_vps,
-      n_vp_lines, allocs;
+  Stats c_lsd, c_desc, c_track, c_pts, c_lines, c_vps, c_total, t_pts, t_lines, t_vps, t_total, n_pts, n_tracked,
+      n_lines, n_matched, n_vps, n_vp_lines, allocs;
   Stats epi, rot_res, line3, line_rot, vp_f2f, vp_world;
   std::map<std::uint64_t, int> point_len, line_len;
   std::map<std::uint32_t, Eigen::Vector3d> vp_world_first;
@@ -269,6 +281,9 @@ int main(int argc, char** argv) {
       t_total.add(tm.total_ms);
       c_pts.add(tm.points_cpu_ms);
       c_lines.add(tm.lines_cpu_ms);
+      c_lsd.add(tm.lsd_cpu_ms);
+      c_desc.add(tm.describe_cpu_ms);
+      c_track.add(tm.track_cpu_ms);
       c_vps.add(tm.vps_cpu_ms);
       c_total.add(tm.total_cpu_ms);
     }
@@ -352,9 +367,12 @@ int main(int argc, char** argv) {
       draw(gray, p, s.cam, png_dir + name);
     }
   }
-  Stats plen, llen;
+  Stats plen, llen, llen_obs;
   for (const auto& kv : point_len) plen.add(kv.second);
-  for (const auto& kv : line_len) llen.add(kv.second);
+  for (const auto& kv : line_len) {
+    llen.add(kv.second);
+    for (int i = 0; i < kv.second; ++i) llen_obs.add(kv.second);  // once per observation
+  }
   std::printf("wall time per frame [ms], single thread, frames 1..%zu:\n", nf - 1);
   print_stat("points (pyramid, KLT, RANSAC, FAST)", t_pts, "ms");
   print_stat("lines (LSD, descriptor, matching)", t_lines, "ms");
@@ -363,6 +381,9 @@ int main(int argc, char** argv) {
   std::printf("thread CPU time per frame [ms] (excludes preemption by other processes):\n");
   print_stat("points", c_pts, "ms");
   print_stat("lines", c_lines, "ms");
+  print_stat("  of which LSD (+ merge)", c_lsd, "ms");
+  print_stat("  of which undistort + describe", c_desc, "ms");
+  print_stat("  of which tracking", c_track, "ms");
   print_stat("vanishing points", c_vps, "ms");
   print_stat("total", c_total, "ms");
   print_stat("heap allocations (OpenCV)", allocs, "");
@@ -370,12 +391,13 @@ int main(int argc, char** argv) {
   print_stat("points", n_pts, "");
   print_stat("points tracked from previous", n_tracked, "");
   print_stat("lines", n_lines, "");
-  print_stat("lines matched to previous", n_matched, "");
+  print_stat("lines continuing a track", n_matched, "");
   print_stat("VPs", n_vps, "");
   print_stat("lines with a VP", n_vp_lines, "");
-  std::printf("track lengths [frames], all tracks:\n");
+  std::printf("track lengths [frames observed], all tracks (and weighted by observations):\n");
   print_stat("point tracks", plen, "");
   print_stat("line tracks", llen, "");
+  print_stat("line track of each observation", llen_obs, "");
   std::printf("ground-truth consistency:\n");
   print_stat("point epipolar distance (b>2cm)", epi, "px");
   print_stat("point rotation residual (b<1mm)", rot_res, "px");
@@ -383,6 +405,6 @@ int main(int argc, char** argv) {
   print_stat("line rotation residual (b<1mm)", line_rot, "px");
   print_stat("VP angle frame to frame", vp_f2f, "deg");
   print_stat("VP angle to first sighting (G)", vp_world, "deg");
-  if (alloc_breakdown_frames > 0) alloc_breakdown(s, std::min(nf, alloc_breakdown_frames));
+  if (alloc_breakdown_frames > 0) alloc_breakdown(s, std::min(nf, alloc_breakdown_frames), cfg);
   return 0;
 }

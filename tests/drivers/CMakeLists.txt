@@ -71,7 +71,7 @@ if(_plv_qemu_arch)
 endif()
 
 # Drivers (drivers/). The EuRoC replay driver is host only (it needs the front end and OpenCV).
-if(TARGET plv_drivers_euroc)
+if(TARGET plv_drivers_euroc AND PLV_HAVE_EUROC_REPLAY)
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
   plv_add_test(test_drivers_euroc SOURCES test_euroc_dataset.cpp test_euroc_replay_source.cpp
                LIBS plv::drivers_euroc opencv_core opencv_imgcodecs)

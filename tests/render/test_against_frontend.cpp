@@ -8,7 +8,7 @@
 #include <string>
 
 #include "plv/frontend/camera_yaml.hpp"
-#include "plv/frontend/euroc_dataset.hpp"
+#include "plv/drivers/euroc/dataset.hpp"
 #include "plv/render/camera.hpp"
 #include "plv/render/sequence.hpp"
 
@@ -64,7 +64,7 @@ TEST(RenderAgainstFrontend, RenderedFolderLoadsWithTheEurocReader) {
   cfg.seed = 3;
   std::string err;
   ASSERT_TRUE(write_sequence(dir.string(), cfg, nullptr, &err)) << err;
-  plv::frontend::EurocSequence s;
+  plv::drivers::euroc::EurocSequence s;
   ASSERT_TRUE(s.load((dir / "mav0").string(), &err)) << err;
   EXPECT_EQ(s.cam.width, 752);
   EXPECT_EQ(s.cam.fx, cfg.camera.fx);

@@ -25,7 +25,7 @@ PointTracker::PointTracker(const CameraModel& cam, const PointTrackerConfig& cfg
   keypoints_.reserve(8192);
   const int gx = (cam_.width + cfg_.cell_px - 1) / cfg_.cell_px;
   const int gy = (cam_.height + cfg_.cell_px - 1) / cfg_.cell_px;
-  cell_best_.assign(static_cast<std::size_t>(gx * gy), -1);
+  cell_best_.assign(static_cast<std::size_t>(gx) * static_cast<std::size_t>(gy), -1);
   candidates_.reserve(cell_best_.size());
   mask_.create(cam_.height, cam_.width, CV_8UC1);
   // Pyramids at their final size, so that steady-state frames reuse the buffers.
@@ -129,7 +129,9 @@ void PointTracker::track(const cv::Mat& gray, const Eigen::Matrix3d* R_cur_prev,
     reset();
   }
 
-  if (static_cast<int>(pts_.size()) < cfg_.max_points) detect_new(gray);
+  // FAST over the whole image costs ~0.8 ms: only when enough tracks were lost (or at the start).
+  const int n_live = static_cast<int>(pts_.size());
+  if (n_live < std::min(cfg_.redetect_below, cfg_.max_points) || n_live == 0) detect_new(gray);
 
   out->num_points = static_cast<int>(pts_.size());
   for (int i = 0; i < out->num_points; ++i) {
@@ -235,6 +237,14 @@ void PointTracker::detect_new(const cv::Mat& gray) {
     ages_.push_back(1);
     ++num_new_;
   }
+}
+
+const cv::Mat* PointTracker::pyramid_level(int level) const {
+  // After track() the current frame's pyramid is prev_pyr_; with derivatives the images are at the
+  // even indices.
+  const std::size_t k = 2 * static_cast<std::size_t>(level);
+  if (!has_prev_ || level < 1 || level > cfg_.klt_levels || k >= prev_pyr_.size()) return nullptr;
+  return &prev_pyr_[k];
 }
 
 }  // namespace plv::frontend
