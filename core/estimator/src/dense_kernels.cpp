@@ -10,28 +10,54 @@ namespace {
 constexpr int kTrsmBlock = 32;
 }  // namespace
 
-bool cholesky_lower(MatMap A) {
-  // Right-looking on raw columns: every inner loop is a contiguous, vectorisable axpy; no Eigen
-  // expression overhead for the small (2n x 2n) gates.
-  const int n = static_cast<int>(A.rows());
-  const std::ptrdiff_t ld = A.outerStride();
-  double* a = A.data();
-  for (int k = 0; k < n; ++k) {
-    double* ck = a + k * ld;
-    const double d = ck[k];
+namespace {
+
+/// y[0..len) -= f0 x0 + f1 x1 + f2 x2 + f3 x3 (distinct columns: restrict lets the loop vectorise
+/// without run-time overlap checks).
+inline void sub4(double* __restrict y, const double* __restrict x0, const double* __restrict x1,
+                 const double* __restrict x2, const double* __restrict x3, double f0, double f1, double f2, double f3,
+                 int len) {
+  for (int i = 0; i < len; ++i) y[i] -= f0 * x0[i] + f1 * x1[i] + f2 * x2[i] + f3 * x3[i];
+}
+
+inline void sub1(double* __restrict y, const double* __restrict x, double f, int len) {
+  for (int i = 0; i < len; ++i) y[i] -= f * x[i];
+}
+
+}  // namespace
+
+bool cholesky_lower_bordered(double* a, std::ptrdiff_t ld, int n, int rows) {
+  // Left-looking (column j gets all earlier columns' contributions at once, four at a time, then
+  // is scaled): each pass over column j's tail is one load and one store per four multiply-adds,
+  // and the rows below n ride along, which applies L^-1 to the border.
+  for (int j = 0; j < n; ++j) {
+    double* cj = a + j * ld;
+    const int len = rows - j;
+    int k = 0;
+    for (; k + 4 <= j; k += 4) {
+      const double* c0 = a + k * ld;
+      const double* c1 = c0 + ld;
+      const double* c2 = c1 + ld;
+      const double* c3 = c2 + ld;
+      sub4(cj + j, c0 + j, c1 + j, c2 + j, c3 + j, c0[j], c1[j], c2[j], c3[j], len);
+    }
+    for (; k < j; ++k) {
+      const double* ck = a + k * ld;
+      sub1(cj + j, ck + j, ck[j], len);
+    }
+    const double d = cj[j];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double l = std::sqrt(d);
-    ck[k] = l;
+    cj[j] = l;
     const double inv = 1.0 / l;
-    for (int i = k + 1; i < n; ++i) ck[i] *= inv;
-    for (int j = k + 1; j < n; ++j) {
-      double* cj = a + j * ld;
-      const double f = ck[j];
-      if (f == 0.0) continue;
-      for (int i = j; i < n; ++i) cj[i] -= f * ck[i];
-    }
+    for (int i = j + 1; i < rows; ++i) cj[i] *= inv;
   }
   return true;
+}
+
+bool cholesky_lower(MatMap A) {
+  const int n = static_cast<int>(A.rows());
+  return cholesky_lower_bordered(A.data(), A.outerStride(), n, n);
 }
 
 void solve_lower(const ConstMatMap& L, double* b) {

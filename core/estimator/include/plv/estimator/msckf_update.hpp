@@ -10,7 +10,9 @@
 // update with (H_c, r_c, I) equals the update with all stacked rows, at a cost that grows with the
 // number of tracks instead of the number of rows. apply() runs the EKF update.
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "plv/estimator/chi2.hpp"
 #include "plv/estimator/config.hpp"
@@ -175,58 +177,27 @@ class MsckfUpdate {
     const Vec<K> qr = Q.transpose() * r;
     const double ro2 = r.squaredNorm() - qr.squaredNorm();
 
+    // A clone slot's blocks (a line view's line and VP rows) are consecutive: gate and accumulate
+    // them as one group of 2 or 4 rows acting on the slot's 6 columns.
+    const int ng = group_blocks(nb);
+
     // Chi-square gate on gamma = r_o^T (H_o P H_o^T + I)^-1 r_o. gamma <= |r_o|^2, so a small residual
-    // passes without forming the innovation covariance. Otherwise, with M = H_x P H_x^T + I:
-    // gamma = r^T M^-1 r - (Q^T M^-1 r)^T (Q^T M^-1 Q)^-1 (Q^T M^-1 r).
+    // passes without forming the innovation covariance. Otherwise, with M = H_x P H_x^T + I,
+    // gamma = r^T M^-1 r - (Q^T M^-1 r)^T (Q^T M^-1 Q)^-1 (Q^T M^-1 r) (gate_gamma).
     const double thresh = chi2_[mo];
-    if (ro2 > thresh) {
-      auto M = linalg::MatMap(st_.data(), m, m, Eigen::OuterStride<>(kMaxRows));
-      for (int b = 0; b < nb; ++b) {
-        for (int a = b; a < nb; ++a) {
-          const Mat<2, 6> HP = hc_blk_[a] * P.template block<6, 6>(idx::clone(blk_slot_[a]), idx::clone(blk_slot_[b]));
-          M.template block<2, 2>(2 * a, 2 * b) = HP * hc_blk_[b].transpose();
-        }
-      }
-      M.diagonal().array() += 1.0;
-      if (!linalg::cholesky_lower(M)) {
-        res.status = TrackStatus::kChi2;
-        return res;
-      }
-      const linalg::ConstMatMap L(st_.data(), m, m, Eigen::OuterStride<>(kMaxRows));
-      y_.head(m) = r;
-      linalg::solve_lower(L, y_.data());
-      for (int c = 0; c < K; ++c) {
-        z_.col(c).head(m) = Q.col(c);
-        linalg::solve_lower(L, z_.col(c).data());
-      }
-      const auto Z = z_.template topLeftCorner<Eigen::Dynamic, K>(m, K);
-      const Vec<K> zy = Z.transpose() * y_.head(m);
-      const Mat<K, K> ZtZ = Z.transpose() * Z;
-      const double gamma = y_.head(m).squaredNorm() - zy.dot(ZtZ.ldlt().solve(zy));
-      if (!(gamma <= thresh)) {
-        res.status = TrackStatus::kChi2;
-        return res;
-      }
+    if (ro2 > thresh && !(gate_gamma<K>(m, ng, P) <= thresh)) {
+      res.status = TrackStatus::kChi2;
+      return res;
     }
 
     // Normal equations of the projected rows: H_o^T H_o = H_x^T H_x - B B^T, H_o^T r_o = H_x^T r - B Q^T r,
-    // with B = H_x^T Q (6n x K), clone slot by clone slot (H_x is block diagonal before the projection;
-    // a slot's blocks, e.g. a line and its VP, are consecutive and summed first).
-    int ng = 0;
-    for (int a = 0; a < nb; ++a) {
-      const Mat<6, K> Ba = hc_blk_[a].transpose() * Q.template middleRows<2>(2 * a);
-      const Mat6 Da = hc_blk_[a].transpose() * hc_blk_[a];
-      const Vec6 ea = hc_blk_[a].transpose() * r.template segment<2>(2 * a);
-      if (ng > 0 && grp_slot_[ng - 1] == blk_slot_[a]) {
-        b_blk_[ng - 1].template leftCols<K>() += Ba;
-        d_grp_[ng - 1] += Da;
-        e_grp_[ng - 1] += ea;
+    // with B = H_x^T Q (6n x K), clone slot by clone slot (H_x is block diagonal before the projection).
+    // Only the lower triangle of Lambda is written (normal_matrix() mirrors it; compress() reads it).
+    for (int g = 0; g < ng; ++g) {
+      if (grp_rows_[g] == 2) {
+        group_normal_equations<2, K>(g);
       } else {
-        grp_slot_[ng] = blk_slot_[a];
-        b_blk_[ng].template leftCols<K>() = Ba;
-        d_grp_[ng] = Da;
-        e_grp_[ng] = ea;
-        ++ng;
+        group_normal_equations<4, K>(g);
       }
     }
     auto lam = lambda_.m();
@@ -237,9 +208,15 @@ class MsckfUpdate {
       lam.template block<6, 6>(ca, ca) += d_grp_[a] - Ba * Ba.transpose();
       for (int b = a + 1; b < ng; ++b) {
         const int cb = 6 * grp_slot_[b];
-        const Mat6 X = Ba * b_blk_[b].template leftCols<K>().transpose();
-        lam.template block<6, 6>(ca, cb) -= X;
-        lam.template block<6, 6>(cb, ca) -= X.transpose();
+        const auto Bb = b_blk_[b].template leftCols<K>();
+        if (cb > ca) {
+          lam.template block<6, 6>(cb, ca).noalias() -= Bb * Ba.transpose();
+        } else if (cb < ca) {
+          lam.template block<6, 6>(ca, cb).noalias() -= Ba * Bb.transpose();
+        } else {
+          const Mat6 X = Ba * Bb.transpose();
+          lam.template block<6, 6>(ca, ca) -= X + X.transpose();
+        }
       }
     }
     res.status = TrackStatus::kUsed;
@@ -283,7 +260,11 @@ class MsckfUpdate {
   int rank() const { return rank_; }
   typename linalg::Buffer<kC, kC>::ConstMapT compressed_H() const { return hc_.m(); }
   const Vec<kC>& compressed_r() const { return rc_; }
-  typename linalg::Buffer<kC, kC>::ConstMapT normal_matrix() const { return lambda_.m(); }
+  /// The accumulated H^T H (its lower triangle is kept; this mirrors it first).
+  typename linalg::Buffer<kC, kC>::ConstMapT normal_matrix() {
+    linalg::symmetrize_from_lower(linalg::MatMap(lambda_.data(), kC, kC, Eigen::OuterStride<>(kC)));
+    return static_cast<const linalg::Buffer<kC, kC>&>(lambda_).m();
+  }
   const Vec<kC>& normal_vector() const { return eta_; }
 
   /// EKF update with the compressed measurement (whitened: noise covariance I). H_c acts on the
@@ -334,6 +315,84 @@ class MsckfUpdate {
     return true;
   }
 
+  /// Groups consecutive blocks of the same clone slot (at most two: a line and its VP) into
+  /// gh_ / grp_*; returns the number of groups.
+  int group_blocks(int nb) {
+    int ng = 0;
+    for (int a = 0; a < nb; ++a) {
+      if (ng > 0 && grp_slot_[ng - 1] == blk_slot_[a] && grp_rows_[ng - 1] == 2) {
+        gh_[ng - 1].template bottomRows<2>() = hc_blk_[a];
+        grp_rows_[ng - 1] = 4;
+      } else {
+        grp_slot_[ng] = blk_slot_[a];
+        grp_row_[ng] = 2 * a;
+        grp_rows_[ng] = 2;
+        gh_[ng].template topRows<2>() = hc_blk_[a];
+        ++ng;
+      }
+    }
+    return ng;
+  }
+
+  /// M(g, h) = H_g P(g, h) H_h^T into the gate matrix at the groups' rows.
+  template <int RG, int RH, typename Block>
+  void gate_block(int g, int h, const Block& Pgh) {
+    const Mat<6, RH> T = Pgh * gh_[h].template topRows<RH>().transpose();
+    Eigen::Map<Mat<RG, RH>, Eigen::Unaligned, Eigen::OuterStride<kLd>>(st_.data() + grp_row_[h] * kLd + grp_row_[g]) =
+        gh_[g].template topRows<RG>() * T;
+  }
+
+  /// gamma = r^T M^-1 r - (Q^T M^-1 r)^T (Q^T M^-1 Q)^-1 (Q^T M^-1 r), M = H_x P H_x^T + I (m x m, from
+  /// the groups' 6x6 blocks of P, lower triangle only), by one Cholesky of M bordered with the rows
+  /// Q^T and r^T: the border becomes [Z y]^T = (L^-1 [Q r])^T, and gamma = y^T y - zy^T (Z^T Z)^-1 zy
+  /// with zy = Z^T y. Infinity if M is not numerically positive definite.
+  template <int K, typename PMap>
+  double gate_gamma(int m, int ng, const PMap& P) {
+    for (int h = 0; h < ng; ++h) {
+      const int ch = idx::clone(grp_slot_[h]);
+      for (int g = h; g < ng; ++g) {
+        const auto Pgh = P.template block<6, 6>(idx::clone(grp_slot_[g]), ch);
+        if (grp_rows_[g] == 2) {
+          if (grp_rows_[h] == 2) {
+            gate_block<2, 2>(g, h, Pgh);
+          } else {
+            gate_block<2, 4>(g, h, Pgh);
+          }
+        } else if (grp_rows_[h] == 2) {
+          gate_block<4, 2>(g, h, Pgh);
+        } else {
+          gate_block<4, 4>(g, h, Pgh);
+        }
+      }
+    }
+    double* a = st_.data();
+    for (int j = 0; j < m; ++j) {
+      double* cj = a + j * kLd;
+      cj[j] += 1.0;
+      for (int c = 0; c < K; ++c) cj[m + c] = hf_(j, c);
+      cj[m + K] = r_(j);
+    }
+    if (!linalg::cholesky_lower_bordered(a, kLd, m, m + K + 1)) return std::numeric_limits<double>::infinity();
+    Mat<K + 1, K + 1> G = Mat<K + 1, K + 1>::Zero();
+    for (int j = 0; j < m; ++j) {
+      const Eigen::Map<const Vec<K + 1>> z(a + j * kLd + m);
+      G.noalias() += z * z.transpose();
+    }
+    const Vec<K> zy = G.template topRightCorner<K, 1>();
+    const Mat<K, K> ZtZ = G.template topLeftCorner<K, K>();
+    return G(K, K) - zy.dot(ZtZ.ldlt().solve(zy));
+  }
+
+  /// B, H^T H and H^T r of group g (R rows).
+  template <int R, int K>
+  void group_normal_equations(int g) {
+    const auto H = gh_[g].template topRows<R>();
+    const int row = grp_row_[g];
+    b_blk_[g].template leftCols<K>().noalias() = H.transpose() * hf_.template block<R, K>(row, 0);
+    d_grp_[g].noalias() = H.transpose() * H;
+    e_grp_[g].noalias() = H.transpose() * r_.template segment<R>(row);
+  }
+
   /// A VP observation's sigma: its own, or FilterConfig::vp_sigma_norm when it gives none.
   double vp_sigma_of(const LineMeasurement& m) const { return m.vp_sigma > 0.0 ? m.vp_sigma : vp_sigma_; }
 
@@ -358,16 +417,18 @@ class MsckfUpdate {
   std::array<LineView, N> line_views_;
   std::array<int, kMaxBlocks> blk_slot_;
   Mat<kMaxRows, 4> hf_;
-  Mat<kMaxRows, 4> z_;
   std::array<Mat<2, 6>, kMaxBlocks> hc_blk_;
   std::array<Mat<6, 4>, kMaxBlocks> b_blk_;  ///< B of each clone slot's group of blocks
+  std::array<Mat<4, 6>, kMaxBlocks> gh_;     ///< H_x rows of each group (2 or 4 used)
   std::array<int, kMaxBlocks> grp_slot_;
+  std::array<int, kMaxBlocks> grp_row_;   ///< first row of each group
+  std::array<int, kMaxBlocks> grp_rows_;  ///< rows of each group (2 or 4)
   std::array<Mat6, kMaxBlocks> d_grp_;
   std::array<Vec6, kMaxBlocks> e_grp_;
   Vec<kMaxRows> r_;
-  Vec<kMaxRows> y_;
   linalg::Buffer<kC, kC> psub_;
-  linalg::Buffer<kMaxRows, kMaxRows> st_;
+  static constexpr int kLd = kMaxRows + 5;  ///< gate matrix rows: m, then the K + 1 border rows
+  alignas(64) std::array<double, static_cast<std::size_t>(kLd) * kMaxRows> st_{};
 
   linalg::Buffer<kC, kC> lambda_;
   Vec<kC> eta_;

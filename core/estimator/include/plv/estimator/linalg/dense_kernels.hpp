@@ -1,6 +1,8 @@
 #pragma once
 // Small in-place dense kernels on column-major storage that never allocate and use no large stack
 // temporaries: Cholesky, triangular solves and pivoted Cholesky (for measurement compression).
+#include <cstddef>
+
 #include "plv/estimator/linalg/gemm.hpp"
 
 namespace plv::linalg {
@@ -8,6 +10,12 @@ namespace plv::linalg {
 /// In-place lower Cholesky A = L L^T of the leading n x n block (only the lower triangle is read and
 /// written). Returns false if A is not numerically positive definite.
 bool cholesky_lower(MatMap A);
+
+/// Lower Cholesky of the leading n x n block of the column-major matrix a (leading dimension ld),
+/// bordered by rows n..rows-1 of the same n columns: with a = [M; B^T] on entry (only M's lower
+/// triangle is read), on return the top holds L (M = L L^T) and the border holds (L^-1 B)^T. False
+/// if M is not numerically positive definite.
+bool cholesky_lower_bordered(double* a, std::ptrdiff_t ld, int n, int rows);
 
 /// Solve L y = b in place (b overwritten by y), L lower triangular n x n.
 void solve_lower(const ConstMatMap& L, double* b);
