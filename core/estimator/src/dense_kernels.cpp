@@ -135,12 +135,23 @@ int pivoted_cholesky(MatMap A, int* perm, double rel_tol) {
     A(j, j) = ajj;
     const Eigen::Index m = n - j - 1;
     if (m == 0) return static_cast<int>(n);
-    auto col = A.col(j).tail(m);
-    for (Eigen::Index k = 0; k < j; ++k) {
-      const double ljk = A(j, k);
-      if (ljk != 0.0) col -= ljk * A.col(k).tail(m);
+    const std::ptrdiff_t ld = A.outerStride();
+    const Eigen::Index r0 = j + 1;
+    double* cj = A.data() + j * ld + r0;
+    const int len = static_cast<int>(m);
+    Eigen::Index k = 0;
+    for (; k + 4 <= j; k += 4) {
+      const double* c0 = A.data() + k * ld;
+      const double* c1 = c0 + ld;
+      const double* c2 = c1 + ld;
+      const double* c3 = c2 + ld;
+      sub4(cj, c0 + r0, c1 + r0, c2 + r0, c3 + r0, c0[j], c1[j], c2[j], c3[j], len);
     }
-    col /= ajj;
+    for (; k < j; ++k) {
+      const double* ck = A.data() + k * ld;
+      sub1(cj, ck + r0, ck[j], len);
+    }
+    A.col(j).tail(m) /= ajj;
   }
   return static_cast<int>(n);
 }

@@ -9,6 +9,7 @@
 // and H_c^T r_c = H^T r, i.e. it is the R factor of a QR of the stacked rows (Cholesky-QR), so the
 // update with (H_c, r_c, I) equals the update with all stacked rows, at a cost that grows with the
 // number of tracks instead of the number of rows. apply() runs the EKF update.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -192,7 +193,8 @@ class MsckfUpdate {
 
     // Normal equations of the projected rows: H_o^T H_o = H_x^T H_x - B B^T, H_o^T r_o = H_x^T r - B Q^T r,
     // with B = H_x^T Q (6n x K), clone slot by clone slot (H_x is block diagonal before the projection).
-    // Only the lower triangle of Lambda is written (normal_matrix() mirrors it; compress() reads it).
+    // Only the lower triangle of Lambda is authoritative (normal_matrix() mirrors it; compress()
+    // reads it): the groups are in ascending slot order.
     for (int g = 0; g < ng; ++g) {
       if (grp_rows_[g] == 2) {
         group_normal_equations<2, K>(g);
@@ -200,23 +202,27 @@ class MsckfUpdate {
         group_normal_equations<4, K>(g);
       }
     }
-    auto lam = lambda_.m();
+    // Lambda(a, b) -= B_a B_b^T for every pair: the groups' B are stacked (b_stk_), so a column of
+    // Lambda takes its update from all later groups of a run of consecutive slots in one contiguous
+    // pass (a track's slots are one or two such runs of the clone ring).
+    double* lam = lambda_.data();
     for (int a = 0; a < ng; ++a) {
       const int ca = 6 * grp_slot_[a];
-      const auto Ba = b_blk_[a].template leftCols<K>();
+      const auto Ba = b_stk_.template block<6, K>(6 * a, 0);
       eta_.template segment<6>(ca) += e_grp_[a] - Ba * qr;
-      lam.template block<6, 6>(ca, ca) += d_grp_[a] - Ba * Ba.transpose();
-      for (int b = a + 1; b < ng; ++b) {
-        const int cb = 6 * grp_slot_[b];
-        const auto Bb = b_blk_[b].template leftCols<K>();
-        if (cb > ca) {
-          lam.template block<6, 6>(cb, ca).noalias() -= Bb * Ba.transpose();
-        } else if (cb < ca) {
-          lam.template block<6, 6>(ca, cb).noalias() -= Ba * Bb.transpose();
-        } else {
-          const Mat6 X = Ba * Bb.transpose();
-          lam.template block<6, 6>(ca, ca) -= X + X.transpose();
+      lambda_.m().template block<6, 6>(ca, ca) += d_grp_[a];
+      int b0 = a;
+      while (b0 < ng) {
+        int b1 = b0 + 1;
+        while (b1 < ng && grp_slot_[b1] == grp_slot_[b1 - 1] + 1) ++b1;
+        const int len = 6 * (b1 - b0);
+        for (int j = 0; j < 6; ++j) {
+          double f[K];
+          for (int k = 0; k < K; ++k) f[k] = b_stk_(6 * a + j, k);
+          linalg::sub_outer<K>(lam + static_cast<std::ptrdiff_t>(ca + j) * kC + 6 * grp_slot_[b0],
+                               b_stk_.data() + 6 * b0, kC, f, len);
         }
+        b0 = b1;
       }
     }
     res.status = TrackStatus::kUsed;
@@ -251,6 +257,8 @@ class MsckfUpdate {
       for (int i = k; i < kC; ++i) hc_(k, perm_[i]) = lfac_(i, k);
       rc_(k) = eta_(perm_[k]);
     }
+    // apply() multiplies by L directly: zero its strict upper triangle (pivoted_cholesky leaves it).
+    for (int k = 1; k < rank_; ++k) std::fill(lfac_.data() + k * kC, lfac_.data() + k * kC + k, 0.0);
     if (rank_ > 0) {
       linalg::solve_lower(linalg::ConstMatMap(lfac_.data(), rank_, rank_, Eigen::OuterStride<>(kC)), rc_.data());
     }
@@ -274,12 +282,32 @@ class MsckfUpdate {
     const int r = rank_;
     double* Pd = P.data();
     const double* P_cols = Pd + static_cast<std::ptrdiff_t>(15) * kDim;  // P(:, clone block)
-    // PHt (kDim x r) = P(:, C) Hc^T
-    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kTranspose, kDim, r, kC, 1.0, P_cols, kDim, hc_.data(), kC, 0.0,
-                 pht_.data(), kDim);
-    // S (r x r) = Hc PHt(C, :) + I
-    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kNone, r, r, kC, 1.0, hc_.data(), kC, pht_.data() + 15, kDim, 0.0,
-                 s_.data(), kC);
+    // H_c = L^T Pi^T with L (kC x r) lower trapezoidal in the pivot order Pi (compress()). With
+    // P_g = P(:, C) Pi (columns gathered in pivot order): PHt (kDim x r) = P(:, C) H_c^T = P_g L, one
+    // gemm per 32-column panel of L, each from the panel's first row on (L is zero above).
+    const double* lf = lfac_.data();
+    for (int i = 0; i < kC; ++i) {
+      const double* src = P_cols + static_cast<std::ptrdiff_t>(perm_[i]) * kDim;
+      std::copy(src, src + kDim, pg_.data() + static_cast<std::ptrdiff_t>(i) * kDim);
+    }
+    for (int j0 = 0; j0 < r; j0 += kPanel) {
+      const int nb = std::min(kPanel, r - j0);
+      linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kNone, kDim, nb, kC - j0, 1.0,
+                   pg_.data() + static_cast<std::ptrdiff_t>(j0) * kDim, kDim, lf + j0 * kC + j0, kC, 0.0,
+                   pht_.data() + static_cast<std::ptrdiff_t>(j0) * kDim, kDim);
+    }
+    // S (r x r) = H_c PHt(C, :) + I = L^T Y + I with Y = Pi^T PHt(C, :) (rows in pivot order); only
+    // its lower triangle is needed, row panel by row panel: S(k0:k1, 0:k1) = L(k0:, k0:k1)^T Y(k0:, 0:k1).
+    for (int j = 0; j < r; ++j) {
+      const double* src = pht_.data() + static_cast<std::ptrdiff_t>(j) * kDim + 15;
+      double* dst = ybuf_.data() + static_cast<std::ptrdiff_t>(j) * kC;
+      for (int i = 0; i < kC; ++i) dst[i] = src[perm_[i]];
+    }
+    for (int k0 = 0; k0 < r; k0 += kPanel) {
+      const int kb = std::min(kPanel, r - k0);
+      linalg::gemm(ws, linalg::Op::kTranspose, linalg::Op::kNone, kb, k0 + kb, kC - k0, 1.0, lf + k0 * kC + k0, kC,
+                   ybuf_.data() + k0, kC, 0.0, s_.data() + k0, kC);
+    }
     auto S = linalg::MatMap(s_.data(), r, r, Eigen::OuterStride<>(kC));
     S.diagonal().array() += 1.0;
     if (!linalg::cholesky_lower(S)) return false;
@@ -388,7 +416,7 @@ class MsckfUpdate {
   void group_normal_equations(int g) {
     const auto H = gh_[g].template topRows<R>();
     const int row = grp_row_[g];
-    b_blk_[g].template leftCols<K>().noalias() = H.transpose() * hf_.template block<R, K>(row, 0);
+    b_stk_.template block<6, K>(6 * g, 0).noalias() = H.transpose() * hf_.template block<R, K>(row, 0);
     d_grp_[g].noalias() = H.transpose() * H;
     e_grp_[g].noalias() = H.transpose() * r_.template segment<R>(row);
   }
@@ -418,8 +446,8 @@ class MsckfUpdate {
   std::array<int, kMaxBlocks> blk_slot_;
   Mat<kMaxRows, 4> hf_;
   std::array<Mat<2, 6>, kMaxBlocks> hc_blk_;
-  std::array<Mat<6, 4>, kMaxBlocks> b_blk_;  ///< B of each clone slot's group of blocks
-  std::array<Mat<4, 6>, kMaxBlocks> gh_;     ///< H_x rows of each group (2 or 4 used)
+  Mat<kC, 4> b_stk_;                      ///< B = H_x^T Q of each group (6 rows per group, in group order)
+  std::array<Mat<4, 6>, kMaxBlocks> gh_;  ///< H_x rows of each group (2 or 4 used)
   std::array<int, kMaxBlocks> grp_slot_;
   std::array<int, kMaxBlocks> grp_row_;   ///< first row of each group
   std::array<int, kMaxBlocks> grp_rows_;  ///< rows of each group (2 or 4)
@@ -438,7 +466,10 @@ class MsckfUpdate {
   Vec<kC> rc_;
   int rank_ = 0;
 
+  static constexpr int kPanel = 32;  ///< column panel of apply()'s triangular products
   linalg::Buffer<kDim, kC> pht_;
+  linalg::Buffer<kDim, kC> pg_;  ///< P(:, C) with its columns in pivot order
+  linalg::Buffer<kC, kC> ybuf_;  ///< PHt(C, :) with its rows in pivot order
   linalg::Buffer<kC, kC> s_;
   Vec<kC> y_full_;
 };

@@ -17,6 +17,16 @@ bool cholesky_lower(MatMap A);
 /// if M is not numerically positive definite.
 bool cholesky_lower_bordered(double* a, std::ptrdiff_t ld, int n, int rows);
 
+/// y[0..len) -= B[0..len, 0..K) f for column-major B (leading dimension ldb), y not overlapping B.
+template <int K>
+inline void sub_outer(double* __restrict y, const double* __restrict b, int ldb, const double* __restrict f, int len) {
+  for (int i = 0; i < len; ++i) {
+    double s = 0.0;
+    for (int k = 0; k < K; ++k) s += b[k * ldb + i] * f[k];
+    y[i] -= s;
+  }
+}
+
 /// Solve L y = b in place (b overwritten by y), L lower triangular n x n.
 void solve_lower(const ConstMatMap& L, double* b);
 
