@@ -9,8 +9,11 @@
 // and H_c^T r_c = H^T r, i.e. it is the R factor of a QR of the stacked rows (Cholesky-QR), so the
 // update with (H_c, r_c, I) equals the update with all stacked rows, at a cost that grows with the
 // number of tracks instead of the number of rows. apply() runs the EKF update.
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "plv/estimator/chi2.hpp"
 #include "plv/estimator/config.hpp"
@@ -175,71 +178,51 @@ class MsckfUpdate {
     const Vec<K> qr = Q.transpose() * r;
     const double ro2 = r.squaredNorm() - qr.squaredNorm();
 
+    // A clone slot's blocks (a line view's line and VP rows) are consecutive: gate and accumulate
+    // them as one group of 2 or 4 rows acting on the slot's 6 columns.
+    const int ng = group_blocks(nb);
+
     // Chi-square gate on gamma = r_o^T (H_o P H_o^T + I)^-1 r_o. gamma <= |r_o|^2, so a small residual
-    // passes without forming the innovation covariance. Otherwise, with M = H_x P H_x^T + I:
-    // gamma = r^T M^-1 r - (Q^T M^-1 r)^T (Q^T M^-1 Q)^-1 (Q^T M^-1 r).
+    // passes without forming the innovation covariance. Otherwise, with M = H_x P H_x^T + I,
+    // gamma = r^T M^-1 r - (Q^T M^-1 r)^T (Q^T M^-1 Q)^-1 (Q^T M^-1 r) (gate_gamma).
     const double thresh = chi2_[mo];
-    if (ro2 > thresh) {
-      auto M = linalg::MatMap(st_.data(), m, m, Eigen::OuterStride<>(kMaxRows));
-      for (int b = 0; b < nb; ++b) {
-        for (int a = b; a < nb; ++a) {
-          const Mat<2, 6> HP = hc_blk_[a] * P.template block<6, 6>(idx::clone(blk_slot_[a]), idx::clone(blk_slot_[b]));
-          M.template block<2, 2>(2 * a, 2 * b) = HP * hc_blk_[b].transpose();
-        }
-      }
-      M.diagonal().array() += 1.0;
-      if (!linalg::cholesky_lower(M)) {
-        res.status = TrackStatus::kChi2;
-        return res;
-      }
-      const linalg::ConstMatMap L(st_.data(), m, m, Eigen::OuterStride<>(kMaxRows));
-      y_.head(m) = r;
-      linalg::solve_lower(L, y_.data());
-      for (int c = 0; c < K; ++c) {
-        z_.col(c).head(m) = Q.col(c);
-        linalg::solve_lower(L, z_.col(c).data());
-      }
-      const auto Z = z_.template topLeftCorner<Eigen::Dynamic, K>(m, K);
-      const Vec<K> zy = Z.transpose() * y_.head(m);
-      const Mat<K, K> ZtZ = Z.transpose() * Z;
-      const double gamma = y_.head(m).squaredNorm() - zy.dot(ZtZ.ldlt().solve(zy));
-      if (!(gamma <= thresh)) {
-        res.status = TrackStatus::kChi2;
-        return res;
-      }
+    if (ro2 > thresh && !(gate_gamma<K>(m, ng, P) <= thresh)) {
+      res.status = TrackStatus::kChi2;
+      return res;
     }
 
     // Normal equations of the projected rows: H_o^T H_o = H_x^T H_x - B B^T, H_o^T r_o = H_x^T r - B Q^T r,
-    // with B = H_x^T Q (6n x K), clone slot by clone slot (H_x is block diagonal before the projection;
-    // a slot's blocks, e.g. a line and its VP, are consecutive and summed first).
-    int ng = 0;
-    for (int a = 0; a < nb; ++a) {
-      const Mat<6, K> Ba = hc_blk_[a].transpose() * Q.template middleRows<2>(2 * a);
-      const Mat6 Da = hc_blk_[a].transpose() * hc_blk_[a];
-      const Vec6 ea = hc_blk_[a].transpose() * r.template segment<2>(2 * a);
-      if (ng > 0 && grp_slot_[ng - 1] == blk_slot_[a]) {
-        b_blk_[ng - 1].template leftCols<K>() += Ba;
-        d_grp_[ng - 1] += Da;
-        e_grp_[ng - 1] += ea;
+    // with B = H_x^T Q (6n x K), clone slot by clone slot (H_x is block diagonal before the projection).
+    // Only the lower triangle of Lambda is authoritative (normal_matrix() mirrors it; compress()
+    // reads it): the groups are in ascending slot order.
+    for (int g = 0; g < ng; ++g) {
+      if (grp_rows_[g] == 2) {
+        group_normal_equations<2, K>(g);
       } else {
-        grp_slot_[ng] = blk_slot_[a];
-        b_blk_[ng].template leftCols<K>() = Ba;
-        d_grp_[ng] = Da;
-        e_grp_[ng] = ea;
-        ++ng;
+        group_normal_equations<4, K>(g);
       }
     }
-    auto lam = lambda_.m();
+    // Lambda(a, b) -= B_a B_b^T for every pair: the groups' B are stacked (b_stk_), so a column of
+    // Lambda takes its update from all later groups of a run of consecutive slots in one contiguous
+    // pass (a track's slots are one or two such runs of the clone ring).
+    double* lam = lambda_.data();
     for (int a = 0; a < ng; ++a) {
       const int ca = 6 * grp_slot_[a];
-      const auto Ba = b_blk_[a].template leftCols<K>();
+      const auto Ba = b_stk_.template block<6, K>(6 * a, 0);
       eta_.template segment<6>(ca) += e_grp_[a] - Ba * qr;
-      lam.template block<6, 6>(ca, ca) += d_grp_[a] - Ba * Ba.transpose();
-      for (int b = a + 1; b < ng; ++b) {
-        const int cb = 6 * grp_slot_[b];
-        const Mat6 X = Ba * b_blk_[b].template leftCols<K>().transpose();
-        lam.template block<6, 6>(ca, cb) -= X;
-        lam.template block<6, 6>(cb, ca) -= X.transpose();
+      lambda_.m().template block<6, 6>(ca, ca) += d_grp_[a];
+      int b0 = a;
+      while (b0 < ng) {
+        int b1 = b0 + 1;
+        while (b1 < ng && grp_slot_[b1] == grp_slot_[b1 - 1] + 1) ++b1;
+        const int len = 6 * (b1 - b0);
+        for (int j = 0; j < 6; ++j) {
+          double f[K];
+          for (int k = 0; k < K; ++k) f[k] = b_stk_(6 * a + j, k);
+          linalg::sub_outer<K>(lam + static_cast<std::ptrdiff_t>(ca + j) * kC + 6 * grp_slot_[b0],
+                               b_stk_.data() + 6 * b0, kC, f, len);
+        }
+        b0 = b1;
       }
     }
     res.status = TrackStatus::kUsed;
@@ -274,6 +257,8 @@ class MsckfUpdate {
       for (int i = k; i < kC; ++i) hc_(k, perm_[i]) = lfac_(i, k);
       rc_(k) = eta_(perm_[k]);
     }
+    // apply() multiplies by L directly: zero its strict upper triangle (pivoted_cholesky leaves it).
+    for (int k = 1; k < rank_; ++k) std::fill(lfac_.data() + k * kC, lfac_.data() + k * kC + k, 0.0);
     if (rank_ > 0) {
       linalg::solve_lower(linalg::ConstMatMap(lfac_.data(), rank_, rank_, Eigen::OuterStride<>(kC)), rc_.data());
     }
@@ -283,7 +268,11 @@ class MsckfUpdate {
   int rank() const { return rank_; }
   typename linalg::Buffer<kC, kC>::ConstMapT compressed_H() const { return hc_.m(); }
   const Vec<kC>& compressed_r() const { return rc_; }
-  typename linalg::Buffer<kC, kC>::ConstMapT normal_matrix() const { return lambda_.m(); }
+  /// The accumulated H^T H (its lower triangle is kept; this mirrors it first).
+  typename linalg::Buffer<kC, kC>::ConstMapT normal_matrix() {
+    linalg::symmetrize_from_lower(linalg::MatMap(lambda_.data(), kC, kC, Eigen::OuterStride<>(kC)));
+    return static_cast<const linalg::Buffer<kC, kC>&>(lambda_).m();
+  }
   const Vec<kC>& normal_vector() const { return eta_; }
 
   /// EKF update with the compressed measurement (whitened: noise covariance I). H_c acts on the
@@ -293,12 +282,32 @@ class MsckfUpdate {
     const int r = rank_;
     double* Pd = P.data();
     const double* P_cols = Pd + static_cast<std::ptrdiff_t>(15) * kDim;  // P(:, clone block)
-    // PHt (kDim x r) = P(:, C) Hc^T
-    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kTranspose, kDim, r, kC, 1.0, P_cols, kDim, hc_.data(), kC, 0.0,
-                 pht_.data(), kDim);
-    // S (r x r) = Hc PHt(C, :) + I
-    linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kNone, r, r, kC, 1.0, hc_.data(), kC, pht_.data() + 15, kDim, 0.0,
-                 s_.data(), kC);
+    // H_c = L^T Pi^T with L (kC x r) lower trapezoidal in the pivot order Pi (compress()). With
+    // P_g = P(:, C) Pi (columns gathered in pivot order): PHt (kDim x r) = P(:, C) H_c^T = P_g L, one
+    // gemm per 32-column panel of L, each from the panel's first row on (L is zero above).
+    const double* lf = lfac_.data();
+    for (int i = 0; i < kC; ++i) {
+      const double* src = P_cols + static_cast<std::ptrdiff_t>(perm_[i]) * kDim;
+      std::copy(src, src + kDim, pg_.data() + static_cast<std::ptrdiff_t>(i) * kDim);
+    }
+    for (int j0 = 0; j0 < r; j0 += kPanel) {
+      const int nb = std::min(kPanel, r - j0);
+      linalg::gemm(ws, linalg::Op::kNone, linalg::Op::kNone, kDim, nb, kC - j0, 1.0,
+                   pg_.data() + static_cast<std::ptrdiff_t>(j0) * kDim, kDim, lf + j0 * kC + j0, kC, 0.0,
+                   pht_.data() + static_cast<std::ptrdiff_t>(j0) * kDim, kDim);
+    }
+    // S (r x r) = H_c PHt(C, :) + I = L^T Y + I with Y = Pi^T PHt(C, :) (rows in pivot order); only
+    // its lower triangle is needed, row panel by row panel: S(k0:k1, 0:k1) = L(k0:, k0:k1)^T Y(k0:, 0:k1).
+    for (int j = 0; j < r; ++j) {
+      const double* src = pht_.data() + static_cast<std::ptrdiff_t>(j) * kDim + 15;
+      double* dst = ybuf_.data() + static_cast<std::ptrdiff_t>(j) * kC;
+      for (int i = 0; i < kC; ++i) dst[i] = src[perm_[i]];
+    }
+    for (int k0 = 0; k0 < r; k0 += kPanel) {
+      const int kb = std::min(kPanel, r - k0);
+      linalg::gemm(ws, linalg::Op::kTranspose, linalg::Op::kNone, kb, k0 + kb, kC - k0, 1.0, lf + k0 * kC + k0, kC,
+                   ybuf_.data() + k0, kC, 0.0, s_.data() + k0, kC);
+    }
     auto S = linalg::MatMap(s_.data(), r, r, Eigen::OuterStride<>(kC));
     S.diagonal().array() += 1.0;
     if (!linalg::cholesky_lower(S)) return false;
@@ -334,6 +343,84 @@ class MsckfUpdate {
     return true;
   }
 
+  /// Groups consecutive blocks of the same clone slot (at most two: a line and its VP) into
+  /// gh_ / grp_*; returns the number of groups.
+  int group_blocks(int nb) {
+    int ng = 0;
+    for (int a = 0; a < nb; ++a) {
+      if (ng > 0 && grp_slot_[ng - 1] == blk_slot_[a] && grp_rows_[ng - 1] == 2) {
+        gh_[ng - 1].template bottomRows<2>() = hc_blk_[a];
+        grp_rows_[ng - 1] = 4;
+      } else {
+        grp_slot_[ng] = blk_slot_[a];
+        grp_row_[ng] = 2 * a;
+        grp_rows_[ng] = 2;
+        gh_[ng].template topRows<2>() = hc_blk_[a];
+        ++ng;
+      }
+    }
+    return ng;
+  }
+
+  /// M(g, h) = H_g P(g, h) H_h^T into the gate matrix at the groups' rows.
+  template <int RG, int RH, typename Block>
+  void gate_block(int g, int h, const Block& Pgh) {
+    const Mat<6, RH> T = Pgh * gh_[h].template topRows<RH>().transpose();
+    Eigen::Map<Mat<RG, RH>, Eigen::Unaligned, Eigen::OuterStride<kLd>>(st_.data() + grp_row_[h] * kLd + grp_row_[g]) =
+        gh_[g].template topRows<RG>() * T;
+  }
+
+  /// gamma = r^T M^-1 r - (Q^T M^-1 r)^T (Q^T M^-1 Q)^-1 (Q^T M^-1 r), M = H_x P H_x^T + I (m x m, from
+  /// the groups' 6x6 blocks of P, lower triangle only), by one Cholesky of M bordered with the rows
+  /// Q^T and r^T: the border becomes [Z y]^T = (L^-1 [Q r])^T, and gamma = y^T y - zy^T (Z^T Z)^-1 zy
+  /// with zy = Z^T y. Infinity if M is not numerically positive definite.
+  template <int K, typename PMap>
+  double gate_gamma(int m, int ng, const PMap& P) {
+    for (int h = 0; h < ng; ++h) {
+      const int ch = idx::clone(grp_slot_[h]);
+      for (int g = h; g < ng; ++g) {
+        const auto Pgh = P.template block<6, 6>(idx::clone(grp_slot_[g]), ch);
+        if (grp_rows_[g] == 2) {
+          if (grp_rows_[h] == 2) {
+            gate_block<2, 2>(g, h, Pgh);
+          } else {
+            gate_block<2, 4>(g, h, Pgh);
+          }
+        } else if (grp_rows_[h] == 2) {
+          gate_block<4, 2>(g, h, Pgh);
+        } else {
+          gate_block<4, 4>(g, h, Pgh);
+        }
+      }
+    }
+    double* a = st_.data();
+    for (int j = 0; j < m; ++j) {
+      double* cj = a + j * kLd;
+      cj[j] += 1.0;
+      for (int c = 0; c < K; ++c) cj[m + c] = hf_(j, c);
+      cj[m + K] = r_(j);
+    }
+    if (!linalg::cholesky_lower_bordered(a, kLd, m, m + K + 1)) return std::numeric_limits<double>::infinity();
+    Mat<K + 1, K + 1> G = Mat<K + 1, K + 1>::Zero();
+    for (int j = 0; j < m; ++j) {
+      const Eigen::Map<const Vec<K + 1>> z(a + j * kLd + m);
+      G.noalias() += z * z.transpose();
+    }
+    const Vec<K> zy = G.template topRightCorner<K, 1>();
+    const Mat<K, K> ZtZ = G.template topLeftCorner<K, K>();
+    return G(K, K) - zy.dot(ZtZ.ldlt().solve(zy));
+  }
+
+  /// B, H^T H and H^T r of group g (R rows).
+  template <int R, int K>
+  void group_normal_equations(int g) {
+    const auto H = gh_[g].template topRows<R>();
+    const int row = grp_row_[g];
+    b_stk_.template block<6, K>(6 * g, 0).noalias() = H.transpose() * hf_.template block<R, K>(row, 0);
+    d_grp_[g].noalias() = H.transpose() * H;
+    e_grp_[g].noalias() = H.transpose() * r_.template segment<R>(row);
+  }
+
   /// A VP observation's sigma: its own, or FilterConfig::vp_sigma_norm when it gives none.
   double vp_sigma_of(const LineMeasurement& m) const { return m.vp_sigma > 0.0 ? m.vp_sigma : vp_sigma_; }
 
@@ -358,16 +445,18 @@ class MsckfUpdate {
   std::array<LineView, N> line_views_;
   std::array<int, kMaxBlocks> blk_slot_;
   Mat<kMaxRows, 4> hf_;
-  Mat<kMaxRows, 4> z_;
   std::array<Mat<2, 6>, kMaxBlocks> hc_blk_;
-  std::array<Mat<6, 4>, kMaxBlocks> b_blk_;  ///< B of each clone slot's group of blocks
+  Mat<kC, 4> b_stk_;                      ///< B = H_x^T Q of each group (6 rows per group, in group order)
+  std::array<Mat<4, 6>, kMaxBlocks> gh_;  ///< H_x rows of each group (2 or 4 used)
   std::array<int, kMaxBlocks> grp_slot_;
+  std::array<int, kMaxBlocks> grp_row_;   ///< first row of each group
+  std::array<int, kMaxBlocks> grp_rows_;  ///< rows of each group (2 or 4)
   std::array<Mat6, kMaxBlocks> d_grp_;
   std::array<Vec6, kMaxBlocks> e_grp_;
   Vec<kMaxRows> r_;
-  Vec<kMaxRows> y_;
   linalg::Buffer<kC, kC> psub_;
-  linalg::Buffer<kMaxRows, kMaxRows> st_;
+  static constexpr int kLd = kMaxRows + 5;  ///< gate matrix rows: m, then the K + 1 border rows
+  alignas(64) std::array<double, static_cast<std::size_t>(kLd) * kMaxRows> st_{};
 
   linalg::Buffer<kC, kC> lambda_;
   Vec<kC> eta_;
@@ -377,7 +466,10 @@ class MsckfUpdate {
   Vec<kC> rc_;
   int rank_ = 0;
 
+  static constexpr int kPanel = 32;  ///< column panel of apply()'s triangular products
   linalg::Buffer<kDim, kC> pht_;
+  linalg::Buffer<kDim, kC> pg_;  ///< P(:, C) with its columns in pivot order
+  linalg::Buffer<kC, kC> ybuf_;  ///< PHt(C, :) with its rows in pivot order
   linalg::Buffer<kC, kC> s_;
   Vec<kC> y_full_;
 };
