@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # PLV's one entry script.
 #   ./plv.sh setup   install the Debian packages PLV needs (idempotent)
-#   ./plv.sh demo    setup, build (host preset) and run the main job on the bundled default
+#   ./plv.sh demo    setup, build (host preset), render the bundled default sequence (once) and replay it
+#   ./plv.sh sim     setup, build and run the paper's simulation study (plv_sim; options pass through)
 #   ./plv.sh test    setup, then build and run the whole test suite: host, host-debug (ASan+UBSan),
 #                    host-tsan (ThreadSanitizer, the multi-threaded code), aarch64 (under qemu)
 set -euo pipefail
@@ -65,8 +66,27 @@ shift || true
 case "$cmd" in
   setup) setup ;;
   demo)
+    # The bundled default: a rendered 30 s sequence (plv_render, seed 1; rendered once, then reused),
+    # replayed through drivers -> front end -> PLV-IEKF with static initialization; prints the summary.
+    # Extra arguments go to plv_replay (e.g. --variant iekf, --realtime).
     setup
-    build host
+    cmake --preset host >/dev/null
+    cmake --build --preset host -j "$(jobs)" --target plv_render plv_replay
+    seq_dir=out/render/default
+    if [ ! -f "$seq_dir/.complete" ]; then
+      rm -rf "$seq_dir"
+      ./build/host/apps/plv_render --out "$seq_dir" --seconds 30 --seed 1
+      touch "$seq_dir/.complete"
+    else
+      echo "demo: reusing $seq_dir (rendered before; delete it to render again)"
+    fi
+    ./build/host/apps/plv_replay --dataset "$seq_dir" --variant plv-iekf --init static --out out/replay/default "$@"
+    ;;
+  sim)
+    # The paper's simulation study (measurement-level Monte Carlo), options passed to plv_sim.
+    setup
+    cmake --preset host >/dev/null
+    cmake --build --preset host -j "$(jobs)" --target plv_sim
     ./build/host/apps/plv_sim "$@"
     ;;
   test)
@@ -95,7 +115,7 @@ case "$cmd" in
     echo "=== all presets passed"
     ;;
   *)
-    sed -n '2,7p' "$0"
+    sed -n '2,8p' "$0"
     exit 2
     ;;
 esac
