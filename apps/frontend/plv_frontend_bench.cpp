@@ -110,7 +110,8 @@ void draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::Camera
 
 // Heap allocations of each OpenCV call the front end makes, on warm buffers shaped as in the front
 // end, averaged over frames (frames k-1, k of the sequence).
-void alloc_breakdown(const plv::drivers::euroc::EurocSequence& s, std::size_t nf, const plv::frontend::FrontendConfig& cfg) {
+void alloc_breakdown(const plv::drivers::euroc::EurocSequence& s, std::size_t nf,
+                     const plv::frontend::FrontendConfig& cfg) {
   const auto count = [](const auto& fn) {
     plv::platform::alloc_counter::start();
     fn();

@@ -7,8 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "plv/frontend/camera_yaml.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
+#include "plv/frontend/camera_yaml.hpp"
 #include "plv/render/camera.hpp"
 #include "plv/render/sequence.hpp"
 
