@@ -1,8 +1,8 @@
 #pragma once
 // One replay of an ASL sequence through the robot's path: the EuRoC replay sources (drivers/euroc) ->
-// front end (core/frontend) -> estimator adapter -> plv::Filter<20> (core/estimator), with the
-// initializer (core/init) in front of the filter. The only translation unit that instantiates the filter
-// is replay_pipeline.cpp.
+// platform::run_sequential -> the VIO engine (vio_engine.hpp: front end -> estimator adapter ->
+// initialization -> plv::Filter<20>). The threaded runtime (platform::Pipeline, plv_latency) drives the
+// same engine and gives the same trajectory to the bit.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -10,12 +10,10 @@
 
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/eval/trajectory.hpp"
+#include "plv/platform/sensor_source.hpp"
+#include "vio_engine.hpp"
 
 namespace plv::replay {
-
-inline constexpr int kReplayWindow = 20;  ///< sliding window (the issue's acceptance setting)
-
-enum class InitMode { kStatic, kGroundTruth };
 
 struct ReplayOptions {
   std::string variant = "plv-iekf";  ///< plv-iekf | pl-iekf | iekf | plv-msckf | pl-msckf | msckf
@@ -24,7 +22,8 @@ struct ReplayOptions {
   int max_frames = 0;  ///< 0: all
 };
 
-/// Per-frame cost [ms] (wall clock).
+/// Per-frame cost [ms] (wall clock): decode = the camera source's read (PNG decode), front end, back end
+/// = the estimator_frame call (adapter, initialization, filter update).
 struct FrameTiming {
   std::int64_t t_ns = 0;
   double decode_ms = 0, points_ms = 0, lines_ms = 0, vps_ms = 0, frontend_ms = 0, backend_ms = 0, total_ms = 0;
@@ -52,6 +51,16 @@ struct ReplayResult {
 ReplayResult run_replay(
     const plv::drivers::euroc::EurocSequence& seq, const ReplayOptions& opt,
     const std::function<void(std::size_t, std::size_t, const plv::eval::Trajectory&)>& progress = {});
+
+class LimitedCamera;
+
+/// Frames a replay processes: all, or the --max-frames limit.
+std::size_t replay_frames(const plv::drivers::euroc::EurocSequence& seq, int max_frames);
+
+/// The result of a finished run of `engine` fed by `camera` and `imu` (any driver: run_sequential or
+/// the threaded pipeline). ok is false when the filter never started and nothing was held.
+ReplayResult collect_result(const plv::drivers::euroc::EurocSequence& seq, const VioEngine& engine,
+                            const LimitedCamera& camera, const plv::platform::ImuSource& imu);
 
 /// True if name is a variant run_replay knows.
 bool known_variant(const std::string& name);

@@ -1,0 +1,71 @@
+#pragma once
+// Source adapters the replay programs put between the EuRoC driver and the runtime:
+//   LimitedCamera: ends the stream after max_frames frames (--max-frames), records each delivered
+//     frame's read time (PNG decode; in paced mode it includes the wait for the frame's due time), and
+//     gives every read at least min_timeout_ns so a polling caller (run_sequential polls with 0) sleeps
+//     in the pacer instead of spinning.
+//   MinTimeoutImu: the same minimum timeout for the IMU source.
+// Both forward everything else unchanged.
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "plv/platform/sensor_source.hpp"
+
+namespace plv::replay {
+
+struct DecodeTime {
+  std::int64_t t_ns = 0;
+  double decode_ms = 0;
+};
+
+class LimitedCamera final : public plv::platform::CameraSource {
+ public:
+  LimitedCamera(plv::platform::CameraSource& inner, std::size_t max_frames, plv::TimeNs min_timeout_ns)
+      : inner_(inner), max_frames_(max_frames), min_timeout_ns_(min_timeout_ns) {
+    times_.reserve(max_frames);
+  }
+  std::size_t max_image_bytes() const override { return inner_.max_image_bytes(); }
+  plv::platform::SourceStatus read(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
+                                   plv::TimeNs timeout_ns) override {
+    if (delivered_ >= max_frames_) return plv::platform::SourceStatus::kEnd;
+    const auto t0 = std::chrono::steady_clock::now();
+    const plv::platform::SourceStatus st = inner_.read(dst, meta, std::max(timeout_ns, min_timeout_ns_));
+    if (st == plv::platform::SourceStatus::kOk) {
+      ++delivered_;
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (times_.size() < times_.capacity()) times_.push_back(DecodeTime{meta->stamp_ns, ms});
+    }
+    return st;
+  }
+  plv::platform::SourceStats stats() const override { return inner_.stats(); }
+  const char* last_error() const override { return inner_.last_error(); }
+  std::size_t delivered() const { return delivered_; }
+  /// Per delivered frame (valid after the run; written by the reading thread).
+  const std::vector<DecodeTime>& times() const { return times_; }
+
+ private:
+  plv::platform::CameraSource& inner_;
+  std::size_t max_frames_;
+  plv::TimeNs min_timeout_ns_;
+  std::size_t delivered_ = 0;
+  std::vector<DecodeTime> times_;
+};
+
+class MinTimeoutImu final : public plv::platform::ImuSource {
+ public:
+  MinTimeoutImu(plv::platform::ImuSource& inner, plv::TimeNs min_timeout_ns)
+      : inner_(inner), min_timeout_ns_(min_timeout_ns) {}
+  plv::platform::SourceStatus read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) override {
+    return inner_.read(out, std::max(timeout_ns, min_timeout_ns_));
+  }
+  plv::platform::SourceStats stats() const override { return inner_.stats(); }
+  const char* last_error() const override { return inner_.last_error(); }
+
+ private:
+  plv::platform::ImuSource& inner_;
+  plv::TimeNs min_timeout_ns_;
+};
+
+}  // namespace plv::replay

@@ -1,0 +1,408 @@
+#include "vio_engine.hpp"
+
+#include "vio_config.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <opencv2/core.hpp>
+
+#include "plv/estimator/filter.hpp"
+#include "plv/estimator/imu_propagator.hpp"
+#include "plv/estimator/so3.hpp"
+#include "plv/frontend/estimator_adapter.hpp"
+#include "plv/frontend/frontend.hpp"
+#include "plv/init/static_init.hpp"
+#include "plv/sim/monte_carlo.hpp"
+
+namespace plv::replay {
+namespace {
+
+using plv::drivers::euroc::EurocSequence;
+using plv::frontend::FramePacket;
+using SteadyClock = std::chrono::steady_clock;
+using FilterT = plv::Filter<kReplayWindow>;
+
+double ms_since(SteadyClock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
+}
+
+plv::ImuSample to_estimator(const plv::platform::ImuSample& s) {
+  plv::ImuSample o;
+  o.t_ns = s.stamp_ns;
+  o.gyro_rad_s = Vec3(s.gyro_rad_s[0], s.gyro_rad_s[1], s.gyro_rad_s[2]);
+  o.accel_m_s2 = Vec3(s.accel_m_s2[0], s.accel_m_s2[1], s.accel_m_s2[2]);
+  return o;
+}
+
+/// A fixed-capacity FIFO of estimator IMU samples; when full the oldest is forgotten (counted).
+template <int Capacity>
+class SampleFifo {
+ public:
+  void push(const plv::ImuSample& s) {
+    if (size_ == Capacity) {
+      pop_front();
+      ++forgotten_;
+    }
+    buf_[(head_ + size_) % Capacity] = s;
+    ++size_;
+  }
+  void pop_front() {
+    head_ = (head_ + 1) % Capacity;
+    --size_;
+  }
+  int size() const { return size_; }
+  const plv::ImuSample& at(int i) const { return buf_[(head_ + i) % Capacity]; }
+  std::uint64_t forgotten() const { return forgotten_; }
+
+ private:
+  std::array<plv::ImuSample, Capacity> buf_{};
+  int head_ = 0, size_ = 0;
+  std::uint64_t forgotten_ = 0;
+};
+
+/// Median pixel motion of the point tracks of `cur` that were in `prev` (0 if none).
+double median_disparity_px(const plv::frontend::PointFeature* prev, int num_prev, const FramePacket& cur) {
+  std::array<double, plv::frontend::kMaxPoints> d{};
+  int n = 0;
+  for (int i = 0; i < cur.num_points; ++i) {
+    for (int j = 0; j < num_prev; ++j) {
+      if (prev[j].track_id == cur.points[i].track_id) {
+        d[n++] = static_cast<double>((cur.points[i].px - prev[j].px).norm());
+        break;
+      }
+    }
+  }
+  if (n == 0) return 0.0;
+  std::nth_element(d.begin(), d.begin() + n / 2, d.begin() + n);
+  return d[n / 2];
+}
+
+/// One frame's observations on their way to the filter (buffered until initialization).
+struct PendingFrame {
+  std::int64_t t_ns = 0;
+  int num_points = 0, num_lines = 0;
+  std::array<PointObservation, plv::frontend::kMaxPoints> points;
+  std::array<LineObservation, plv::frontend::kMaxLines> lines;
+};
+
+/// The gyro bias the front end's rotation prior uses, fixed at construction (see vio_engine.hpp).
+Vec3 frontend_gyro_bias(const EurocSequence& seq, InitMode init) {
+  if (init != InitMode::kGroundTruth) return Vec3::Zero();
+  for (const auto& im : seq.images) {
+    plv::drivers::euroc::GroundTruthState g;
+    if (interpolate_state(seq.gt, im.t_ns, plv::drivers::euroc::kMaxGroundTruthGapNs, &g)) return g.b_g;
+  }
+  return Vec3::Zero();
+}
+
+class Engine final : public VioEngine {
+ public:
+  Engine(const EurocSequence& seq, const plv::sim::Variant& v, InitMode init, std::size_t max_frames)
+      : seq_(seq),
+        init_mode_(init),
+        fe_bias_(frontend_gyro_bias(seq, init)),
+        fe_(std::make_unique<plv::frontend::Frontend>(seq.cam, frontend_config(seq, v))),
+        fe_imu_(std::make_unique<SampleFifo<kFifo>>()),
+        filter_(std::make_unique<FilterT>(filter_config(seq, v))),
+        since_(std::make_unique<SampleFifo<kFifo>>()),
+        cur_(std::make_unique<PendingFrame>()),
+        prev_points_(std::make_unique<std::array<plv::frontend::PointFeature, plv::frontend::kMaxPoints>>()),
+        init_(std::make_unique<plv::init::StaticInitializer>()) {
+    traj_.reserve(max_frames);
+    fe_times_.reserve(max_frames);
+    be_times_.reserve(max_frames);
+  }
+
+  // ---- front-end half ----
+  void frontend_imu(const plv::platform::ImuSample& s) override { fe_imu_->push(to_estimator(s)); }
+
+  void frontend_frame(const plv::platform::ImageMeta& meta, const std::uint8_t* pixels, FramePacket* out) override {
+    Eigen::Matrix3d R_cur_prev;
+    const bool have_prior = gyro_prior(meta.stamp_ns, &R_cur_prev);
+    // The front end only reads the image (cv::Mat wants a non-const pointer).
+    const cv::Mat gray(static_cast<int>(meta.height), static_cast<int>(meta.width), CV_8UC1,
+                       const_cast<std::uint8_t*>(pixels),
+                       meta.stride);  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+    fe_->process(meta.stamp_ns, gray, have_prior ? &R_cur_prev : nullptr, out);
+    const plv::frontend::StageTimes& ft = fe_->times();
+    if (fe_times_.size() < fe_times_.capacity()) {
+      fe_times_.push_back(FrontendTime{meta.stamp_ns, ft.points_ms, ft.lines_ms, ft.vps_ms, ft.total_ms});
+    }
+    fe_prev_t_ = meta.stamp_ns;
+  }
+
+  // ---- estimator half ----
+  void estimator_imu(const plv::platform::ImuSample& raw) override {
+    const plv::ImuSample s = to_estimator(raw);
+    if (filter_->initialized()) {
+      filter_->add_imu(s);
+      since_->push(s);
+    } else {
+      init_->add_imu(s);
+      pre_init_imu_.push_back(s);
+    }
+  }
+
+  void estimator_frame(const FramePacket& pkt) override {
+    const auto t0 = SteadyClock::now();
+    PendingFrame& f = *cur_;
+    f.t_ns = pkt.t_ns;
+    f.num_points = plv::frontend::to_point_observations(pkt, f.points.data(), plv::frontend::kMaxPoints);
+    f.num_lines = plv::frontend::to_line_observations(pkt, f.lines.data(), plv::frontend::kMaxLines);
+    const double disparity = have_prev_ ? median_disparity_px(prev_points_->data(), num_prev_points_, pkt) : 0.0;
+    std::copy(pkt.points.begin(), pkt.points.begin() + pkt.num_points, prev_points_->begin());
+    num_prev_points_ = pkt.num_points;
+    have_prev_ = true;
+    if (filter_->initialized()) {
+      add_frame(f);
+    } else {
+      try_initialize(f, disparity);
+    }
+    if (filter_->initialized()) {
+      trim_since();
+      started_ = true;
+    }
+    if (be_times_.size() < be_times_.capacity()) be_times_.push_back(BackendTime{pkt.t_ns, ms_since(t0)});
+  }
+
+  bool predict(const plv::platform::ImuSample* newer, std::size_t n, plv::platform::PoseStamped* out) override {
+    if (!filter_->initialized()) {
+      if (!have_static_) return false;
+      write_pose(last_static_t_, last_static_.x0.R_G_I, Vec3::Zero(), out);
+      return true;
+    }
+    // Mean-only propagation from the filter's state through the samples it holds but has not used
+    // (since_) and then the ones it has not been given (newer); averaged consecutive samples as in
+    // Filter::step. The filter is not touched.
+    ImuState x = filter_->imu();
+    const Vec3& g = filter_->config().gravity_in_G;
+    bool have_prev = false;
+    plv::ImuSample prev;
+    auto step = [&](const plv::ImuSample& s) {
+      if (s.t_ns <= x.t_ns) {
+        prev = s;
+        have_prev = true;
+        return;
+      }
+      const Vec3 w = (have_prev ? 0.5 * (prev.gyro_rad_s + s.gyro_rad_s) : s.gyro_rad_s) - x.b_g;
+      const Vec3 a = (have_prev ? 0.5 * (prev.accel_m_s2 + s.accel_m_s2) : s.accel_m_s2) - x.b_a;
+      Mat3 R;
+      Vec3 v, p;
+      integrate_mean(x, w, a, g, ns_to_s(s.t_ns - x.t_ns), R, v, p);
+      x.R_G_I = R;
+      x.v_I_in_G = v;
+      x.p_I_in_G = p;
+      x.t_ns = s.t_ns;
+      prev = s;
+      have_prev = true;
+    };
+    for (int i = 0; i < since_->size(); ++i) step(since_->at(i));
+    for (std::size_t i = 0; i < n; ++i) step(to_estimator(newer[i]));
+    write_pose(x.t_ns, x.R_G_I, x.p_I_in_G, out);
+    return true;
+  }
+
+  // ---- results ----
+  const plv::eval::Trajectory& trajectory() const override { return traj_; }
+  const std::vector<FrontendTime>& frontend_times() const override { return fe_times_; }
+  const std::vector<BackendTime>& backend_times() const override { return be_times_; }
+  bool started() const override { return started_; }
+
+  EngineCounters counters() const override {
+    EngineCounters c = counters_;
+    c.init = init_mode_;
+    const FilterStats& s = filter_->stats();
+    c.imu_rejected = s.imu_rejected_total();
+    c.filter_started = filter_->initialized();
+    c.init_reason = init_reason_;
+    c.tracks_used = s.tracks_used;
+    c.lines_used = s.lines_used;
+    c.vp_rows = s.vp_rows;
+    c.updates = s.updates;
+    c.update_failures = s.update_failures;
+    c.tracks_too_short = s.tracks_too_short;
+    c.tracks_chi2 = s.tracks_chi2;
+    for (auto n : s.tracks_geometry) c.tracks_geometry += n;
+    c.lines_chi2 = s.lines_chi2;
+    for (auto n : s.lines_geometry) c.lines_geometry += n;
+    return c;
+  }
+
+ private:
+  static constexpr int kFifo = 2048;  // > 10 s of 200 Hz IMU between two frames
+
+  static void write_pose(std::int64_t t, const Mat3& R, const Vec3& p, plv::platform::PoseStamped* out) {
+    const Eigen::Quaterniond q(R);
+    out->t_ns = t;
+    out->p_I_in_G = {p.x(), p.y(), p.z()};
+    out->q_G_I_xyzw = {q.x(), q.y(), q.z(), q.w()};
+  }
+
+  /// R_Ck_Ck-1 from the gyro samples since the previous frame (rate of sample i held over
+  /// (t_{i-1}, t_i]), with the bias fixed at construction. Samples up to t are then forgotten.
+  bool gyro_prior(std::int64_t t, Eigen::Matrix3d* R_cur_prev) {
+    Mat3 R = Mat3::Identity();  // R_Iprev_Icur
+    bool any = false;
+    if (fe_prev_t_ != 0) {
+      std::int64_t tk = fe_prev_t_;
+      for (int i = 0; i < fe_imu_->size() && tk < t; ++i) {
+        const plv::ImuSample& s = fe_imu_->at(i);
+        const std::int64_t te = std::min(s.t_ns, t);
+        if (te <= tk) continue;
+        R = R * so3::Exp((s.gyro_rad_s - fe_bias_) * ns_to_s(te - tk));
+        tk = te;
+        any = true;
+      }
+    }
+    while (fe_imu_->size() > 0 && fe_imu_->at(0).t_ns <= t) fe_imu_->pop_front();
+    if (!any) return false;
+    *R_cur_prev = seq_.cam.R_I_C.transpose() * R.transpose() * seq_.cam.R_I_C;
+    return true;
+  }
+
+  /// Keeps the newest sample at or before the filter's time and the later ones (predict's input).
+  void trim_since() {
+    const std::int64_t t = filter_->imu().t_ns;
+    while (since_->size() > 1 && since_->at(1).t_ns <= t) since_->pop_front();
+  }
+
+  void add_frame(const PendingFrame& f) {
+    filter_->add_frame(f.t_ns, f.points.data(), f.num_points, f.lines.data(), f.num_lines);
+    const ImuState& x = filter_->imu();
+    plv::eval::StampedPose p;
+    p.t_ns = f.t_ns;
+    p.R_W_I = x.R_G_I;
+    p.p_I_in_W = x.p_I_in_G;
+    record(p);
+  }
+
+  void record(const plv::eval::StampedPose& p) {
+    if (traj_.size() < traj_.capacity()) {
+      traj_.push_back(p);
+    } else {
+      ++counters_.poses_not_recorded;  // more frames than max_frames: never a reallocation
+    }
+  }
+
+  void hold_pose(std::int64_t t, const Mat3& R) {
+    plv::eval::StampedPose p;
+    p.t_ns = t;
+    p.R_W_I = R;
+    record(p);
+    ++counters_.frames_static_hold;
+  }
+
+  /// Starts the filter when possible (ground truth at this frame, or the platform moving after a
+  /// detected standstill); otherwise buffers the frame (start-up: may allocate).
+  void try_initialize(const PendingFrame& frame, double disparity) {
+    if (init_mode_ == InitMode::kGroundTruth) {
+      plv::drivers::euroc::GroundTruthState g;
+      if (!interpolate_state(seq_.gt, frame.t_ns, plv::drivers::euroc::kMaxGroundTruthGapNs, &g)) {
+        ++counters_.frames_before_init;
+        init_reason_ = "frame outside the ground truth";
+        return;
+      }
+      ImuState x0;
+      x0.t_ns = frame.t_ns;
+      x0.R_G_I = g.q_G_I.toRotationMatrix();
+      x0.p_I_in_G = g.p_I_in_G;
+      x0.v_I_in_G = g.v_I_in_G;
+      x0.b_g = g.b_g;
+      x0.b_a = g.b_a;
+      // Ground truth is good but not perfect: the estimated biases and the Vicon-camera time alignment.
+      start_filter(x0, plv::init::groundtruth_prior(0.01, 0.05, 1e-3, 0.005, 0.05));
+      add_frame(frame);
+      return;
+    }
+    init_->add_frame(frame.t_ns, disparity);
+    buffered_.push_back(std::make_unique<PendingFrame>(frame));
+    const std::int64_t t_now = frame.t_ns;
+    const plv::init::StaticInitResult r = init_->try_initialize(t_now);
+    if (r.status == plv::init::StaticInitStatus::kOk) {
+      // At rest (IMU and images): hold the static estimate (zero velocity, position at the origin,
+      // attitude and gyro bias from the window) and start the filter when the platform moves, from the
+      // last standstill estimate (as OpenVINS's static initializer waits for motion).
+      last_static_ = r;
+      have_static_ = true;
+      for (const auto& b : buffered_) hold_pose(b->t_ns, r.x0.R_G_I);
+      last_static_t_ = t_now;
+      buffered_.clear();
+      // Only the samples from the newest held frame on are needed to start the filter later.
+      const auto keep = std::find_if(pre_init_imu_.begin(), pre_init_imu_.end(),
+                                     [&](const plv::ImuSample& s) { return s.t_ns > t_now; });
+      if (keep - pre_init_imu_.begin() > 1) pre_init_imu_.erase(pre_init_imu_.begin(), keep - 1);
+      return;
+    }
+    if (have_static_) {
+      ImuState x_start = last_static_.x0;
+      x_start.t_ns = last_static_t_;
+      start_filter(x_start, last_static_.P0);
+      for (const auto& b : buffered_) add_frame(*b);
+      buffered_.clear();
+      return;
+    }
+    // Frames older than the window can no longer be part of the standstill: they are dropped.
+    const std::int64_t t_window = t_now - s_to_ns(plv::init::StaticInitConfig{}.window_s);
+    while (buffered_.size() > 1 && buffered_.front()->t_ns < t_window) {
+      buffered_.erase(buffered_.begin());
+      ++counters_.frames_before_init;
+    }
+    init_reason_ = plv::init::to_string(r.status);
+  }
+
+  void start_filter(const ImuState& x0, const Mat<15, 15>& P0) {
+    counters_.t_init_ns = x0.t_ns;
+    filter_->initialize(x0, P0);
+    // The newest sample at or before t0 (propagation's left end), then every later one.
+    std::size_t first = 0;
+    for (std::size_t i = 0; i < pre_init_imu_.size(); ++i) {
+      if (pre_init_imu_[i].t_ns <= x0.t_ns) first = i;
+    }
+    for (std::size_t i = first; i < pre_init_imu_.size(); ++i) {
+      filter_->add_imu(pre_init_imu_[i]);
+      since_->push(pre_init_imu_[i]);
+    }
+    pre_init_imu_.clear();
+    pre_init_imu_.shrink_to_fit();
+    init_reason_.clear();
+  }
+
+  const EurocSequence& seq_;
+  InitMode init_mode_;
+  // Front-end half (front-end thread only).
+  Vec3 fe_bias_;
+  std::unique_ptr<plv::frontend::Frontend> fe_;
+  std::unique_ptr<SampleFifo<kFifo>> fe_imu_;
+  std::int64_t fe_prev_t_ = 0;
+  std::vector<FrontendTime> fe_times_;
+  // Estimator half (estimator thread only).
+  std::unique_ptr<FilterT> filter_;
+  std::unique_ptr<SampleFifo<kFifo>> since_;  ///< samples given to the filter since its state time
+  std::unique_ptr<PendingFrame> cur_;
+  std::unique_ptr<std::array<plv::frontend::PointFeature, plv::frontend::kMaxPoints>> prev_points_;
+  int num_prev_points_ = 0;
+  bool have_prev_ = false;
+  std::unique_ptr<plv::init::StaticInitializer> init_;
+  std::vector<plv::ImuSample> pre_init_imu_;
+  std::vector<std::unique_ptr<PendingFrame>> buffered_;
+  plv::init::StaticInitResult last_static_;
+  bool have_static_ = false;
+  std::int64_t last_static_t_ = 0;
+  std::string init_reason_;
+  EngineCounters counters_;
+  plv::eval::Trajectory traj_;
+  std::vector<BackendTime> be_times_;
+  bool started_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<VioEngine> make_vio_engine(const EurocSequence& seq, const std::string& variant, InitMode init,
+                                           std::size_t max_frames) {
+  plv::sim::Variant v;
+  if (!plv::sim::variant_from_name(variant, v)) return nullptr;
+  return std::make_unique<Engine>(seq, v, init, max_frames);
+}
+
+}  // namespace plv::replay

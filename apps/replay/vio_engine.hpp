@@ -1,0 +1,77 @@
+#pragma once
+// The VIO system as a runtime engine (plv/platform/engine.hpp): front end (core/frontend) with a gyro
+// rotation prior on the front-end side; estimator adapter -> initialization (core/init) -> plv::Filter<20>
+// (core/estimator) on the estimator side. Both plv_replay (platform::run_sequential) and plv_latency
+// (platform::Pipeline) run this engine, so they compute the same thing (docs/replay.md, "Engine").
+//
+// vio_engine.cpp is the only translation unit that instantiates plv::Filter<20>.
+//
+// Determinism: the front-end half never reads estimator state. Its gyro prior uses a bias fixed at
+// construction: the ground-truth b_g at the first frame inside the ground truth for --init gt, zero
+// for --init static (the prior only seeds KLT / line matching / VP tracking; 0.02 rad/s of bias over a
+// 50 ms frame interval is 1 mrad, about half a pixel).
+//
+// Memory: everything the estimator half touches per frame is preallocated at construction (trajectory
+// and timing records for `max_frames` frames); only the pre-initialization buffering (frames waiting for
+// the ground truth or the standstill window) may allocate, and that is start-up.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "plv/drivers/euroc/dataset.hpp"
+#include "plv/eval/trajectory.hpp"
+#include "plv/frontend/packet.hpp"
+#include "plv/platform/engine.hpp"
+
+namespace plv::replay {
+
+inline constexpr int kReplayWindow = 20;  ///< sliding window (the issue's acceptance setting)
+
+enum class InitMode { kStatic, kGroundTruth };
+
+/// The front end's cost of one frame [ms] (front-end thread).
+struct FrontendTime {
+  std::int64_t t_ns = 0;
+  double points_ms = 0, lines_ms = 0, vps_ms = 0, total_ms = 0;
+};
+
+/// The estimator's cost of one frame [ms] (estimator thread): the estimator_frame call (adapter,
+/// initialization, filter update, trajectory record).
+struct BackendTime {
+  std::int64_t t_ns = 0;
+  double backend_ms = 0;
+};
+
+/// Filter and initialization counters (valid once the run is over).
+struct EngineCounters {
+  InitMode init = InitMode::kGroundTruth;
+  std::uint64_t frames_before_init = 0;  ///< frames never given to the filter (before initialization)
+  std::uint64_t frames_static_hold = 0;  ///< frames output as the held standstill estimate
+  std::uint64_t imu_rejected = 0;        ///< samples the filter rejected
+  std::uint64_t poses_not_recorded = 0;  ///< frames beyond the preallocated max_frames
+  std::int64_t t_init_ns = 0;
+  bool filter_started = false;
+  std::string init_reason;  ///< why initialization has not happened (yet)
+  std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
+  std::uint64_t tracks_too_short = 0, tracks_chi2 = 0, tracks_geometry = 0, lines_chi2 = 0, lines_geometry = 0;
+};
+
+class VioEngine : public plv::platform::Engine<plv::frontend::FramePacket> {
+ public:
+  /// The estimate per frame given to the filter (or held at the standstill estimate), in order.
+  virtual const plv::eval::Trajectory& trajectory() const = 0;
+  virtual const std::vector<FrontendTime>& frontend_times() const = 0;
+  virtual const std::vector<BackendTime>& backend_times() const = 0;
+  virtual EngineCounters counters() const = 0;
+  /// True once the estimator half has finished its start-up: the filter has processed its first frame.
+  /// From then on the estimator half does not allocate (tests/replay/test_vio_pipeline.cpp).
+  virtual bool started() const = 0;
+};
+
+/// variant: a name plv::sim::variant_from_name knows (checked by the caller). seq must outlive the
+/// engine. max_frames: records preallocated (frames of the sequence, or the --max-frames limit).
+std::unique_ptr<VioEngine> make_vio_engine(const plv::drivers::euroc::EurocSequence& seq, const std::string& variant,
+                                           InitMode init, std::size_t max_frames);
+
+}  // namespace plv::replay
