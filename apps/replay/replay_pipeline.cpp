@@ -1,6 +1,7 @@
 #include "replay_pipeline.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 
 #include "plv/drivers/euroc/replay_source.hpp"
@@ -84,6 +85,11 @@ ReplayResult collect_result(const EurocSequence& seq, const VioEngine& engine, c
   return r;
 }
 
+plv::TimeNs last_frame_stamp(const EurocSequence& seq, std::size_t frames) {
+  if (frames == 0 || frames >= seq.images.size()) return std::numeric_limits<plv::TimeNs>::max();
+  return seq.images[frames - 1].t_ns;
+}
+
 bool known_variant(const std::string& name) {
   plv::sim::Variant v;
   return plv::sim::variant_from_name(name, v);
@@ -101,7 +107,7 @@ ReplayResult run_replay(const EurocSequence& seq, const ReplayOptions& opt,
   EurocImuSource imu_src(seq, &pacer, 0);
   EurocCameraSource cam_src(seq, &pacer, 0);
   LimitedCamera camera(cam_src, total, kMinReadTimeoutNs);
-  MinTimeoutImu imu(imu_src, kMinReadTimeoutNs);
+  ReplayImu imu(imu_src, kMinReadTimeoutNs, last_frame_stamp(seq, total));
   const std::unique_ptr<VioEngine> engine = make_vio_engine(seq, opt.variant, opt.init, total);
   std::vector<std::uint8_t> image(camera.max_image_bytes());
   auto packet = std::make_unique<plv::frontend::FramePacket>();

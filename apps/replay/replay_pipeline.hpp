@@ -57,6 +57,10 @@ class LimitedCamera;
 /// Frames a replay processes: all, or the --max-frames limit.
 std::size_t replay_frames(const plv::drivers::euroc::EurocSequence& seq, int max_frames);
 
+/// Stamp of the last frame a replay of `frames` frames uses (max() for the whole sequence): the IMU
+/// source can end after the first sample past it.
+plv::TimeNs last_frame_stamp(const plv::drivers::euroc::EurocSequence& seq, std::size_t frames);
+
 /// The result of a finished run of `engine` fed by `camera` and `imu` (any driver: run_sequential or
 /// the threaded pipeline). ok is false when the filter never started and nothing was held.
 ReplayResult collect_result(const plv::drivers::euroc::EurocSequence& seq, const VioEngine& engine,

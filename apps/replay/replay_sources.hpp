@@ -4,11 +4,14 @@
 //     frame's read time (PNG decode; in paced mode it includes the wait for the frame's due time), and
 //     gives every read at least min_timeout_ns so a polling caller (run_sequential polls with 0) sleeps
 //     in the pacer instead of spinning.
-//   MinTimeoutImu: the same minimum timeout for the IMU source.
+//   ReplayImu: the same minimum timeout for the IMU source, and an end of stream after the last
+//     sample needed (the first one after `last_stamp_ns`), so a shortened replay does not queue the
+//     rest of the sequence's IMU.
 // Both forward everything else unchanged.
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "plv/platform/sensor_source.hpp"
@@ -53,12 +56,16 @@ class LimitedCamera final : public plv::platform::CameraSource {
   std::vector<DecodeTime> times_;
 };
 
-class MinTimeoutImu final : public plv::platform::ImuSource {
+class ReplayImu final : public plv::platform::ImuSource {
  public:
-  MinTimeoutImu(plv::platform::ImuSource& inner, plv::TimeNs min_timeout_ns)
-      : inner_(inner), min_timeout_ns_(min_timeout_ns) {}
+  ReplayImu(plv::platform::ImuSource& inner, plv::TimeNs min_timeout_ns,
+            plv::TimeNs last_stamp_ns = std::numeric_limits<plv::TimeNs>::max())
+      : inner_(inner), min_timeout_ns_(min_timeout_ns), last_stamp_ns_(last_stamp_ns) {}
   plv::platform::SourceStatus read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) override {
-    return inner_.read(out, std::max(timeout_ns, min_timeout_ns_));
+    if (done_) return plv::platform::SourceStatus::kEnd;
+    const plv::platform::SourceStatus st = inner_.read(out, std::max(timeout_ns, min_timeout_ns_));
+    if (st == plv::platform::SourceStatus::kOk && out->stamp_ns > last_stamp_ns_) done_ = true;
+    return st;
   }
   plv::platform::SourceStats stats() const override { return inner_.stats(); }
   const char* last_error() const override { return inner_.last_error(); }
@@ -66,6 +73,8 @@ class MinTimeoutImu final : public plv::platform::ImuSource {
  private:
   plv::platform::ImuSource& inner_;
   plv::TimeNs min_timeout_ns_;
+  plv::TimeNs last_stamp_ns_;
+  bool done_ = false;
 };
 
 }  // namespace plv::replay

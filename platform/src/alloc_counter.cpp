@@ -10,7 +10,11 @@
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
+// Per thread, always on: a static-TLS counter (zero-initialised, in the executable), so touching it
+// never allocates, even from inside malloc.
+thread_local long t_allocations = 0;
 inline void note_allocation() {
+  ++t_allocations;
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
@@ -25,6 +29,7 @@ long stop() {
   return g_allocations.load();
 }
 long count() { return g_allocations.load(); }
+long thread_total() { return t_allocations; }
 }  // namespace plv::platform::alloc_counter
 
 void* operator new(std::size_t n) {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <thread>
+#include <vector>
 
 #include "plv/platform/alloc_counter.hpp"
 #include "plv/platform/buffer_pool.hpp"
@@ -78,6 +80,30 @@ TEST(PlatformNoAlloc, HotPathsDoNotAllocate) {
   EXPECT_GT(sink, 0u);
   EXPECT_EQ(h->count(), 5000u);
   EXPECT_EQ(pool->stats().released, 5000u);
+}
+
+TEST(PlatformNoAlloc, ThreadTotalCountsOnlyTheCallingThread) {
+  // Another thread's allocations are not in this thread's count; its own are.
+  const long before = alloc_counter::thread_total();
+  long other = 0;
+  std::thread t([&other] {
+    std::vector<std::unique_ptr<int>> kept;  // kept, so the allocations cannot be elided
+    kept.reserve(100);
+    const long t0 = alloc_counter::thread_total();
+    for (int i = 0; i < 100; ++i) kept.push_back(std::make_unique<int>(i));
+    other = alloc_counter::thread_total() - t0;
+  });
+  t.join();
+  const long mid = alloc_counter::thread_total();
+  EXPECT_GE(other, 100);
+  EXPECT_LE(other, 200);  // operator new, and malloc under it where hooked
+  std::vector<std::unique_ptr<int>> v;
+  v.reserve(10);
+  for (int i = 0; i < 10; ++i) v.push_back(std::make_unique<int>(i));
+  const long after = alloc_counter::thread_total();
+  EXPECT_GE(after - mid, 11);  // the reserve and the ten ints
+  // Creating and joining the thread allocates on this thread (its stack), but not 100 times.
+  EXPECT_LT(mid - before, 100);
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 // new / delete (plain, array, aligned) and, outside sanitizer builds on glibc, interposes malloc,
 // calloc, realloc, aligned_alloc and posix_memalign, so C-level and library-internal allocations
 // (Eigen's aligned_malloc, OpenCV's fastMalloc) are seen too. Opt-in: only programs that link the
-// library get the replacements. Counting is process-wide (all threads) while enabled.
+// library get the replacements. start() / stop() count process-wide (all threads) while enabled;
+// thread_total() counts the calling thread's own allocations since it began, always (take two
+// readings on that thread and subtract).
 //
 //   plv::platform::alloc_counter::start();   ... code under test ...
 //   const long n = plv::platform::alloc_counter::stop();
@@ -19,6 +21,8 @@ void start();
 long stop();
 /// Count so far (counting may still be on).
 long count();
+/// Allocations made by the calling thread since it started (independent of start / stop).
+long thread_total();
 /// True if malloc & co. are interposed (false in sanitizer builds, which own the C allocator).
 bool hooks_malloc();
 

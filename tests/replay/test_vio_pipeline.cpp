@@ -1,0 +1,98 @@
+// The threaded runtime (platform::Pipeline: IMU, camera, front-end and estimator threads over rings)
+// driving the real VIO engine on the MH_05 clip gives the same trajectory as the single-threaded replay
+// (platform::run_sequential, what plv_replay runs), to the bit, and the estimator thread allocates
+// nothing after start-up (counted on that thread with plv::alloc_counter).
+// Fast mode with backpressure (deterministic); skips when ../shared/data/euroc is absent and runs a
+// shorter clip in unoptimised / sanitizer / emulator builds.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <memory>
+
+#include "alloc_counting_engine.hpp"
+#include "plv/drivers/euroc/replay_source.hpp"
+#include "plv/platform/pipeline.hpp"
+#include "replay_pipeline.hpp"
+#include "replay_sources.hpp"
+
+namespace {
+
+#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kFrames = 12;
+#else
+constexpr int kFrames = 80;
+#endif
+
+using plv::frontend::FramePacket;
+
+struct Threaded {
+  plv::replay::ReplayResult result;
+  plv::platform::PipelineStats stats;
+  long estimator_allocations = -1;
+};
+
+Threaded run_threaded(const plv::drivers::euroc::EurocSequence& seq, int frames, bool fixed_rate) {
+  plv::drivers::euroc::ReplayPacer pacer(false);
+  plv::drivers::euroc::EurocImuSource imu_src(seq, &pacer, 0);
+  plv::drivers::euroc::EurocCameraSource cam_src(seq, &pacer, 0);
+  const std::size_t total = plv::replay::replay_frames(seq, frames);
+  plv::replay::LimitedCamera camera(cam_src, total, 0);
+  plv::replay::ReplayImu imu(imu_src, 0, plv::replay::last_frame_stamp(seq, total));
+  auto engine = plv::replay::make_vio_engine(seq, "plv-iekf", plv::replay::InitMode::kGroundTruth, total);
+  plv::replay::AllocCountingEngine counting(*engine);
+  plv::platform::PipelineConfig cfg;
+  cfg.backpressure = true;
+  cfg.fixed_rate = fixed_rate;
+  auto pipeline = std::make_unique<plv::platform::Pipeline<FramePacket>>(cfg, imu, camera, counting);
+  pipeline->run();
+  Threaded t;
+  t.result = plv::replay::collect_result(seq, *engine, camera, imu);
+  t.stats = pipeline->stats();
+  t.estimator_allocations = counting.allocations();
+  return t;
+}
+
+TEST(VioPipeline, ThreadedEqualsSequentialToTheBitAndEstimatorDoesNotAllocate) {
+  const std::string dir = std::string(PLV_EUROC_DIR) + "/MH_05_difficult_clip";
+  if (!std::ifstream(dir + "/mav0/cam0/data.csv")) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  plv::drivers::euroc::EurocSequence seq;
+  std::string err;
+  ASSERT_TRUE(seq.load(dir, &err)) << err;
+
+  plv::replay::ReplayOptions opt;
+  opt.variant = "plv-iekf";
+  opt.init = plv::replay::InitMode::kGroundTruth;
+  opt.max_frames = kFrames;
+  const plv::replay::ReplayResult seq_r = plv::replay::run_replay(seq, opt);
+  ASSERT_TRUE(seq_r.ok) << seq_r.message;
+  ASSERT_EQ(seq_r.est.size(), static_cast<std::size_t>(kFrames));
+
+  // Estimator waiting for data, then on the 200 Hz fixed-rate loop.
+  for (const bool fixed_rate : {false, true}) {
+    SCOPED_TRACE(fixed_rate ? "fixed-rate loop" : "wait for data");
+    const Threaded thr = run_threaded(seq, kFrames, fixed_rate);
+    ASSERT_TRUE(thr.result.ok) << thr.result.message;
+    EXPECT_EQ(thr.stats.ring_overflows(), 0u);
+    EXPECT_EQ(thr.stats.frames_updated, static_cast<std::uint64_t>(kFrames));
+    EXPECT_GE(thr.stats.poses_published, static_cast<std::uint64_t>(kFrames));  // one after each update at least
+    ASSERT_EQ(thr.result.est.size(), seq_r.est.size());
+    for (std::size_t i = 0; i < seq_r.est.size(); ++i) {
+      const auto& a = seq_r.est[i];
+      const auto& b = thr.result.est[i];
+      ASSERT_EQ(a.t_ns, b.t_ns) << i;
+      ASSERT_EQ(std::memcmp(a.R_W_I.data(), b.R_W_I.data(), sizeof(double) * 9), 0) << "rotation differs at " << i;
+      ASSERT_EQ(std::memcmp(a.p_I_in_W.data(), b.p_I_in_W.data(), sizeof(double) * 3), 0)
+          << "position differs at " << i;
+    }
+    EXPECT_EQ(thr.result.tracks_used, seq_r.tracks_used);
+    EXPECT_EQ(thr.result.updates, seq_r.updates);
+    // Zero heap allocations on the estimator thread after start-up (the filter's first frame).
+    EXPECT_EQ(thr.estimator_allocations, 0) << "estimator-thread heap allocations after start-up";
+  }
+  // The filter did work (it is not a trivially equal standstill).
+  EXPECT_GT(seq_r.updates, static_cast<std::uint64_t>(kFrames / 2));
+  EXPECT_GT((seq_r.est.back().p_I_in_W - seq_r.est.front().p_I_in_W).norm(), kFrames >= 40 ? 0.5 : 0.05);
+}
+
+}  // namespace
