@@ -152,6 +152,29 @@ FakeEngine sequential_reference() {
   return engine;
 }
 
+TEST(ImuQueue, DeliversThroughTheFirstSampleAtOrAfterTheFrame) {
+  auto q = std::make_unique<ImuQueue<16>>();
+  for (TimeNs t : {0, 5, 10, 15, 20}) {
+    ImuSample s;
+    s.stamp_ns = t;
+    ASSERT_TRUE(q->push(s));
+  }
+  std::vector<TimeNs> got;
+  auto take = [&](const ImuSample& s) { got.push_back(s.stamp_ns); };
+  // A sample exactly at the frame: it is the last one delivered, nothing after it is needed.
+  EXPECT_TRUE(q->covers(10));
+  q->deliver_through(10, take);
+  EXPECT_EQ(got, (std::vector<TimeNs>{0, 5, 10}));
+  // Between samples: the first one after the frame is delivered (for interpolation), no more.
+  got.clear();
+  EXPECT_TRUE(q->covers(12));
+  q->deliver_through(12, take);
+  EXPECT_EQ(got, (std::vector<TimeNs>{15}));
+  EXPECT_FALSE(q->covers(21));  // only 20 is left
+  EXPECT_TRUE(q->covers(20));
+  EXPECT_EQ(q->size(), 1u);
+}
+
 TEST(Pipeline, SequentialReplayIsDeterministic) {
   const FakeEngine a = sequential_reference();
   const FakeEngine b = sequential_reference();

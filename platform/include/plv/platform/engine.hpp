@@ -29,7 +29,7 @@ class Engine {
 
   // ---- front-end thread ----
   /// Every IMU sample, in order. Before frame k the front end has received exactly the samples with
-  /// t <= t_k and the first sample after t_k (ImuQueue::deliver_through), nothing later.
+  /// t < t_k and the first sample with t >= t_k (ImuQueue::deliver_through), nothing later.
   virtual void frontend_imu(const ImuSample& s) = 0;
   /// Measures one frame into *out (out->t_ns must be meta.stamp_ns). Always fills a packet, possibly
   /// empty, so that every frame the front end took reaches the estimator.

@@ -2,12 +2,15 @@
 // A fixed-capacity FIFO of IMU samples and the one ordering rule both the threaded pipeline and the
 // single-threaded replay use between IMU samples and a frame at t_k (docs/platform.md):
 //
-//   deliver_through(t_k, f): f(s) for every queued sample with s.t <= t_k, then for the first sample
-//   with s.t > t_k (so the receiver can interpolate at t_k), and nothing after it.
+//   deliver_through(t_k, f): f(s) for every queued sample with s.t < t_k, then for the first sample
+//   with s.t >= t_k (a sample exactly at t_k, or the one after it so the receiver can interpolate at
+//   t_k), and nothing after it.
 //
-// A frame can be processed once covers(t_k) (a sample after t_k is queued) or the IMU stream has
-// ended. Because the rule depends only on timestamps, never on when samples or frames arrived, the
-// estimator sees the same sequence of calls however the threads are scheduled.
+// A frame can be processed once covers(t_k) (a sample at or after t_k is queued) or the IMU stream has
+// ended. With an IMU synchronised to the camera (a sample at every frame stamp, as in EuRoC) a frame
+// needs no sample after its stamp, so it does not wait one IMU period for it. Because the rule depends only on
+// timestamps, never on when samples or frames arrived, the estimator sees the same sequence of calls however the
+// threads are scheduled.
 #include <array>
 #include <cstddef>
 
@@ -33,8 +36,8 @@ class ImuQueue {
   const ImuSample& at(std::size_t i) const noexcept { return buf_[(head_ + i) % Capacity]; }
   const ImuSample& back() const noexcept { return at(size_ - 1); }
 
-  /// A sample later than t is queued.
-  bool covers(TimeNs t) const noexcept { return size_ > 0 && back().stamp_ns > t; }
+  /// A sample at or after t is queued.
+  bool covers(TimeNs t) const noexcept { return size_ > 0 && back().stamp_ns >= t; }
 
   template <typename F>
   void deliver_through(TimeNs t, F&& f) noexcept {
@@ -43,7 +46,7 @@ class ImuQueue {
       head_ = (head_ + 1) % Capacity;
       --size_;
       f(s);
-      if (s.stamp_ns > t) break;
+      if (s.stamp_ns >= t) break;
     }
   }
 

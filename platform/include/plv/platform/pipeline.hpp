@@ -219,7 +219,7 @@ class Pipeline {
       FrameInfo info;
       if (!take_frame(&info)) break;
       const TimeNs taken = Clock::now();
-      // Its IMU: everything up to the first sample after the frame, or the end of the stream.
+      // Its IMU: everything up to the first sample at or after the frame, or the end of the stream.
       while (!fe_q_->covers(info.stamp_ns) && !stop_) {
         if (!pull_imu(*fe_imu_, fe_imu_wake_, *fe_q_)) break;  // IMU ended
       }

@@ -40,7 +40,7 @@ SequentialStats run_sequential(ImuSource& imu, CameraSource& camera, Engine<Pack
       st.camera_end = cs;
       break;
     }
-    // IMU up to the first sample after this frame (or the end of the IMU stream).
+    // IMU up to the first sample at or after this frame (or the end of the IMU stream).
     while (imu_open && !(fe_q.covers(meta.stamp_ns) && est_q.covers(meta.stamp_ns))) {
       ImuSample s;
       const SourceStatus is = imu.read(&s, 0);

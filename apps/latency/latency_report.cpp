@@ -1,0 +1,245 @@
+#include "latency_report.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#ifdef PLV_HAVE_PLOT
+#include "plv/plot/plot.hpp"
+#endif
+
+namespace plv::latency {
+namespace {
+
+using plv::platform::FrameTiming;
+using plv::platform::LatencyHistogram;
+using plv::platform::LatencySummary;
+
+double ms(std::int64_t ns) { return static_cast<double>(ns) / 1e6; }
+double us(std::int64_t ns) { return static_cast<double>(ns) / 1e3; }
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+/// {"count", "min", "p50", "p99", "p999", "max", "mean"} in ms or us.
+std::string summary_json(const LatencySummary& s, double (*unit)(std::int64_t)) {
+  return "{\"count\": " + std::to_string(s.count) + ", \"min\": " + num(unit(s.min)) +
+         ", \"p50\": " + num(unit(s.p50)) + ", \"p99\": " + num(unit(s.p99)) + ", \"p999\": " + num(unit(s.p999)) +
+         ", \"max\": " + num(unit(s.max)) + ", \"mean\": " + num(s.mean / (unit == ms ? 1e6 : 1e3)) + "}";
+}
+
+struct Stage {
+  const char* name;    ///< table / json name
+  const char* detail;  ///< what it measures
+  const LatencyHistogram* h;
+};
+
+std::array<Stage, 8> stages(const LatencyRun& r) {
+  const auto& H = *r.hist;
+  return {{{"camera", "exposure stamp -> frame in the pool (PNG decode)", &H.camera},
+           {"queue", "pool -> front end starts", &H.queue},
+           {"frontend", "front end (points, lines, VPs)", &H.frontend},
+           {"wait", "packet ready -> IMU past the frame", &H.wait},
+           {"backend", "filter update", &H.backend},
+           {"e2e", "exposure stamp -> pose with the frame published", &H.e2e},
+           {"imu_to_pose", "IMU sample -> pose published", &H.imu_to_pose},
+           {"loop_wake", "estimator loop wake-up latency", &H.loop_wake}}};
+}
+
+void row(std::FILE* out, const char* name, const LatencySummary& s, double (*unit)(std::int64_t)) {
+  std::fprintf(out, "  %-14s %8llu %9.3f %9.3f %9.3f %9.3f %9.3f\n", name, static_cast<unsigned long long>(s.count),
+               unit(s.min), unit(s.p50), unit(s.p99), unit(s.p999), unit(s.max));
+}
+
+}  // namespace
+
+const char* dominant_stage(const FrameTiming& t) {
+  const std::int64_t tick = t.e2e_ns - (t.camera_ns + t.queue_ns + t.frontend_ns + t.wait_ns + t.backend_ns);
+  const std::array<std::pair<const char*, std::int64_t>, 6> s{{{"camera", t.camera_ns},
+                                                               {"queue", t.queue_ns},
+                                                               {"frontend", t.frontend_ns},
+                                                               {"wait", t.wait_ns},
+                                                               {"backend", t.backend_ns},
+                                                               {"tick", tick}}};
+  return std::max_element(s.begin(), s.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
+}
+
+void print_table(std::FILE* out, const LatencyRun& r) {
+  std::fprintf(out, "\nplv_latency: %s, variant %s, init %s, %s, %d stress threads, rt %s, loop %.0f Hz\n",
+               r.dataset.c_str(), r.variant.c_str(), r.init.c_str(), r.paced ? "paced in real time" : "fast",
+               r.stress_threads, r.rt ? "requested" : "off", r.rate_hz);
+  std::fprintf(out, "  load average before %.2f %.2f %.2f, after %.2f %.2f %.2f\n", r.load_before[0], r.load_before[1],
+               r.load_before[2], r.load_after[0], r.load_after[1], r.load_after[2]);
+  std::fprintf(out, "  %-14s %8s %9s %9s %9s %9s %9s   [ms]\n", "stage", "count", "min", "p50", "p99", "p99.9", "max");
+  for (const Stage& s : stages(r)) row(out, s.name, s.h->summary(), ms);
+  std::fprintf(out, "  %-14s %8s %9s %9s %9s %9s %9s   [us]\n", "", "", "min", "p50", "p99", "p99.9", "max");
+  row(out, "timer_jitter", r.jitter->summary(), us);
+  const plv::platform::PipelineStats& st = *r.stats;
+  std::fprintf(
+      out,
+      "  frames read %llu, updated %llu; ring overflows %llu (pool %llu, packets %llu, IMU rings %llu, "
+      "IMU queues %llu); loop overruns %llu\n",
+      static_cast<unsigned long long>(st.frames_read), static_cast<unsigned long long>(st.frames_updated),
+      static_cast<unsigned long long>(st.ring_overflows()), static_cast<unsigned long long>(st.frames_dropped_pool),
+      static_cast<unsigned long long>(st.packets_dropped), static_cast<unsigned long long>(st.imu_ring_overflows),
+      static_cast<unsigned long long>(st.imu_queue_overflows), static_cast<unsigned long long>(st.loop.overruns));
+  std::fprintf(out, "  timer jitter: %llu wake-ups at %.0f us, %llu overruns (cyclictest-style, concurrent)\n",
+               static_cast<unsigned long long>(r.jitter->count()), us(r.jitter_interval_ns),
+               static_cast<unsigned long long>(r.jitter_overruns));
+  if (r.estimator_allocations < 0) {
+    std::fprintf(out, "  estimator-thread allocations: not counted (the filter never started)\n");
+  } else {
+    std::fprintf(out, "  estimator-thread allocations after start-up: %ld (%s)\n", r.estimator_allocations,
+                 r.allocations_hook_malloc ? "operator new and malloc" : "operator new only");
+  }
+  if (r.ate_se3_m >= 0) std::fprintf(out, "  ATE RMSE (SE3 aligned) of this run: %.4f m\n", r.ate_se3_m);
+  // Worst frames, attributed to the stage they spent most time in.
+  std::vector<FrameTiming> w = r.frames;
+  std::sort(w.begin(), w.end(), [](const FrameTiming& a, const FrameTiming& b) { return a.e2e_ns > b.e2e_ns; });
+  const std::size_t n = std::min<std::size_t>(5, w.size());
+  if (n > 0) {
+    std::fprintf(out, "  worst frames [ms]: %-19s %7s %7s %7s %7s %7s %7s  %s\n", "stamp_ns", "e2e", "camera", "queue",
+                 "fe", "wait", "backend", "mostly in");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const FrameTiming& t = w[i];
+    std::fprintf(out, "                     %-19lld %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f  %s\n",
+                 static_cast<long long>(t.stamp_ns), ms(t.e2e_ns), ms(t.camera_ns), ms(t.queue_ns), ms(t.frontend_ns),
+                 ms(t.wait_ns), ms(t.backend_ns), dominant_stage(t));
+  }
+  // Which stage the slowest 1 % are mostly in.
+  const std::size_t tail = std::max<std::size_t>(1, w.size() / 100);
+  if (!w.empty()) {
+    std::fprintf(out, "  slowest %zu frames (1 %%) mostly in:", tail);
+    for (const char* s : {"camera", "queue", "frontend", "wait", "backend", "tick"}) {
+      std::size_t c = 0;
+      for (std::size_t i = 0; i < tail && i < w.size(); ++i) c += std::string(dominant_stage(w[i])) == s ? 1 : 0;
+      if (c > 0) std::fprintf(out, " %s %zu", s, c);
+    }
+    std::fprintf(out, "\n");
+  }
+}
+
+bool write_latency_csv(const std::string& path, const LatencyRun& r, std::string* error) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) {
+    if (error) *error = "cannot write " + path;
+    return false;
+  }
+  std::fprintf(f, "stamp_ns,camera_ms,queue_ms,frontend_ms,wait_ms,backend_ms,e2e_ms,dominant\n");
+  for (const FrameTiming& t : r.frames) {
+    std::fprintf(f, "%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s\n", static_cast<long long>(t.stamp_ns), ms(t.camera_ns),
+                 ms(t.queue_ns), ms(t.frontend_ns), ms(t.wait_ns), ms(t.backend_ns), ms(t.e2e_ns), dominant_stage(t));
+  }
+  return std::fclose(f) == 0;
+}
+
+bool write_summary_json(const std::string& path, const LatencyRun& r, std::string* error) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) {
+    if (error) *error = "cannot write " + path;
+    return false;
+  }
+  const plv::platform::PipelineStats& st = *r.stats;
+  std::fprintf(f, "{\n  \"dataset\": \"%s\",\n  \"variant\": \"%s\",\n  \"init\": \"%s\",\n", r.dataset.c_str(),
+               r.variant.c_str(), r.init.c_str());
+  std::fprintf(f, "  \"paced\": %s,\n  \"stress_threads\": %d,\n  \"rt_requested\": %s,\n  \"rate_hz\": %s,\n",
+               r.paced ? "true" : "false", r.stress_threads, r.rt ? "true" : "false", num(r.rate_hz).c_str());
+  std::fprintf(f, "  \"load_average_before\": [%s, %s, %s],\n  \"load_average_after\": [%s, %s, %s],\n",
+               num(r.load_before[0]).c_str(), num(r.load_before[1]).c_str(), num(r.load_before[2]).c_str(),
+               num(r.load_after[0]).c_str(), num(r.load_after[1]).c_str(), num(r.load_after[2]).c_str());
+  for (const Stage& s : stages(r)) {
+    std::fprintf(f, "  \"%s_ms\": %s,\n", s.name, summary_json(s.h->summary(), ms).c_str());
+  }
+  std::fprintf(f, "  \"timer_jitter_us\": %s,\n", summary_json(r.jitter->summary(), us).c_str());
+  std::fprintf(f, "  \"timer_jitter_interval_us\": %s,\n  \"timer_jitter_overruns\": %llu,\n",
+               num(us(r.jitter_interval_ns)).c_str(), static_cast<unsigned long long>(r.jitter_overruns));
+  std::fprintf(
+      f,
+      "  \"ring_overflows\": %llu,\n  \"overflows\": {\"pool\": %llu, \"packets\": %llu, \"imu_rings\": %llu, "
+      "\"imu_queues\": %llu},\n",
+      static_cast<unsigned long long>(st.ring_overflows()), static_cast<unsigned long long>(st.frames_dropped_pool),
+      static_cast<unsigned long long>(st.packets_dropped), static_cast<unsigned long long>(st.imu_ring_overflows),
+      static_cast<unsigned long long>(st.imu_queue_overflows));
+  std::fprintf(f, "  \"loop_overruns\": %llu,\n  \"loop_missed_deadlines\": %llu,\n",
+               static_cast<unsigned long long>(st.loop.overruns),
+               static_cast<unsigned long long>(st.loop.missed_deadlines));
+  std::fprintf(f, "  \"frames_read\": %llu,\n  \"frames_updated\": %llu,\n  \"imu_samples\": %llu,\n",
+               static_cast<unsigned long long>(st.frames_read), static_cast<unsigned long long>(st.frames_updated),
+               static_cast<unsigned long long>(st.imu_samples));
+  std::fprintf(f, "  \"poses_published\": %llu,\n", static_cast<unsigned long long>(st.poses_published));
+  std::fprintf(f, "  \"estimator_allocations\": %s,\n  \"allocation_counter\": \"%s\",\n",
+               r.estimator_allocations < 0 ? "null" : std::to_string(r.estimator_allocations).c_str(),
+               r.allocations_hook_malloc ? "operator new + malloc, estimator thread, after start-up"
+                                         : "operator new, estimator thread, after start-up");
+  std::fprintf(f, "  \"ate_se3_m\": %s\n}\n", r.ate_se3_m >= 0 ? num(r.ate_se3_m).c_str() : "null");
+  return std::fclose(f) == 0;
+}
+
+bool write_latency_png(const std::string& path, const LatencyRun& r, std::string* error) {
+#ifdef PLV_HAVE_PLOT
+  plv::plot::Figure fig;
+  fig.width = 1400;
+  fig.height = 600;
+  fig.cols = 2;
+  fig.title = r.dataset + " (" + (r.paced ? "paced" : "fast") + ", " + std::to_string(r.stress_threads) + " stress)";
+  // Panel 1: per-frame histograms, 1 ms bins.
+  auto& h = fig.panels.emplace_back();
+  h.title = "per-frame latency";
+  h.xlabel = "latency [ms]";
+  h.ylabel = "frames per 1 ms bin";
+  double top = 1.0;
+  for (const FrameTiming& t : r.frames) top = std::max(top, ms(t.e2e_ns));
+  const int bins = static_cast<int>(std::ceil(top)) + 1;
+  auto hist_series = [&](const char* label, std::int64_t FrameTiming::*field, plv::plot::Color c) {
+    std::vector<double> cnt(static_cast<std::size_t>(bins), 0.0);
+    for (const FrameTiming& t : r.frames) {
+      const int b = std::clamp(static_cast<int>(ms(t.*field)), 0, bins - 1);
+      cnt[static_cast<std::size_t>(b)] += 1.0;
+    }
+    plv::plot::Series s{label, {}, {}, c};
+    for (int b = 0; b < bins; ++b) {
+      s.x.push_back(b + 0.5);
+      s.y.push_back(cnt[static_cast<std::size_t>(b)]);
+    }
+    return s;
+  };
+  h.series.push_back(hist_series("e2e", &FrameTiming::e2e_ns, plv::plot::kRed));
+  h.series.push_back(hist_series("front end", &FrameTiming::frontend_ns, plv::plot::kBlue));
+  h.series.push_back(hist_series("camera (decode)", &FrameTiming::camera_ns, plv::plot::kGreen));
+  h.series.push_back(hist_series("backend", &FrameTiming::backend_ns, plv::plot::kPurple));
+  h.y_min = 0.0;
+  h.x_min = 0.0;
+  h.x_max = std::min(top + 1.0, 2.0 * ms(r.hist->e2e.quantile(0.99)) + 5.0);  // rare VM stalls off the right
+  // Panel 2: latency against percentile ("nines": 1 = p90, 2 = p99, 3 = p99.9), log scale.
+  auto& p = fig.panels.emplace_back();
+  p.title = "percentiles (x = nines: 1 = p90, 2 = p99, 3 = p99.9)";
+  p.xlabel = "-log10(1 - q)";
+  p.ylabel = "latency [ms]";
+  p.log_y = true;
+  auto curve = [](const char* label, const LatencyHistogram& hh, double scale, plv::plot::Color c) {
+    plv::plot::Series s{label, {}, {}, c};
+    for (double x = 0.0; x <= 4.0 + 1e-9; x += 0.05) {
+      const double q = 1.0 - std::pow(10.0, -x);
+      s.x.push_back(x);
+      s.y.push_back(static_cast<double>(hh.quantile(q)) * scale);
+    }
+    return s;
+  };
+  p.series.push_back(curve("e2e (frames)", r.hist->e2e, 1e-6, plv::plot::kRed));
+  p.series.push_back(curve("front end", r.hist->frontend, 1e-6, plv::plot::kBlue));
+  p.series.push_back(curve("imu -> pose", r.hist->imu_to_pose, 1e-6, plv::plot::kOrange));
+  p.series.push_back(curve("timer jitter (VM)", *r.jitter, 1e-6, plv::plot::kBlack));
+  return plv::plot::save_png(fig, path, error);
+#else
+  (void)path, (void)r;
+  if (error) *error = "built without the plot library";
+  return false;
+#endif
+}
+
+}  // namespace plv::latency

@@ -1,0 +1,45 @@
+#pragma once
+// plv_latency's outputs: the latency table with the worst frames attributed to a stage, latency.csv
+// (one FrameTiming per frame), summary.json and latency.png.
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "plv/platform/histogram.hpp"
+#include "plv/platform/pipeline.hpp"
+
+namespace plv::latency {
+
+/// Everything one run measured, handed to the writers.
+struct LatencyRun {
+  std::string dataset, variant, init;
+  bool paced = true;
+  int stress_threads = 0;
+  bool rt = false;
+  double rate_hz = 200.0;
+  double load_before[3] = {0, 0, 0}, load_after[3] = {0, 0, 0};  ///< /proc/loadavg (1, 5, 15 min)
+  const plv::platform::PipelineStats* stats = nullptr;
+  const plv::platform::PipelineHistograms* hist = nullptr;
+  std::vector<plv::platform::FrameTiming> frames;
+  const plv::platform::LatencyHistogram* jitter = nullptr;  ///< timer wake-up latency, same run
+  std::uint64_t jitter_overruns = 0;
+  std::int64_t jitter_interval_ns = 0;
+  long estimator_allocations = -1;  ///< -1: start-up never ended
+  bool allocations_hook_malloc = false;
+  double ate_se3_m = -1.0;  ///< -1: not evaluated
+  std::uint64_t frames_total = 0;
+};
+
+/// Stage a frame's latency is mostly spent in ("camera", "queue", "frontend", "wait", "backend",
+/// "tick" = e2e minus the other stages: the packet waiting in its ring for the estimator loop's next
+/// tick, the front end waiting for the IMU sample at or after the frame, and the pose publication).
+const char* dominant_stage(const plv::platform::FrameTiming& t);
+
+void print_table(std::FILE* out, const LatencyRun& r);
+bool write_latency_csv(const std::string& path, const LatencyRun& r, std::string* error);
+bool write_summary_json(const std::string& path, const LatencyRun& r, std::string* error);
+/// Histogram of the per-frame e2e and front-end latency, and percentile curves of e2e and timer jitter.
+bool write_latency_png(const std::string& path, const LatencyRun& r, std::string* error);
+
+}  // namespace plv::latency
