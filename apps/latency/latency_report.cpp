@@ -50,6 +50,12 @@ std::array<Stage, 8> stages(const LatencyRun& r) {
            {"loop_wake", "estimator loop wake-up latency", &H.loop_wake}}};
 }
 
+/// Stages measured from a sensor stamp: defined only when the replay is paced.
+bool stamp_based(const char* name) {
+  const std::string n = name;
+  return n == "camera" || n == "e2e" || n == "imu_to_pose";
+}
+
 void row(std::FILE* out, const char* name, const LatencySummary& s, double (*unit)(std::int64_t)) {
   std::fprintf(out, "  %-14s %8llu %9.3f %9.3f %9.3f %9.3f %9.3f\n", name, static_cast<unsigned long long>(s.count),
                unit(s.min), unit(s.p50), unit(s.p99), unit(s.p999), unit(s.max));
@@ -75,7 +81,15 @@ void print_table(std::FILE* out, const LatencyRun& r) {
   std::fprintf(out, "  load average before %.2f %.2f %.2f, after %.2f %.2f %.2f\n", r.load_before[0], r.load_before[1],
                r.load_before[2], r.load_after[0], r.load_after[1], r.load_after[2]);
   std::fprintf(out, "  %-14s %8s %9s %9s %9s %9s %9s   [ms]\n", "stage", "count", "min", "p50", "p99", "p99.9", "max");
-  for (const Stage& s : stages(r)) row(out, s.name, s.h->summary(), ms);
+  for (const Stage& s : stages(r)) {
+    if (!r.paced && stamp_based(s.name)) continue;
+    row(out, s.name, s.h->summary(), ms);
+  }
+  if (!r.paced) {
+    std::fprintf(out,
+                 "  (fast mode: sensor stamps are not tied to the clock, so camera, e2e and imu_to_pose are "
+                 "not defined)\n");
+  }
   std::fprintf(out, "  %-14s %8s %9s %9s %9s %9s %9s   [us]\n", "", "", "min", "p50", "p99", "p99.9", "max");
   row(out, "timer_jitter", r.jitter->summary(), us);
   const plv::platform::PipelineStats& st = *r.stats;
@@ -97,6 +111,7 @@ void print_table(std::FILE* out, const LatencyRun& r) {
                  r.allocations_hook_malloc ? "operator new and malloc" : "operator new only");
   }
   if (r.ate_se3_m >= 0) std::fprintf(out, "  ATE RMSE (SE3 aligned) of this run: %.4f m\n", r.ate_se3_m);
+  if (!r.paced) return;
   // Worst frames, attributed to the stage they spent most time in.
   std::vector<FrameTiming> w = r.frames;
   std::sort(w.begin(), w.end(), [](const FrameTiming& a, const FrameTiming& b) { return a.e2e_ns > b.e2e_ns; });
@@ -132,8 +147,13 @@ bool write_latency_csv(const std::string& path, const LatencyRun& r, std::string
   }
   std::fprintf(f, "stamp_ns,camera_ms,queue_ms,frontend_ms,wait_ms,backend_ms,e2e_ms,dominant\n");
   for (const FrameTiming& t : r.frames) {
-    std::fprintf(f, "%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s\n", static_cast<long long>(t.stamp_ns), ms(t.camera_ns),
-                 ms(t.queue_ns), ms(t.frontend_ns), ms(t.wait_ns), ms(t.backend_ns), ms(t.e2e_ns), dominant_stage(t));
+    if (r.paced) {
+      std::fprintf(f, "%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s\n", static_cast<long long>(t.stamp_ns), ms(t.camera_ns),
+                   ms(t.queue_ns), ms(t.frontend_ns), ms(t.wait_ns), ms(t.backend_ns), ms(t.e2e_ns), dominant_stage(t));
+    } else {  // fast: no stamp-based stages
+      std::fprintf(f, "%lld,,%.6f,%.6f,%.6f,%.6f,,\n", static_cast<long long>(t.stamp_ns), ms(t.queue_ns),
+                   ms(t.frontend_ns), ms(t.wait_ns), ms(t.backend_ns));
+    }
   }
   return std::fclose(f) == 0;
 }
@@ -153,7 +173,8 @@ bool write_summary_json(const std::string& path, const LatencyRun& r, std::strin
                num(r.load_before[0]).c_str(), num(r.load_before[1]).c_str(), num(r.load_before[2]).c_str(),
                num(r.load_after[0]).c_str(), num(r.load_after[1]).c_str(), num(r.load_after[2]).c_str());
   for (const Stage& s : stages(r)) {
-    std::fprintf(f, "  \"%s_ms\": %s,\n", s.name, summary_json(s.h->summary(), ms).c_str());
+    const bool defined = r.paced || !stamp_based(s.name);
+    std::fprintf(f, "  \"%s_ms\": %s,\n", s.name, defined ? summary_json(s.h->summary(), ms).c_str() : "null");
   }
   std::fprintf(f, "  \"timer_jitter_us\": %s,\n", summary_json(r.jitter->summary(), us).c_str());
   std::fprintf(f, "  \"timer_jitter_interval_us\": %s,\n  \"timer_jitter_overruns\": %llu,\n",
@@ -193,7 +214,7 @@ bool write_latency_png(const std::string& path, const LatencyRun& r, std::string
   h.xlabel = "latency [ms]";
   h.ylabel = "frames per 1 ms bin";
   double top = 1.0;
-  for (const FrameTiming& t : r.frames) top = std::max(top, ms(t.e2e_ns));
+  for (const FrameTiming& t : r.frames) top = std::max({top, ms(t.e2e_ns), ms(t.frontend_ns), ms(t.queue_ns)});
   const int bins = static_cast<int>(std::ceil(top)) + 1;
   auto hist_series = [&](const char* label, std::int64_t FrameTiming::*field, plv::plot::Color c) {
     std::vector<double> cnt(static_cast<std::size_t>(bins), 0.0);
@@ -208,13 +229,14 @@ bool write_latency_png(const std::string& path, const LatencyRun& r, std::string
     }
     return s;
   };
-  h.series.push_back(hist_series("e2e", &FrameTiming::e2e_ns, plv::plot::kRed));
+  if (r.paced) h.series.push_back(hist_series("e2e", &FrameTiming::e2e_ns, plv::plot::kRed));
   h.series.push_back(hist_series("front end", &FrameTiming::frontend_ns, plv::plot::kBlue));
-  h.series.push_back(hist_series("camera (decode)", &FrameTiming::camera_ns, plv::plot::kGreen));
+  if (r.paced) h.series.push_back(hist_series("camera (decode)", &FrameTiming::camera_ns, plv::plot::kGreen));
   h.series.push_back(hist_series("backend", &FrameTiming::backend_ns, plv::plot::kPurple));
   h.y_min = 0.0;
   h.x_min = 0.0;
-  h.x_max = std::min(top + 1.0, 2.0 * ms(r.hist->e2e.quantile(0.99)) + 5.0);  // rare VM stalls off the right
+  const LatencyHistogram& widest = r.paced ? r.hist->e2e : r.hist->frontend;
+  h.x_max = std::min(top + 1.0, 2.0 * ms(widest.quantile(0.99)) + 5.0);  // rare VM stalls off the right
   // Panel 2: latency against percentile ("nines": 1 = p90, 2 = p99, 3 = p99.9), log scale.
   auto& p = fig.panels.emplace_back();
   p.title = "percentiles (x = nines: 1 = p90, 2 = p99, 3 = p99.9)";
@@ -230,9 +252,9 @@ bool write_latency_png(const std::string& path, const LatencyRun& r, std::string
     }
     return s;
   };
-  p.series.push_back(curve("e2e (frames)", r.hist->e2e, 1e-6, plv::plot::kRed));
+  if (r.paced) p.series.push_back(curve("e2e (frames)", r.hist->e2e, 1e-6, plv::plot::kRed));
   p.series.push_back(curve("front end", r.hist->frontend, 1e-6, plv::plot::kBlue));
-  p.series.push_back(curve("imu -> pose", r.hist->imu_to_pose, 1e-6, plv::plot::kOrange));
+  if (r.paced) p.series.push_back(curve("imu -> pose", r.hist->imu_to_pose, 1e-6, plv::plot::kOrange));
   p.series.push_back(curve("timer jitter (VM)", *r.jitter, 1e-6, plv::plot::kBlack));
   return plv::plot::save_png(fig, path, error);
 #else
