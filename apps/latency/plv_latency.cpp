@@ -188,6 +188,7 @@ int main(int argc, char** argv) {
   // Stress load and the concurrent timer-jitter measurement.
   std::atomic<bool> stop_stress{false};
   std::vector<std::thread> stressors;
+  stressors.reserve(static_cast<std::size_t>(stress));
   for (int i = 0; i < stress; ++i) {
     stressors.emplace_back([&stop_stress] {
       volatile std::uint64_t x = 0;
