@@ -75,9 +75,10 @@ const char* dominant_stage(const FrameTiming& t) {
 }
 
 void print_table(std::FILE* out, const LatencyRun& r) {
-  std::fprintf(out, "\nplv_latency: %s, variant %s, init %s, %s, %d stress threads, rt %s, loop %.0f Hz\n",
+  std::fprintf(out, "\nplv_latency: %s, variant %s, init %s, %s, %d stress threads, rt %s, loop %.0f Hz, %s\n",
                r.dataset.c_str(), r.variant.c_str(), r.init.c_str(), r.paced ? "paced in real time" : "fast",
-               r.stress_threads, r.rt ? "requested" : "off", r.rate_hz);
+               r.stress_threads, r.rt ? "requested" : "off", r.rate_hz,
+               r.predecoded ? "frames predecoded" : "PNG decode in the camera stage");
   std::fprintf(out, "  load average before %.2f %.2f %.2f, after %.2f %.2f %.2f\n", r.load_before[0], r.load_before[1],
                r.load_before[2], r.load_after[0], r.load_after[1], r.load_after[2]);
   std::fprintf(out, "  %-14s %8s %9s %9s %9s %9s %9s   [ms]\n", "stage", "count", "min", "p50", "p99", "p99.9", "max");
@@ -167,6 +168,7 @@ bool write_summary_json(const std::string& path, const LatencyRun& r, std::strin
   const plv::platform::PipelineStats& st = *r.stats;
   std::fprintf(f, "{\n  \"dataset\": \"%s\",\n  \"variant\": \"%s\",\n  \"init\": \"%s\",\n", r.dataset.c_str(),
                r.variant.c_str(), r.init.c_str());
+  std::fprintf(f, "  \"predecoded\": %s,\n", r.predecoded ? "true" : "false");
   std::fprintf(f, "  \"paced\": %s,\n  \"stress_threads\": %d,\n  \"rt_requested\": %s,\n  \"rate_hz\": %s,\n",
                r.paced ? "true" : "false", r.stress_threads, r.rt ? "true" : "false", num(r.rate_hz).c_str());
   std::fprintf(f, "  \"load_average_before\": [%s, %s, %s],\n  \"load_average_after\": [%s, %s, %s],\n",

@@ -15,6 +15,7 @@ namespace plv::latency {
 struct LatencyRun {
   std::string dataset, variant, init;
   bool paced = true;
+  bool predecoded = false;  ///< camera stage without PNG decode (--predecode)
   int stress_threads = 0;
   bool rt = false;
   double rate_hz = 200.0;
