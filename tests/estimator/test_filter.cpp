@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <memory>
+#include <random>
+#include <vector>
 
 #include "circle_scenario.hpp"
 
@@ -144,6 +147,46 @@ TEST_P(FilterForms, LinesAndVanishingPointsAreUsed) {
     EXPECT_LT(final_err, 3.0 * final_sigma) << "vps " << vps;
     EXPECT_LT(final_err, 0.5) << "vps " << vps;
   }
+}
+
+TEST_P(FilterForms, LineWithAWrongVanishingPointIsUsedWithoutIt) {
+  // Every third line's VP is replaced by one 10 degrees off its direction (the front end assigned the
+  // line to the wrong VP, or the VP is off): those tracks fail the gate with their VP rows and are
+  // used once more without them (counted in lines_vp_dropped), so lines are not lost to bad VPs.
+  const test::CircleScenario sc;
+  FilterConfig cfg = sc.config(GetParam());
+  cfg.use_lines = true;
+  cfg.use_vps = true;
+  auto f = std::make_unique<F10>(cfg);
+  std::mt19937_64 rng(11);
+  f->initialize(sc.truth(0.0), test::CircleScenario::initial_covariance());
+  const int imu_per_cam = static_cast<int>(std::lround(sc.imu_rate / sc.cam_rate));
+  std::vector<PointObservation> obs;
+  std::vector<LineObservation> lobs;
+  const Mat3 R_off = so3::Exp(Vec3(10.0 * 3.14159265358979 / 180.0, 0.0, 0.0));
+  int corrupted = 0;
+  for (int k = 0; k <= static_cast<int>(20.0 * sc.imu_rate); ++k) {
+    const double t = k / sc.imu_rate;
+    f->add_imu(sc.imu(t, &rng));
+    if (k == 0 || k % imu_per_cam != 0) continue;
+    const int n = sc.observe(t, &rng, obs);
+    const int nl = sc.observe_lines(t, &rng, lobs);
+    for (int i = 0; i < nl; ++i) {
+      LineObservation& o = lobs[static_cast<std::size_t>(i)];
+      if (!o.has_vp || o.track_id % 3 != 0) continue;
+      const Vec3 d = R_off * Vec3(o.vp_uv.x(), o.vp_uv.y(), 1.0);
+      o.vp_uv = d.head<2>() / d.z();
+      ++corrupted;
+    }
+    f->add_frame(s_to_ns(t), obs.data(), n, lobs.data(), nl);
+  }
+  const auto& st = f->stats();
+  ASSERT_GT(corrupted, 200);
+  EXPECT_GT(st.lines_vp_dropped, 10u);
+  EXPECT_GT(st.lines_used, 50u);
+  EXPECT_LT(st.lines_chi2, st.lines_used / 5 + 5);
+  EXPECT_GT(st.vp_rows, 200u);  // the lines with good VPs keep them
+  EXPECT_LT((f->imu().p_I_in_G - sc.truth(20.0).p_I_in_G).norm(), 0.5);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothForms, FilterForms, ::testing::Values(ErrorForm::kRightInvariant, ErrorForm::kStandard));

@@ -346,8 +346,17 @@ class Filter {
     }
     for (int i = 0; i < num_selected_lines_; ++i) {
       const int t = selected_lines_[i];
-      const typename Update::LineTrackResult res =
+      typename Update::LineTrackResult res =
           update_.add_line_track(cfg_.error_form, cfg_.line_error_form, line_tracks_[t], clones_, Pc(), cfg_.use_vps);
+      if (res.status == Update::TrackStatus::kChi2 && res.vp_rows > 0) {
+        // The VP rows are gated with their line: a track that fails with them (a line assigned to the
+        // wrong VP, or a VP off by more than its sigma) is tried once more as a plain line track.
+        res = update_.add_line_track(cfg_.error_form, cfg_.line_error_form, line_tracks_[t], clones_, Pc(), false);
+        if (res.status == Update::TrackStatus::kUsed) {
+          ++rep.lines_vp_dropped;
+          ++stats_.lines_vp_dropped;
+        }
+      }
       if (res.status == Update::TrackStatus::kUsed) {
         ++rep.lines_used;
         ++stats_.lines_used;

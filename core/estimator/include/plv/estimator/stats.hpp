@@ -51,6 +51,7 @@ struct FilterStats {
   std::uint64_t lines_chi2 = 0;
   std::array<std::uint64_t, 8> lines_geometry{};  ///< by LineTriangulationStatus
   std::uint64_t vp_rows = 0;                      ///< VP measurement rows used
+  std::uint64_t lines_vp_dropped = 0;  ///< line tracks that failed the gate with their VP rows and were used without
   std::uint64_t updates = 0;
   std::uint64_t update_failures = 0;  ///< innovation covariance not positive definite: update skipped
 
@@ -73,6 +74,7 @@ struct FrameReport {
   int lines_geometry = 0;
   int lines_too_short = 0;
   int vp_rows = 0;
+  int lines_vp_dropped = 0;
   int rows_stacked = 0;     ///< measurement rows after null-space projection
   int rows_compressed = 0;  ///< rows after compression
   bool updated = false;
