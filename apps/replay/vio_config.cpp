@@ -2,15 +2,27 @@
 
 namespace plv::replay {
 
+namespace {
+
+/// Factor on both IMU bias random walks of imu0/sensor.yaml. Its values are labelled "static" (measured
+/// at rest); in flight the accelerometer and gyro errors the model leaves out (scale factor, axis
+/// misalignment, vibration rectification, temperature) show up as extra bias wander. With the
+/// datasheet walks the filter's velocity error on MH_05 is ~6 sigma (|e|^2 / tr P_v: mean 36); x10 brings
+/// that to 9, and larger factors hardly improve it (x20: 8). docs/replay.md has the sensitivity table.
+/// The white-noise densities are used as they are (inflating them did not help).
+constexpr double kBiasWalkInflation = 10.0;
+
+}  // namespace
+
 FilterConfig filter_config(const plv::drivers::euroc::EurocSequence& seq, const plv::sim::Variant& v) {
   FilterConfig c;
   c.error_form = v.form;
   c.use_lines = v.use_lines;
   c.use_vps = v.use_vps;
   c.imu_noise.gyro_noise_density = seq.imu_calib.gyro_noise_density;
-  c.imu_noise.gyro_random_walk = seq.imu_calib.gyro_random_walk;
+  c.imu_noise.gyro_random_walk = kBiasWalkInflation * seq.imu_calib.gyro_random_walk;
   c.imu_noise.accel_noise_density = seq.imu_calib.accel_noise_density;
-  c.imu_noise.accel_random_walk = seq.imu_calib.accel_random_walk;
+  c.imu_noise.accel_random_walk = kBiasWalkInflation * seq.imu_calib.accel_random_walk;
   c.T_I_C.R_I_C = seq.cam.R_I_C;
   c.T_I_C.p_C_in_I = seq.cam.p_C_in_I;
   const double f = seq.cam.focal();

@@ -8,8 +8,9 @@
 
 namespace plv::replay {
 
-/// IMU noise from imu0/sensor.yaml, T_I_C from cam0/sensor.yaml, measurement sigmas in pixels scaled by
-/// the focal length; the variant picks the error form and the measurements.
+/// IMU noise from imu0/sensor.yaml (bias random walks inflated for flight, see vio_config.cpp), T_I_C from
+/// cam0/sensor.yaml, measurement sigmas in pixels scaled by the focal length; the variant picks the error form and the
+/// measurements.
 FilterConfig filter_config(const plv::drivers::euroc::EurocSequence& seq, const plv::sim::Variant& v);
 
 /// Front-end settings for the variant (lines and VPs only where the variant uses them).

@@ -1,6 +1,7 @@
 // The whole replay path (EuRoC sources -> front end -> Filter<20>) on the real clips:
-//   MH_05 (in flight, ground-truth start, PLV-IEKF): SE3-aligned ATE RMSE under 0.30 m over the 20 s
-//     clip (the measured value is ~0.18 m; dead reckoning or a broken update drifts by metres);
+//   MH_05 (in flight, ground-truth start, PLV-IEKF): SE3-aligned ATE RMSE under 0.13 m over the 20 s
+//     clip (measured 0.07-0.09 m over the sensitivity neighbourhood of docs/replay.md, 0.18 m with the
+//     datasheet bias walks; dead reckoning or a broken update drifts by metres);
 //   V1_01 (standstill, static initialization): initialization succeeds and the estimate drifts at most
 //     2 cm from its start against the ground truth;
 //   two fast replays give bit-identical trajectories.
@@ -45,8 +46,8 @@ TEST(Replay, Mh05PlvIekfAccuracy) {
   const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
   ASSERT_TRUE(m.ok) << m.message;
   EXPECT_GT(m.path_length_m, 15.0);
-  EXPECT_LT(m.ate_se3.position_rmse_m, 0.30);
-  EXPECT_LT(m.ate_se3.rotation_rmse_deg, 3.0);
+  EXPECT_LT(m.ate_se3.position_rmse_m, 0.13);
+  EXPECT_LT(m.ate_se3.rotation_rmse_deg, 1.5);
 }
 
 TEST(Replay, V101StaticInitDrift) {
