@@ -72,7 +72,7 @@ TEST(RenderAgainstFrontend, RenderedFolderLoadsWithTheEurocReader) {
   EXPECT_NEAR((s.cam.R_I_C - cfg.camera.R_I_C).norm(), 0.0, 1e-14);
   ASSERT_EQ(s.images.size(), 10U);
   EXPECT_EQ(s.gt.size(), 101U);
-  EXPECT_EQ(s.gyro.size(), 101U);
+  EXPECT_EQ(s.imu.size(), 101U);
   // The ground truth the reader sees is the configuration's.
   SequenceData d;
   ASSERT_TRUE(make_sequence_data(cfg, &d, &err));
