@@ -1,5 +1,7 @@
 #include "plv/platform/rt_setup.hpp"
 
+#include "step_report.hpp"
+
 #include <alloca.h>
 #include <malloc.h>
 #include <pthread.h>
@@ -28,13 +30,7 @@ const char* to_string(StepStatus s) noexcept {
 
 namespace {
 
-__attribute__((format(printf, 3, 4))) void set(StepReport& r, StepStatus s, const char* fmt, ...) {
-  r.status = s;
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(r.detail, sizeof r.detail, fmt, ap);
-  va_end(ap);
-}
+using detail::set_step;
 
 bool is_permission_error(int e) { return e == EPERM || e == EACCES; }
 
@@ -43,20 +39,20 @@ void do_lock_memory(StepReport& r) {
   // The sanitizer runtimes intercept mlockall and return 0 without locking anything: say so instead of
   // reporting a lock that did not happen.
   r.error = ENOSYS;
-  set(r, StepStatus::kFailed, "not attempted: sanitizer build (the runtime turns mlockall into a no-op)");
+  set_step(r, StepStatus::kFailed, "not attempted: sanitizer build (the runtime turns mlockall into a no-op)");
   return;
 #endif
   if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-    set(r, StepStatus::kApplied, "current and future pages locked in RAM");
+    set_step(r, StepStatus::kApplied, "current and future pages locked in RAM");
     return;
   }
   r.error = errno;
   if (is_permission_error(r.error) || r.error == ENOMEM) {
     // ENOMEM for an unprivileged caller means the mapped size exceeds RLIMIT_MEMLOCK.
-    set(r, StepStatus::kRefused, "mlockall: %s (needs root, CAP_IPC_LOCK or a larger RLIMIT_MEMLOCK)",
-        std::strerror(r.error));
+    set_step(r, StepStatus::kRefused, "mlockall: %s (needs root, CAP_IPC_LOCK or a larger RLIMIT_MEMLOCK)",
+             std::strerror(r.error));
   } else {
-    set(r, StepStatus::kFailed, "mlockall: %s", std::strerror(r.error));
+    set_step(r, StepStatus::kFailed, "mlockall: %s", std::strerror(r.error));
   }
 }
 
@@ -68,7 +64,7 @@ void do_prefault_heap(StepReport& r, std::size_t bytes) {
   auto* p = static_cast<volatile unsigned char*>(std::malloc(bytes));
   if (p == nullptr) {
     r.error = ENOMEM;
-    set(r, StepStatus::kFailed, "malloc(%zu) failed", bytes);
+    set_step(r, StepStatus::kFailed, "malloc(%zu) failed", bytes);
     return;
   }
   const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
@@ -80,13 +76,13 @@ void do_prefault_heap(StepReport& r, std::size_t bytes) {
   constexpr bool kOwnAllocator = false;
 #endif
   if (trim_off && mmap_off && !kOwnAllocator) {
-    set(r, StepStatus::kApplied, "%zu KiB touched; heap trimming and mmap allocation disabled", bytes / 1024);
+    set_step(r, StepStatus::kApplied, "%zu KiB touched; heap trimming and mmap allocation disabled", bytes / 1024);
   } else {
     // e.g. under a sanitizer, whose allocator ignores mallopt: the pages were touched once but may be
     // returned to the OS.
     r.error = ENOTSUP;
-    set(r, StepStatus::kFailed, "%zu KiB touched, but the allocator does not honour mallopt (sanitizer build?)",
-        bytes / 1024);
+    set_step(r, StepStatus::kFailed, "%zu KiB touched, but the allocator does not honour mallopt (sanitizer build?)",
+             bytes / 1024);
   }
 }
 
@@ -94,7 +90,7 @@ void do_affinity(StepReport& r, int cpu) {
   const long ncpu = sysconf(_SC_NPROCESSORS_CONF);
   if (cpu >= CPU_SETSIZE || (ncpu > 0 && cpu >= ncpu)) {
     r.error = EINVAL;
-    set(r, StepStatus::kFailed, "CPU %d does not exist (%ld configured)", cpu, ncpu);
+    set_step(r, StepStatus::kFailed, "CPU %d does not exist (%ld configured)", cpu, ncpu);
     return;
   }
   cpu_set_t set_cpus;
@@ -103,12 +99,12 @@ void do_affinity(StepReport& r, int cpu) {
   const int e = pthread_setaffinity_np(pthread_self(), sizeof set_cpus, &set_cpus);
   r.error = e;
   if (e == 0) {
-    set(r, StepStatus::kApplied, "thread pinned to CPU %d", cpu);
+    set_step(r, StepStatus::kApplied, "thread pinned to CPU %d", cpu);
   } else if (is_permission_error(e)) {
-    set(r, StepStatus::kRefused, "pthread_setaffinity_np: %s", std::strerror(e));
+    set_step(r, StepStatus::kRefused, "pthread_setaffinity_np: %s", std::strerror(e));
   } else {
-    set(r, StepStatus::kFailed, "pthread_setaffinity_np(CPU %d): %s (not in this process's cpuset?)", cpu,
-        std::strerror(e));
+    set_step(r, StepStatus::kFailed, "pthread_setaffinity_np(CPU %d): %s (not in this process's cpuset?)", cpu,
+             std::strerror(e));
   }
 }
 
@@ -117,7 +113,7 @@ void do_priority(StepReport& r, int prio) {
   const int hi = sched_get_priority_max(SCHED_FIFO);
   if (prio < lo || prio > hi) {
     r.error = EINVAL;
-    set(r, StepStatus::kFailed, "SCHED_FIFO priority %d outside [%d, %d]", prio, lo, hi);
+    set_step(r, StepStatus::kFailed, "SCHED_FIFO priority %d outside [%d, %d]", prio, lo, hi);
     return;
   }
   sched_param sp{};
@@ -125,14 +121,14 @@ void do_priority(StepReport& r, int prio) {
   const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
   r.error = e;
   if (e == 0) {
-    set(r, StepStatus::kApplied, "thread runs SCHED_FIFO at priority %d", prio);
+    set_step(r, StepStatus::kApplied, "thread runs SCHED_FIFO at priority %d", prio);
   } else if (is_permission_error(e)) {
-    set(r, StepStatus::kRefused,
-        "pthread_setschedparam(SCHED_FIFO, %d): %s (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO >= %d); "
-        "running with normal scheduling",
-        prio, std::strerror(e), prio);
+    set_step(r, StepStatus::kRefused,
+             "pthread_setschedparam(SCHED_FIFO, %d): %s (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO >= %d); "
+             "running with normal scheduling",
+             prio, std::strerror(e), prio);
   } else {
-    set(r, StepStatus::kFailed, "pthread_setschedparam(SCHED_FIFO, %d): %s", prio, std::strerror(e));
+    set_step(r, StepStatus::kFailed, "pthread_setschedparam(SCHED_FIFO, %d): %s", prio, std::strerror(e));
   }
 }
 
@@ -156,12 +152,12 @@ void do_prefault_stack(StepReport& r, std::size_t bytes) {
   constexpr std::size_t kMargin = 64 * 1024;
   if (stack_size != 0 && bytes + kMargin > stack_size) {
     r.error = EINVAL;
-    set(r, StepStatus::kFailed, "%zu KiB requested but the thread's stack is only %zu KiB (keep %zu KiB spare)",
-        bytes / 1024, stack_size / 1024, kMargin / 1024);
+    set_step(r, StepStatus::kFailed, "%zu KiB requested but the thread's stack is only %zu KiB (keep %zu KiB spare)",
+             bytes / 1024, stack_size / 1024, kMargin / 1024);
     return;
   }
   touch_stack(bytes, static_cast<std::size_t>(sysconf(_SC_PAGESIZE)));
-  set(r, StepStatus::kApplied, "%zu KiB of stack touched (stack size %zu KiB)", bytes / 1024, stack_size / 1024);
+  set_step(r, StepStatus::kApplied, "%zu KiB of stack touched (stack size %zu KiB)", bytes / 1024, stack_size / 1024);
 }
 
 }  // namespace

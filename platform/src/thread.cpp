@@ -1,5 +1,7 @@
 #include "plv/platform/thread.hpp"
 
+#include "step_report.hpp"
+
 #include <sched.h>
 #include <unistd.h>
 
@@ -13,13 +15,7 @@ namespace plv::platform {
 
 namespace {
 
-__attribute__((format(printf, 3, 4))) void set(StepReport& r, StepStatus s, const char* fmt, ...) {
-  r.status = s;
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(r.detail, sizeof r.detail, fmt, ap);
-  va_end(ap);
-}
+using detail::set_step;
 
 std::size_t page_round(std::size_t n) {
   const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
@@ -34,8 +30,8 @@ bool make_attr(const ThreadConfig& cfg, bool fifo, bool pin, pthread_attr_t* att
     const int rc = pthread_attr_setstacksize(attr, bytes);
     if (rc != 0) {
       rep->stack.error = rc;
-      set(rep->stack, StepStatus::kFailed, "pthread_attr_setstacksize(%zu): %s; default stack", bytes,
-          std::strerror(rc));
+      set_step(rep->stack, StepStatus::kFailed, "pthread_attr_setstacksize(%zu): %s; default stack", bytes,
+               std::strerror(rc));
     }
   }
   if (fifo) {
@@ -96,22 +92,22 @@ void RtThread::join() noexcept {
 ThreadReport RtThread::start(const ThreadConfig& cfg, Body body, void* arg) noexcept {
   ThreadReport rep;
   if (running_ || body == nullptr) {
-    set(rep.stack, StepStatus::kFailed, running_ ? "thread already started" : "no body given");
+    set_step(rep.stack, StepStatus::kFailed, running_ ? "thread already started" : "no body given");
     return rep;
   }
   bool fifo = cfg.fifo_priority != 0;
   if (fifo && (cfg.fifo_priority < sched_get_priority_min(SCHED_FIFO) ||
                cfg.fifo_priority > sched_get_priority_max(SCHED_FIFO))) {
     rep.priority.error = EINVAL;
-    set(rep.priority, StepStatus::kFailed, "SCHED_FIFO priority %d outside [%d, %d]; normal scheduling",
-        cfg.fifo_priority, sched_get_priority_min(SCHED_FIFO), sched_get_priority_max(SCHED_FIFO));
+    set_step(rep.priority, StepStatus::kFailed, "SCHED_FIFO priority %d outside [%d, %d]; normal scheduling",
+             cfg.fifo_priority, sched_get_priority_min(SCHED_FIFO), sched_get_priority_max(SCHED_FIFO));
     fifo = false;
   }
   bool pin = cfg.cpu >= 0;
   const long cpus = sysconf(_SC_NPROCESSORS_CONF);
   if (pin && (cfg.cpu >= CPU_SETSIZE || cfg.cpu >= cpus)) {
     rep.affinity.error = EINVAL;
-    set(rep.affinity, StepStatus::kFailed, "CPU %d does not exist (%ld configured); not pinned", cfg.cpu, cpus);
+    set_step(rep.affinity, StepStatus::kFailed, "CPU %d does not exist (%ld configured); not pinned", cfg.cpu, cpus);
     pin = false;
   }
 
@@ -131,15 +127,15 @@ ThreadReport RtThread::start(const ThreadConfig& cfg, Body body, void* arg) noex
     if (rc == 0) break;
     if (fifo && (rc == EPERM || rc == EACCES)) {
       rep.priority.error = rc;
-      set(rep.priority, StepStatus::kRefused,
-          "SCHED_FIFO %d: %s (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO >= %d); normal scheduling", cfg.fifo_priority,
-          std::strerror(rc), cfg.fifo_priority);
+      set_step(rep.priority, StepStatus::kRefused,
+               "SCHED_FIFO %d: %s (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO >= %d); normal scheduling",
+               cfg.fifo_priority, std::strerror(rc), cfg.fifo_priority);
       fifo = false;
       continue;
     }
     if (pin && rc == EINVAL) {
       rep.affinity.error = rc;
-      set(rep.affinity, StepStatus::kFailed, "CPU %d: %s; not pinned", cfg.cpu, std::strerror(rc));
+      set_step(rep.affinity, StepStatus::kFailed, "CPU %d: %s; not pinned", cfg.cpu, std::strerror(rc));
       pin = false;
       continue;
     }
@@ -147,7 +143,7 @@ ThreadReport RtThread::start(const ThreadConfig& cfg, Body body, void* arg) noex
   }
   if (rc != 0) {
     rep.stack.error = rc;
-    set(rep.stack, StepStatus::kFailed, "pthread_create: %s", std::strerror(rc));
+    set_step(rep.stack, StepStatus::kFailed, "pthread_create: %s", std::strerror(rc));
     return rep;
   }
   running_ = true;
@@ -163,22 +159,23 @@ ThreadReport RtThread::start(const ThreadConfig& cfg, Body body, void* arg) noex
 
   // Report what the thread really got.
   if (cfg.stack_bytes > 0 && rep.stack.status != StepStatus::kFailed) {
-    set(rep.stack, stack_got_ >= cfg.stack_bytes ? StepStatus::kApplied : StepStatus::kFailed, "%zu bytes", stack_got_);
+    set_step(rep.stack, stack_got_ >= cfg.stack_bytes ? StepStatus::kApplied : StepStatus::kFailed, "%zu bytes",
+             stack_got_);
   }
   if (fifo) {
     if (policy_got_ == SCHED_FIFO && priority_got_ == cfg.fifo_priority) {
-      set(rep.priority, StepStatus::kApplied, "SCHED_FIFO %d", cfg.fifo_priority);
+      set_step(rep.priority, StepStatus::kApplied, "SCHED_FIFO %d", cfg.fifo_priority);
     } else {
-      set(rep.priority, StepStatus::kFailed, "asked SCHED_FIFO %d, thread has policy %d priority %d", cfg.fifo_priority,
-          policy_got_, priority_got_);
+      set_step(rep.priority, StepStatus::kFailed, "asked SCHED_FIFO %d, thread has policy %d priority %d",
+               cfg.fifo_priority, policy_got_, priority_got_);
     }
   }
-  if (pin) set(rep.affinity, StepStatus::kApplied, "CPU %d", cfg.cpu);
+  if (pin) set_step(rep.affinity, StepStatus::kApplied, "CPU %d", cfg.cpu);
   if (name_rc_ == 0) {
-    set(rep.name, StepStatus::kApplied, "%s", name_);
+    set_step(rep.name, StepStatus::kApplied, "%s", name_);
   } else {
     rep.name.error = name_rc_;
-    set(rep.name, StepStatus::kFailed, "pthread_setname_np: %s", std::strerror(name_rc_));
+    set_step(rep.name, StepStatus::kFailed, "pthread_setname_np: %s", std::strerror(name_rc_));
   }
   return rep;
 }

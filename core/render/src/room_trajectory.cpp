@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "plv/sim/axis_rotations.hpp"
+
 #include "plv/sim/rng.hpp"
 
 namespace plv::render {
@@ -10,24 +12,9 @@ namespace {
 constexpr double kPi = 3.141592653589793238463;
 constexpr double kTwoPi = 2.0 * kPi;
 
-Mat3 rot_x(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 R;
-  R << 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c;
-  return R;
-}
-Mat3 rot_y(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 R;
-  R << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
-  return R;
-}
-Mat3 rot_z(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 R;
-  R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
-  return R;
-}
+using sim::rot_x;
+using sim::rot_y;
+using sim::rot_z;
 
 // Value and first two derivatives of a channel at motion time u.
 void eval(const RoomTrajectory::Channel& c, double u, double* f, double* df, double* ddf) {

@@ -2,30 +2,13 @@
 
 #include <cmath>
 
+#include "plv/sim/axis_rotations.hpp"
+
 namespace plv::sim {
 namespace {
 
 constexpr double kPi = 3.141592653589793238463;
 constexpr double kTwoPi = 2.0 * kPi;
-
-Mat3 rot_x(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 R;
-  R << 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c;
-  return R;
-}
-Mat3 rot_y(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 R;
-  R << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
-  return R;
-}
-Mat3 rot_z(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 R;
-  R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
-  return R;
-}
 
 }  // namespace
 
