@@ -307,8 +307,9 @@ CanImuSource::Got CanImuSource::deliver(const canimu::WireSample& s, TimeNs rx_m
   platform::CounterUnwrapper& su = fd ? seq16_ : seq8_;
   std::int64_t seq = 0;
   std::int64_t expected = 0;
-  // The hint needs a plausible sample period (<= 20 kHz); stamps of a faster burst are too coarse.
-  if (have_sample_ && last_was_fd_ == fd && period_us_ >= 50.0) {
+  // The hint needs a plausible IMU sample period (<= 2 kHz): a faster burst (a replay or a test sending
+  // back to back) has no steady period, and one stall in it would look like a wrap of lost samples.
+  if (have_sample_ && last_was_fd_ == fd && period_us_ >= 500.0) {
     expected = static_cast<std::int64_t>(std::llround(static_cast<double>(device_us - last_device_us_) / period_us_));
   }
   if (expected > su.modulus() / 2) {  // a gap that may exceed the counter's range
