@@ -27,6 +27,7 @@
 
 #include "alloc_counting_engine.hpp"
 #include "latency_report.hpp"
+#include "load_sequence.hpp"
 #include "plv/drivers/euroc/replay_source.hpp"
 #include "plv/platform/alloc_counter.hpp"
 #include "plv/platform/jitter.hpp"
@@ -116,16 +117,7 @@ int main(int argc, char** argv) {
     return usage(argv[0]);
   }
   plv::drivers::euroc::EurocSequence seq;
-  std::string err;
-  if (!seq.load(dataset, &err)) {
-    std::fprintf(stderr, "plv_latency: %s\n", err.c_str());
-    return 1;
-  }
-  if (!init_given && seq.gt.empty()) init = "static";
-  if (init == "gt" && seq.gt.empty()) {
-    std::fprintf(stderr, "plv_latency: --init gt needs a ground truth in %s\n", dataset.c_str());
-    return 1;
-  }
+  if (!plv::replay::load_sequence("plv_latency", dataset, init_given, &init, &seq)) return 1;
   if (seq.images.empty() || seq.imu.empty()) {
     std::fprintf(stderr, "plv_latency: %s has no images or no IMU\n", dataset.c_str());
     return 1;
@@ -248,6 +240,7 @@ int main(int argc, char** argv) {
   }
 
   plv::latency::print_table(stdout, run);
+  std::string err;
   bool ok = plv::latency::write_latency_csv(out + "/latency.csv", run, &err) &&
             plv::latency::write_summary_json(out + "/summary.json", run, &err);
   if (!ok) std::fprintf(stderr, "plv_latency: %s\n", err.c_str());

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <string>
 
+#include "load_sequence.hpp"
 #include "plv/eval/tum_io.hpp"
 #include "replay_metrics.hpp"
 #include "replay_pipeline.hpp"
@@ -71,17 +72,8 @@ int main(int argc, char** argv) {
     return usage(argv[0]);
   }
   plv::drivers::euroc::EurocSequence seq;
-  std::string err;
-  if (!seq.load(dataset, &err)) {
-    std::fprintf(stderr, "plv_replay: %s\n", err.c_str());
-    return 1;
-  }
-  if (!init_given && seq.gt.empty()) init = "static";
+  if (!plv::replay::load_sequence("plv_replay", dataset, init_given, &init, &seq)) return 1;
   opt.init = init == "gt" ? plv::replay::InitMode::kGroundTruth : plv::replay::InitMode::kStatic;
-  if (opt.init == plv::replay::InitMode::kGroundTruth && seq.gt.empty()) {
-    std::fprintf(stderr, "plv_replay: --init gt needs state_groundtruth_estimate0/data.csv in %s\n", dataset.c_str());
-    return 1;
-  }
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto t_start = std::chrono::steady_clock::now();
@@ -115,6 +107,7 @@ int main(int argc, char** argv) {
   plv::replay::TrajectoryMetrics m;
   const bool have_gt = !seq.gt.empty();
   if (have_gt && !r.est.empty()) m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
+  std::string err;
   bool io_ok = plv::eval::write_tum(out + "/trajectory.tum", r.est, &err) &&
                plv::replay::write_timing_csv(out + "/timing.csv", r.timing, &err) &&
                plv::replay::write_summary_json(out + "/summary.json", info, r, have_gt ? &m : nullptr, &err);
