@@ -12,6 +12,10 @@ void MonotonicTimeSource::sleep_until(TimeNs deadline) noexcept {
   }
 }
 
+void MonotonicTimeSource::sleep_until_or(TimeNs deadline, Wakeup& wake, std::uint32_t ticket) noexcept {
+  wake.wait_until(ticket, deadline);  // an event, the deadline, or EINTR: the loop re-reads the clock
+}
+
 TimeSource& system_time_source() noexcept {
   static MonotonicTimeSource source;
   return source;
@@ -43,10 +47,37 @@ Tick FixedRateLoop::wait_next() noexcept {
   t.index = index_;
   t.deadline_ns = deadline_;
   t.wake_ns = time_->now();
-  const TimeNs lat = t.wake_ns - deadline_;
+  record_wake(t.wake_ns - deadline_);
+  return t;
+}
+
+bool FixedRateLoop::wait_next_or(Wakeup& wake, std::uint32_t ticket, Tick* tick) noexcept {
+  if (!started_) start();
+  Tick t;
+  t.index = index_;
+  t.deadline_ns = deadline_;
+  const TimeNs before = time_->now();
+  if (before >= deadline_) {  // busy past the deadline before sleeping: late start, not a timer sample
+    bump(late_starts_);
+    t.wake_ns = before;
+    *tick = t;
+    return true;
+  }
+  time_->sleep_until_or(deadline_, wake, ticket);
+  const TimeNs now = time_->now();
+  if (now < deadline_) {  // an event (or a spurious return) before the deadline: no tick
+    bump(early_);
+    return false;
+  }
+  t.wake_ns = now;
+  record_wake(now - deadline_);
+  *tick = t;
+  return true;
+}
+
+void FixedRateLoop::record_wake(TimeNs lat) noexcept {
   if (wake_hist_ != nullptr) wake_hist_->record(lat);
   if (lat > max_wake_.load(std::memory_order_relaxed)) max_wake_.store(lat, std::memory_order_relaxed);
-  return t;
 }
 
 void FixedRateLoop::end_tick() noexcept {
@@ -69,6 +100,8 @@ LoopStats FixedRateLoop::stats() const noexcept {
   s.ticks = ticks_.load(std::memory_order_relaxed);
   s.overruns = overruns_.load(std::memory_order_relaxed);
   s.missed_deadlines = missed_.load(std::memory_order_relaxed);
+  s.early_wakes = early_.load(std::memory_order_relaxed);
+  s.late_starts = late_starts_.load(std::memory_order_relaxed);
   s.max_wake_latency_ns = max_wake_.load(std::memory_order_relaxed);
   s.max_tick_ns = max_tick_.load(std::memory_order_relaxed);
   return s;

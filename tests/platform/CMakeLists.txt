@@ -2,7 +2,7 @@
 plv_add_test(test_platform_concurrency SOURCES test_spsc_ring.cpp test_latest_value.cpp test_buffer_pool.cpp
              test_wakeup.cpp
              LIBS plv::platform TIMEOUT 120 LABELS threads)
-plv_add_test(test_platform_timing SOURCES test_histogram.cpp test_fixed_rate_loop.cpp test_jitter.cpp
+plv_add_test(test_platform_timing SOURCES test_histogram.cpp test_fixed_rate_loop.cpp test_loop_early_wake.cpp test_jitter.cpp
              LIBS plv::platform TIMEOUT 120 LABELS threads)
 plv_add_test(test_platform_rt SOURCES test_rt_setup.cpp test_thread.cpp LIBS plv::platform TIMEOUT 120)
 plv_add_test(test_platform_no_alloc SOURCES test_no_alloc.cpp LIBS plv::platform plv::alloc_counter TIMEOUT 120)

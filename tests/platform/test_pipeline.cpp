@@ -230,6 +230,45 @@ TEST(Pipeline, FixedRateLoopEqualsSequential) {
   expect_same_as_sequential(cfg, 50, 500, 31);
 }
 
+// The fixed-rate loop at 2 Hz: without waking for packets, 60 frames would need 60 ticks (30 s); with it
+// they are applied as they arrive, between ticks, and the estimate is still the sequential one.
+TEST(Pipeline, FixedRateLoopAppliesPacketsBetweenTicks) {
+  PipelineConfig cfg;
+  cfg.backpressure = true;
+  cfg.fixed_rate = true;
+  cfg.rate_hz = 2.0;
+  const FakeEngine ref = sequential_reference();
+  FakeImu imu(kImu, 0, 41);
+  FakeCamera cam(kFrames, 0, 42);
+  FakeEngine engine;
+  auto pipe = std::make_unique<Pipeline<Packet>>(cfg, imu, cam, engine);
+  pipe->run();
+  const PipelineStats& st = pipe->stats();
+  EXPECT_EQ(st.frames_updated, static_cast<std::uint64_t>(kFrames));
+  EXPECT_EQ(engine.hashes_, ref.hashes_);
+  EXPECT_GT(st.frames_updated_between_ticks, 0u);
+  EXPECT_GT(st.loop.early_wakes, 0u);
+  EXPECT_LT(st.loop.ticks, static_cast<std::uint64_t>(kFrames)) << "frames waited for ticks";
+}
+
+// IMU samples alone never wake the fixed-rate loop between deadlines: no frames, 200 IMU samples spread
+// over ~0.2 s and more, a 20 Hz loop. Only the two end-of-stream notifications may wake it early.
+TEST(Pipeline, FixedRateLoopIsNotWokenByImuSamples) {
+  PipelineConfig cfg;
+  cfg.backpressure = false;
+  cfg.fixed_rate = true;
+  cfg.rate_hz = 20.0;
+  FakeImu imu(200, 2000, 43);  // 0..2 ms between samples
+  FakeCamera cam(0, 0, 44);
+  FakeEngine engine;
+  auto pipe = std::make_unique<Pipeline<Packet>>(cfg, imu, cam, engine);
+  pipe->run();
+  const PipelineStats& st = pipe->stats();
+  EXPECT_EQ(st.imu_samples, 200u);
+  EXPECT_EQ(st.frames_updated, 0u);
+  EXPECT_LE(st.loop.early_wakes, 2u);
+}
+
 TEST(Pipeline, SlowFrontEndWithoutBackpressureDropsAndCountsFrames) {
   PipelineConfig cfg;
   cfg.backpressure = false;

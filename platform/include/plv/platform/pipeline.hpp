@@ -5,7 +5,8 @@
 //   camera thread   CameraSource -> ImagePool buffer (written once) -> front-end thread
 //   front-end thread  frame + its IMU -> Engine::frontend_frame -> packet ring
 //   estimator thread  fixed-rate loop (or wait-for-data in fast replay): drains the IMU ring, publishes
-//                   the predicted pose every tick, and applies each packet once the IMU covers its stamp
+//                   the predicted pose every tick, and applies each packet once the IMU covers its stamp,
+//                   waking between ticks when a packet arrives (not for IMU samples)
 //
 // Order is by timestamp, never by arrival (imu_queue.hpp), so the estimate equals run_sequential's.
 // Overflow policy: `backpressure` (fast, deterministic replay) makes producers wait for room; otherwise
@@ -69,6 +70,7 @@ struct PipelineStats {
   std::uint64_t imu_ring_overflows = 0;   ///< both IMU rings together
   std::uint64_t imu_queue_overflows = 0;  ///< threads' local IMU queues
   std::uint64_t frames_updated = 0;
+  std::uint64_t frames_updated_between_ticks = 0;  ///< fixed-rate loop: applied on an early wake
   std::uint64_t poses_published = 0;
   std::uint64_t producer_waits = 0;  ///< backpressure waits (fast replay only)
   LoopStats loop{};
@@ -166,6 +168,7 @@ class Pipeline {
     imu_done_.store(true, std::memory_order_release);
     fe_imu_wake_.notify();
     est_wake_.notify();
+    packet_wake_.notify();
   }
   void push_imu(ImuRing& ring, Wakeup& wake, const ImuSample& s) {
     if (cfg_.backpressure) {
@@ -246,11 +249,13 @@ class Pipeline {
         record_fe(info.stamp_ns, camera_ns_at(info.index) - mono(info.stamp_ns), taken - camera_ns_at(info.index),
                   fe_ns);
         est_wake_.notify();
+        packet_wake_.notify();
       }
       pool_.release(info.index);
     }
     frontend_done_.store(true, std::memory_order_release);
     est_wake_.notify();
+    packet_wake_.notify();
   }
   bool take_frame(FrameInfo* info) {
     for (;;) {
@@ -290,17 +295,46 @@ class Pipeline {
 
   // ---- estimator thread ----
   void estimator_loop() {
-    FixedRateLoop loop(LoopConfig{cfg_.rate_hz, 0}, system_time_source(), &hist_->loop_wake);
-    while (!stop_) {
+    if (cfg_.fixed_rate) {
+      fixed_rate_loop();
+      return;
+    }
+    while (!stop_) {  // wait for data: sleep until an IMU sample or a packet arrives
       const std::uint32_t ticket = est_wake_.ticket();
-      if (cfg_.fixed_rate) loop.wait_next();
       const std::size_t got = drain(*est_imu_, *est_q_);
       bool progressed = got > 0;
       progressed |= apply_ready_packets();
       if (got > 0) publish(est_q_->size() > 0 ? mono(est_q_->back().stamp_ns) : 0);
-      if (cfg_.fixed_rate) loop.end_tick();
       if (finished()) break;
-      if (!cfg_.fixed_rate && !progressed) est_wake_.wait(ticket, kPoll);
+      if (!progressed) est_wake_.wait(ticket, kPoll);
+    }
+  }
+  // The 200 Hz grid drains the IMU and publishes the pose; between deadlines the thread sleeps on
+  // packet_wake_ (packets and end of stream only, so IMU samples do not wake it), and applies a packet
+  // as soon as it arrives. Only while a packet waits for its IMU cover does it sleep on est_wake_ (any
+  // data), so the covering sample wakes it; that is at most one wake per IMU sample, never a spin.
+  void fixed_rate_loop() {
+    FixedRateLoop loop(LoopConfig{cfg_.rate_hz, 0}, system_time_source(), &hist_->loop_wake);
+    while (!stop_) {
+      Tick tick;
+      bool due = false;
+      while (!due) {
+        const bool need_imu = have_pending_;
+        Wakeup& wake = need_imu ? est_wake_ : packet_wake_;
+        const std::uint32_t ticket = wake.ticket();  // before looking at the rings: no lost wake-up
+        const std::uint64_t before = stats_.frames_updated;
+        apply_ready_packets();
+        stats_.frames_updated_between_ticks += stats_.frames_updated - before;
+        if (finished() || stop_) break;
+        if (have_pending_ != need_imu) continue;  // now waiting for something else: take that ticket
+        due = loop.wait_next_or(wake, ticket, &tick);
+      }
+      if (!due) break;
+      const std::size_t got = drain(*est_imu_, *est_q_);
+      apply_ready_packets();
+      if (got > 0) publish(est_q_->size() > 0 ? mono(est_q_->back().stamp_ns) : 0);
+      loop.end_tick();
+      if (finished()) break;
     }
     stats_.loop = loop.stats();
   }
@@ -402,7 +436,9 @@ class Pipeline {
   // the pool's ring (release / acquire).
   TimeNs camera_at_[kPoolFrames] = {};
   SeqLockValue<PoseStamped> pose_;
-  Wakeup fe_imu_wake_, est_wake_, frame_wake_;
+  // est_wake_: any estimator input (IMU samples, packets, end of stream); packet_wake_: packets and
+  // end of stream only (what may wake the fixed-rate loop between deadlines).
+  Wakeup fe_imu_wake_, est_wake_, packet_wake_, frame_wake_;
   std::atomic<bool> imu_done_{false}, camera_done_{false}, frontend_done_{false}, stop_{false};
   std::atomic<std::uint64_t> producer_waits_{0};
   PipelineStats stats_;

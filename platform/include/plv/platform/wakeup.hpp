@@ -37,6 +37,12 @@ class Wakeup {
   /// had already happened), false on timeout. Spurious returns are possible: re-check the data.
   bool wait(std::uint32_t ticket, TimeNs timeout_ns) noexcept;
 
+  /// As wait(), but until the absolute CLOCK_MONOTONIC time deadline_ns (FUTEX_WAIT_BITSET, whose
+  /// timeout is absolute): no drift from converting to a relative timeout. Returns true if woken by an
+  /// event (or one had already happened), false once the deadline has passed. Spurious returns are
+  /// possible (EINTR): re-check the data and the clock.
+  bool wait_until(std::uint32_t ticket, TimeNs deadline_ns) noexcept;
+
   std::uint64_t wakes_sent() const noexcept { return wakes_sent_.load(std::memory_order_relaxed); }
 
  private:
