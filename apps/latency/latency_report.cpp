@@ -78,7 +78,9 @@ void print_table(std::FILE* out, const LatencyRun& r) {
   std::fprintf(out, "\nplv_latency: %s, variant %s, init %s, %s, %d stress threads, rt %s, loop %.0f Hz, %s\n",
                r.dataset.c_str(), r.variant.c_str(), r.init.c_str(), r.paced ? "paced in real time" : "fast",
                r.stress_threads, r.rt ? "requested" : "off", r.rate_hz,
-               r.predecoded ? "frames predecoded" : "PNG decode in the camera stage");
+               !r.paced         ? "camera decodes in read"
+               : r.decode_ahead ? "camera decodes ahead of release"
+                                : "camera decodes at release (PNG decode in the camera stage)");
   std::fprintf(out, "  load average before %.2f %.2f %.2f, after %.2f %.2f %.2f\n", r.load_before[0], r.load_before[1],
                r.load_before[2], r.load_after[0], r.load_after[1], r.load_after[2]);
   std::fprintf(out, "  %-14s %8s %9s %9s %9s %9s %9s   [ms]\n", "stage", "count", "min", "p50", "p99", "p99.9", "max");
@@ -102,6 +104,12 @@ void print_table(std::FILE* out, const LatencyRun& r) {
       static_cast<unsigned long long>(st.ring_overflows()), static_cast<unsigned long long>(st.frames_dropped_pool),
       static_cast<unsigned long long>(st.packets_dropped), static_cast<unsigned long long>(st.imu_ring_overflows),
       static_cast<unsigned long long>(st.imu_queue_overflows), static_cast<unsigned long long>(st.loop.overruns));
+  std::fprintf(out,
+               "  loop: %llu ticks, %llu early wakes (packets), %llu late starts; %llu frames updated between "
+               "ticks\n",
+               static_cast<unsigned long long>(st.loop.ticks), static_cast<unsigned long long>(st.loop.early_wakes),
+               static_cast<unsigned long long>(st.loop.late_starts),
+               static_cast<unsigned long long>(st.frames_updated_between_ticks));
   std::fprintf(out, "  timer jitter: %llu wake-ups at %.0f us, %llu overruns (cyclictest-style, concurrent)\n",
                static_cast<unsigned long long>(r.jitter->count()), us(r.jitter_interval_ns),
                static_cast<unsigned long long>(r.jitter_overruns));
@@ -168,7 +176,8 @@ bool write_summary_json(const std::string& path, const LatencyRun& r, std::strin
   const plv::platform::PipelineStats& st = *r.stats;
   std::fprintf(f, "{\n  \"dataset\": \"%s\",\n  \"variant\": \"%s\",\n  \"init\": \"%s\",\n", r.dataset.c_str(),
                r.variant.c_str(), r.init.c_str());
-  std::fprintf(f, "  \"predecoded\": %s,\n", r.predecoded ? "true" : "false");
+  std::fprintf(f, "  \"camera_decode\": \"%s\",\n",
+               !r.paced ? "in read (fast)" : (r.decode_ahead ? "ahead of release" : "at release"));
   std::fprintf(f, "  \"paced\": %s,\n  \"stress_threads\": %d,\n  \"rt_requested\": %s,\n  \"rate_hz\": %s,\n",
                r.paced ? "true" : "false", r.stress_threads, r.rt ? "true" : "false", num(r.rate_hz).c_str());
   std::fprintf(f, "  \"load_average_before\": [%s, %s, %s],\n  \"load_average_after\": [%s, %s, %s],\n",
@@ -191,6 +200,12 @@ bool write_summary_json(const std::string& path, const LatencyRun& r, std::strin
   std::fprintf(f, "  \"loop_overruns\": %llu,\n  \"loop_missed_deadlines\": %llu,\n",
                static_cast<unsigned long long>(st.loop.overruns),
                static_cast<unsigned long long>(st.loop.missed_deadlines));
+  std::fprintf(f,
+               "  \"loop_ticks\": %llu,\n  \"loop_early_wakes\": %llu,\n  \"loop_late_starts\": %llu,\n"
+               "  \"frames_updated_between_ticks\": %llu,\n",
+               static_cast<unsigned long long>(st.loop.ticks), static_cast<unsigned long long>(st.loop.early_wakes),
+               static_cast<unsigned long long>(st.loop.late_starts),
+               static_cast<unsigned long long>(st.frames_updated_between_ticks));
   std::fprintf(f, "  \"frames_read\": %llu,\n  \"frames_updated\": %llu,\n  \"imu_samples\": %llu,\n",
                static_cast<unsigned long long>(st.frames_read), static_cast<unsigned long long>(st.frames_updated),
                static_cast<unsigned long long>(st.imu_samples));

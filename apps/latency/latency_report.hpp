@@ -15,7 +15,9 @@ namespace plv::latency {
 struct LatencyRun {
   std::string dataset, variant, init;
   bool paced = true;
-  bool predecoded = false;  ///< camera stage without PNG decode (--predecode)
+  /// Paced replay camera: true decodes each PNG ahead of its release time (the camera stage is the
+  /// release + hand-over, as with a live camera); false (--decode-at-release) decodes after it.
+  bool decode_ahead = true;
   int stress_threads = 0;
   bool rt = false;
   double rate_hz = 200.0;
@@ -33,8 +35,8 @@ struct LatencyRun {
 };
 
 /// Stage a frame's latency is mostly spent in ("camera", "queue", "frontend", "wait", "backend",
-/// "tick" = e2e minus the other stages: the packet waiting in its ring for the estimator loop's next
-/// tick, the front end waiting for the IMU sample at or after the frame, and the pose publication).
+/// "tick" = e2e minus the other stages: the front end waiting for the IMU sample at or after the frame,
+/// the estimator's wake-up for the packet, and the pose publication).
 const char* dominant_stage(const plv::platform::FrameTiming& t);
 
 void print_table(std::FILE* out, const LatencyRun& r);

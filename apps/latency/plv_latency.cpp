@@ -1,7 +1,7 @@
 // plv_latency: worst-case latency of the whole threaded system on a dataset (docs/platform.md).
 //
 //   plv_latency --dataset DIR [--variant V] [--init gt|static] [--max-frames N] [--fast] [--stress N]
-//               [--rt] [--pin] [--rate-hz R] [--jitter-interval-us U] [--predecode] [--out DIR]
+//               [--rt] [--pin] [--rate-hz R] [--jitter-interval-us U] [--decode-at-release] [--out DIR]
 //
 // Replays the sequence paced in real time (or --fast: as fast as possible with backpressure) through
 // platform::Pipeline (IMU, camera, front-end and estimator threads over rings, fixed-rate estimator loop)
@@ -11,8 +11,11 @@
 // are counted (plv::alloc_counter, per thread). --rt asks for SCHED_FIFO priorities (IMU 80, estimator
 // 75, camera 70, front end 60, jitter thread 75), mlockall and a heap prefault; --pin additionally pins
 // IMU + estimator + jitter to CPU 1 and camera + front end to CPU 0. Refusals are printed; the run goes on.
-// --predecode decodes every PNG before the run (predecoded_camera.hpp), so the camera stage is a copy,
-// as with a live camera, instead of the replay's PNG decode.
+// Paced, the replay camera decodes each PNG ahead of the frame's release time into its pool buffer
+// (replay_source.hpp), so the camera stage is release + hand-over, as with a live camera's raw pixels;
+// --decode-at-release decodes after the release instead (the PNG decode is then in the camera stage).
+// (--predecode, which decoded every frame up front and copied it at release, was removed: decoding
+// ahead does the same without the copy and the start-up cost.)
 //
 // Writes latency.csv (per frame), summary.json, latency.png to --out (default plv_latency_out) and
 // prints the latency table.
@@ -33,7 +36,6 @@
 #include "plv/platform/jitter.hpp"
 #include "plv/platform/pipeline.hpp"
 #include "plv/platform/rt_setup.hpp"
-#include "predecoded_camera.hpp"
 #include "replay_metrics.hpp"
 #include "replay_pipeline.hpp"
 #include "replay_sources.hpp"
@@ -44,7 +46,7 @@ int usage(const char* argv0) {
   std::fprintf(stderr,
                "usage: %s --dataset DIR [--variant plv-iekf|pl-iekf|iekf|plv-msckf|pl-msckf|msckf] "
                "[--init gt|static] [--max-frames N] [--fast] [--stress N] [--rt] [--pin] [--rate-hz R] "
-               "[--jitter-interval-us U] [--predecode] [--out DIR]\n",
+               "[--jitter-interval-us U] [--decode-at-release] [--out DIR]\n",
                argv0);
   return 2;
 }
@@ -67,7 +69,7 @@ void print_thread_report(const char* name, const plv::platform::ThreadReport& r)
 
 int main(int argc, char** argv) {
   std::string dataset, variant = "plv-iekf", init = "gt", out = "plv_latency_out";
-  bool init_given = false, fast = false, rt = false, pin = false, predecode = false;
+  bool init_given = false, fast = false, rt = false, pin = false, decode_at_release = false;
   int max_frames = 0, stress = 0;
   double rate_hz = 200.0, jitter_interval_us = 1000.0;
   for (int i = 1; i < argc; ++i) {
@@ -97,8 +99,13 @@ int main(int argc, char** argv) {
       rt = true;
     } else if (a == "--pin") {
       pin = true;
+    } else if (a == "--decode-at-release") {
+      decode_at_release = true;
     } else if (a == "--predecode") {
-      predecode = true;
+      std::fprintf(stderr,
+                   "--predecode was removed: the paced replay camera now decodes ahead of the release time by "
+                   "default (--decode-at-release gives the old in-path decode)\n");
+      return usage(argv[0]);
     } else if (a == "-h" || a == "--help") {
       usage(argv[0]);
       return 0;
@@ -137,7 +144,7 @@ int main(int argc, char** argv) {
   run.stress_threads = stress;
   run.rt = rt;
   run.rate_hz = rate_hz;
-  run.predecoded = predecode;
+  run.decode_ahead = !decode_at_release;
   load_average(run.load_before);
 
   // Process-wide real-time setup (memory) first, so everything touched later is locked.
@@ -153,13 +160,8 @@ int main(int argc, char** argv) {
   plv::drivers::euroc::ReplayPacer pacer(!fast);
   plv::drivers::euroc::EurocImuSource imu_src(seq, &pacer, 0);
   plv::drivers::euroc::EurocCameraSource cam_src(seq, &pacer, 0);
-  std::unique_ptr<plv::latency::PredecodedCamera> predecoded;
-  if (predecode) {
-    std::printf("plv_latency: decoding %zu frames before the run (--predecode)\n", total);
-    predecoded = std::make_unique<plv::latency::PredecodedCamera>(seq, &pacer, total);
-  }
-  plv::platform::CameraSource& cam_base = predecoded ? static_cast<plv::platform::CameraSource&>(*predecoded) : cam_src;
-  plv::replay::LimitedCamera camera(cam_base, total, 0);
+  cam_src.set_decode_ahead(!decode_at_release);
+  plv::replay::LimitedCamera camera(cam_src, total, 0);
   plv::replay::ReplayImu imu(imu_src, 0, plv::replay::last_frame_stamp(seq, total));
   const std::unique_ptr<plv::replay::VioEngine> engine = plv::replay::make_vio_engine(
       seq, variant, init == "gt" ? plv::replay::InitMode::kGroundTruth : plv::replay::InitMode::kStatic, total);

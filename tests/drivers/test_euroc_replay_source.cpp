@@ -1,7 +1,8 @@
 // The EuRoC replay sources on a small ASL folder written by the test: frames and IMU samples come out in
 // order with the dataset's stamps; a truncated, a missing and a wrongly sized PNG are counted drops with
 // a message naming the file; a too-small buffer is a configuration error; realtime pacing holds back a
-// sample that is not due; the real clips load with their calibration (skipped when absent).
+// sample that is not due; paced, the camera decodes ahead (or, if asked, at release); the real clips load with their
+// calibration (skipped when absent).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -147,6 +148,62 @@ TEST(EurocReplaySource, ImuSamplesAndRealtimePacing) {
   ASSERT_EQ(live.read(&s, 0), SourceStatus::kTimeout);
   ASSERT_EQ(live.read(&s, 1'000'000'000), SourceStatus::kOk);
   EXPECT_EQ(s.stamp_ns, 5'000'000);
+}
+
+// Paced, the camera decodes the next frame into the caller's buffer before its release time: a read
+// that times out has already written it (and counted the drops before it); the next read with the same
+// buffer returns it without decoding again, one with another buffer decodes into that one.
+TEST(EurocReplaySource, PacedCameraDecodesAheadIntoTheBuffer) {
+  const std::string dir = make_folder();
+  EurocSequence seq;
+  std::string err;
+  ASSERT_TRUE(seq.load(dir, &err)) << err;
+  for (const bool same_buffer : {true, false}) {
+    SCOPED_TRACE(same_buffer ? "same buffer" : "another buffer");
+    ReplayPacer rt(true);
+    EurocCameraSource cam(seq, &rt);
+    ASSERT_TRUE(cam.decode_ahead());
+    std::vector<std::uint8_t> a(cam.max_image_bytes()), b(cam.max_image_bytes());
+    plv::platform::ImageMeta meta;
+    ASSERT_EQ(cam.read({a.data(), a.size()}, &meta, 0), SourceStatus::kOk);  // frame 0 anchors the pacer
+    EXPECT_EQ(a[7 * 32 + 9], pattern(32, 24, 0).at<std::uint8_t>(7, 9));
+    // Frame 4 is due 200 ms after frame 0: not yet; but it is decoded into a, after the three drops.
+    ASSERT_EQ(cam.read({a.data(), a.size()}, &meta, 0), SourceStatus::kTimeout);
+    EXPECT_EQ(a[7 * 32 + 9], pattern(32, 24, 4).at<std::uint8_t>(7, 9));
+    EXPECT_EQ(cam.stats().dropped, 3u);
+    EXPECT_EQ(cam.stats().delivered, 1u);
+    std::vector<std::uint8_t>& dst = same_buffer ? a : b;
+    ASSERT_EQ(cam.read({dst.data(), dst.size()}, &meta, 1'000'000'000), SourceStatus::kOk);
+    EXPECT_EQ(meta.stamp_ns, 200'000'000);
+    EXPECT_EQ(meta.width, 32u);
+    EXPECT_EQ(cam.last_index(), 4u);
+    EXPECT_EQ(dst, a);
+    EXPECT_EQ(cam.stats().dropped, 3u) << "drops are not counted again";
+    EXPECT_EQ(cam.stats().delivered, 2u);
+    EXPECT_EQ(cam.read({dst.data(), dst.size()}, &meta, 0), SourceStatus::kEnd);
+  }
+}
+
+// set_decode_ahead(false): the old behaviour, a paced read decodes only once the frame is due.
+TEST(EurocReplaySource, PacedCameraCanDecodeAtRelease) {
+  const std::string dir = make_folder();
+  EurocSequence seq;
+  std::string err;
+  ASSERT_TRUE(seq.load(dir, &err)) << err;
+  ReplayPacer rt(true);
+  EurocCameraSource cam(seq, &rt);
+  cam.set_decode_ahead(false);
+  std::vector<std::uint8_t> a(cam.max_image_bytes());
+  plv::platform::ImageMeta meta;
+  ASSERT_EQ(cam.read({a.data(), a.size()}, &meta, 0), SourceStatus::kOk);
+  const std::vector<std::uint8_t> frame0 = a;
+  ASSERT_EQ(cam.read({a.data(), a.size()}, &meta, 0), SourceStatus::kTimeout);
+  EXPECT_EQ(a, frame0) << "nothing decoded before the release time";
+  EXPECT_EQ(cam.stats().dropped, 0u);
+  ASSERT_EQ(cam.read({a.data(), a.size()}, &meta, 1'000'000'000), SourceStatus::kOk);
+  EXPECT_EQ(meta.stamp_ns, 200'000'000);
+  EXPECT_EQ(a[7 * 32 + 9], pattern(32, 24, 4).at<std::uint8_t>(7, 9));
+  EXPECT_EQ(cam.stats().dropped, 3u);
 }
 
 TEST(EurocReplaySource, RealClipsLoad) {

@@ -69,53 +69,86 @@ std::size_t EurocCameraSource::max_image_bytes() const {
   return static_cast<std::size_t>(std::max(seq_.cam.width, 0)) * static_cast<std::size_t>(std::max(seq_.cam.height, 0));
 }
 
+EurocCameraSource::Decode EurocCameraSource::decode(std::size_t k, plv::platform::ImageBuffer dst,
+                                                    plv::platform::ImageMeta* meta) {
+  const ImageEntry& e = seq_.images[k];
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(e.path, ec)) {
+    ++stats_.dropped;
+    last_error_ =
+        e.path + ": no such file (listed in cam0/data.csv line " + std::to_string(e.line) + "); frame dropped";
+    return Decode::kDropped;
+  }
+  const cv::Mat img = cv::imread(e.path, cv::IMREAD_GRAYSCALE);
+  if (img.empty() || img.type() != CV_8UC1) {
+    ++stats_.dropped;
+    last_error_ = e.path + ": cannot read or decode the PNG (missing, truncated or corrupt); frame dropped";
+    return Decode::kDropped;
+  }
+  if (img.cols != seq_.cam.width || img.rows != seq_.cam.height) {
+    ++stats_.dropped;
+    last_error_ = e.path + ": image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                  ", cam0/sensor.yaml says " + std::to_string(seq_.cam.width) + "x" + std::to_string(seq_.cam.height) +
+                  "; frame dropped";
+    return Decode::kDropped;
+  }
+  const std::size_t bytes = static_cast<std::size_t>(img.cols) * static_cast<std::size_t>(img.rows);
+  if (dst.data == nullptr || dst.capacity < bytes) {
+    ++stats_.errors;
+    last_error_ = "camera buffer of " + std::to_string(dst.capacity) + " bytes is too small for " + e.path;
+    return Decode::kError;
+  }
+  for (int r = 0; r < img.rows; ++r) {
+    std::memcpy(dst.data + static_cast<std::size_t>(r) * static_cast<std::size_t>(img.cols), img.ptr<std::uint8_t>(r),
+                static_cast<std::size_t>(img.cols));
+  }
+  meta->stamp_ns = e.t_ns;
+  meta->width = static_cast<std::uint32_t>(img.cols);
+  meta->height = static_cast<std::uint32_t>(img.rows);
+  meta->stride = static_cast<std::uint32_t>(img.cols);
+  meta->sequence = static_cast<std::uint64_t>(e.line);
+  return Decode::kOk;
+}
+
 SourceStatus EurocCameraSource::read(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
                                      plv::TimeNs timeout_ns) {
-  while (next_ < seq_.images.size()) {
-    const ImageEntry& e = seq_.images[next_];
-    if (!pacer_->wait_until_due(e.t_ns, timeout_ns)) return SourceStatus::kTimeout;
-    const std::size_t k = next_++;
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(e.path, ec)) {
-      ++stats_.dropped;
-      last_error_ =
-          e.path + ": no such file (listed in cam0/data.csv line " + std::to_string(e.line) + "); frame dropped";
+  if (pacer_->realtime() && decode_ahead_) return read_decoded_ahead(dst, meta, timeout_ns);
+  while (next_ < seq_.images.size()) {  // wait for the release time, then decode
+    if (!pacer_->wait_until_due(seq_.images[next_].t_ns, timeout_ns)) return SourceStatus::kTimeout;
+    const Decode d = decode(next_, dst, meta);
+    if (d == Decode::kDropped) {
+      ++next_;
       continue;
     }
-    const cv::Mat img = cv::imread(e.path, cv::IMREAD_GRAYSCALE);
-    if (img.empty() || img.type() != CV_8UC1) {
-      ++stats_.dropped;
-      last_error_ = e.path + ": cannot read or decode the PNG (missing, truncated or corrupt); frame dropped";
-      continue;
-    }
-    if (img.cols != seq_.cam.width || img.rows != seq_.cam.height) {
-      ++stats_.dropped;
-      last_error_ = e.path + ": image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
-                    ", cam0/sensor.yaml says " + std::to_string(seq_.cam.width) + "x" +
-                    std::to_string(seq_.cam.height) + "; frame dropped";
-      continue;
-    }
-    const std::size_t bytes = static_cast<std::size_t>(img.cols) * static_cast<std::size_t>(img.rows);
-    if (dst.data == nullptr || dst.capacity < bytes) {
-      ++stats_.errors;
-      last_error_ = "camera buffer of " + std::to_string(dst.capacity) + " bytes is too small for " + e.path;
-      --next_;  // not consumed: the caller's configuration is wrong
-      return SourceStatus::kError;
-    }
-    for (int r = 0; r < img.rows; ++r) {
-      std::memcpy(dst.data + static_cast<std::size_t>(r) * static_cast<std::size_t>(img.cols), img.ptr<std::uint8_t>(r),
-                  static_cast<std::size_t>(img.cols));
-    }
-    meta->stamp_ns = e.t_ns;
-    meta->width = static_cast<std::uint32_t>(img.cols);
-    meta->height = static_cast<std::uint32_t>(img.rows);
-    meta->stride = static_cast<std::uint32_t>(img.cols);
-    meta->sequence = static_cast<std::uint64_t>(e.line);
-    last_index_ = k;
+    if (d == Decode::kError) return SourceStatus::kError;  // not consumed: the caller's configuration is wrong
+    last_index_ = next_++;
     ++stats_.delivered;
     return SourceStatus::kOk;
   }
   return SourceStatus::kEnd;
+}
+
+SourceStatus EurocCameraSource::read_decoded_ahead(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
+                                                   plv::TimeNs timeout_ns) {
+  // Decode the next good frame into dst now, unless a call that timed out already left it there.
+  if (ahead_dst_ == nullptr || ahead_dst_ != dst.data || ahead_capacity_ != dst.capacity) {
+    ahead_dst_ = nullptr;
+    for (;;) {
+      if (next_ >= seq_.images.size()) return SourceStatus::kEnd;
+      const Decode d = decode(next_, dst, &ahead_meta_);
+      if (d == Decode::kOk) break;
+      if (d == Decode::kError) return SourceStatus::kError;
+      ++next_;  // a counted drop: decode the one after it
+    }
+    ahead_dst_ = dst.data;
+    ahead_capacity_ = dst.capacity;
+  }
+  if (!pacer_->wait_until_due(ahead_meta_.stamp_ns, timeout_ns)) return SourceStatus::kTimeout;
+  *meta = ahead_meta_;
+  ahead_dst_ = nullptr;
+  last_index_ = next_++;
+  ++stats_.delivered;
+  return SourceStatus::kOk;
 }
 
 }  // namespace plv::drivers::euroc

@@ -71,6 +71,8 @@ class CameraSource {
   virtual std::size_t max_image_bytes() const = 0;
   /// Wait at most timeout_ns for the next frame and write it, converted to 8-bit grey, into *dst.
   /// A dst too small for the frame is kError (a configuration fault), never a truncated image.
+  /// On kTimeout a source may already have written the next frame into dst (the paced replay decodes
+  /// ahead); a caller that passes the same buffer to the next read must leave its contents alone.
   virtual SourceStatus read(ImageBuffer dst, ImageMeta* meta, TimeNs timeout_ns) = 0;
   virtual SourceStats stats() const = 0;
   virtual const char* last_error() const = 0;

@@ -11,6 +11,16 @@
 // Stamps are the dataset's own (plv time in replay). The camera source decodes each PNG (OpenCV
 // imgcodecs, which allocates: the replay is a host tool); a frame that cannot be decoded or has the
 // wrong size is a counted drop with last_error() naming the file, and the source moves on to the next.
+//
+// Decode ahead (realtime, the default): a real camera delivers raw pixels at about the frame time; the
+// PNG decode is the replay's own cost. So a paced read first decodes the next frame into dst, then
+// waits for its release time and returns it: the frame is published at its release time, decoded,
+// without a copy. A read that times out leaves the decoded frame in dst and returns it on a later call
+// with the same buffer (the pipeline keeps its pool buffer across timeouts; the caller must not change
+// its contents in between); a call with another buffer decodes again into that one. Fast mode, and
+// set_decode_ahead(false), decode after the release time instead (the old behaviour: then the replay's
+// camera stage includes the decode).
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -60,12 +70,26 @@ class EurocCameraSource final : public plv::platform::CameraSource {
   const char* last_error() const override { return last_error_.c_str(); }
   /// Index in seq.images of the frame the last kOk returned.
   std::size_t last_index() const { return last_index_; }
+  /// Realtime only (fast mode always decodes in read): true (default) decodes the next frame before
+  /// waiting for its release; false decodes after the release. Set before the first read.
+  void set_decode_ahead(bool on) { decode_ahead_ = on; }
+  bool decode_ahead() const { return decode_ahead_; }
 
  private:
+  enum class Decode { kOk, kDropped, kError };
+  /// Decodes seq.images[k] into dst; a drop or error is counted and named in last_error_.
+  Decode decode(std::size_t k, plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta);
+  plv::platform::SourceStatus read_decoded_ahead(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
+                                                 plv::TimeNs timeout_ns);
+
   const EurocSequence& seq_;
   ReplayPacer* pacer_;
   std::size_t next_ = 0;
   std::size_t last_index_ = 0;
+  bool decode_ahead_ = true;
+  const std::uint8_t* ahead_dst_ = nullptr;  ///< buffer holding seq.images[next_] decoded (nullptr: none)
+  std::size_t ahead_capacity_ = 0;
+  plv::platform::ImageMeta ahead_meta_;
   plv::platform::SourceStats stats_;
   std::string last_error_;
 };
