@@ -57,6 +57,42 @@ TEST(Wakeup, SleepingConsumerIsWoken) {
   EXPECT_TRUE(woke.load());
 }
 
+// wait_until: the absolute CLOCK_MONOTONIC deadline (FUTEX_WAIT_BITSET) is never returned before
+// without an event; a deadline already passed or an event already counted returns at once.
+TEST(Wakeup, WaitUntilReturnsAtTheAbsoluteDeadline) {
+  Wakeup w;
+  const TimeNs deadline = Clock::now() + 20 * kNsPerMs;
+  EXPECT_FALSE(w.wait_until(w.ticket(), deadline));
+  EXPECT_GE(Clock::now(), deadline);
+}
+
+TEST(Wakeup, WaitUntilPastDeadlineOrPendingEventDoesNotSleep) {
+  Wakeup w;
+  const TimeNs t0 = Clock::now();
+  EXPECT_FALSE(w.wait_until(w.ticket(), t0 - kNsPerMs));
+  const auto t = w.ticket();
+  w.notify();
+  EXPECT_TRUE(w.wait_until(t, t0 + 5'000 * kNsPerMs));
+  EXPECT_LT(Clock::now() - t0, 1'000 * kNsPerMs);
+}
+
+TEST(Wakeup, WaitUntilSleeperIsWoken) {
+  Wakeup w;
+  std::atomic<bool> woke{false}, done{false};
+  const TimeNs deadline = Clock::now() + 10'000 * kNsPerMs;
+  std::thread consumer([&] {
+    woke = w.wait_until(w.ticket(), deadline);
+    done = true;
+  });
+  while (!done) {  // notify until it returns: a ticket taken after one notify is woken by the next
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    w.notify();
+  }
+  consumer.join();
+  EXPECT_TRUE(woke.load());
+  EXPECT_LT(Clock::now(), deadline);
+}
+
 TEST(PopWait, TimesOutOnEmptyRing) {
   SpscRing<int, 4> ring;
   Wakeup w;
