@@ -5,6 +5,7 @@ add_library(plv_estimator STATIC
   src/imu_propagator.cpp
   src/chi2.cpp
   src/nullspace.cpp
+  src/line_triangulation.cpp
 )
 add_library(plv::estimator ALIAS plv_estimator)
 target_include_directories(plv_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
