@@ -75,9 +75,9 @@ const char* dominant_stage(const FrameTiming& t) {
 }
 
 void print_table(std::FILE* out, const LatencyRun& r) {
-  std::fprintf(out, "\nplv_latency: %s, variant %s, init %s, %s, %d stress threads, rt %s, loop %.0f Hz, %s\n",
-               r.dataset.c_str(), r.variant.c_str(), r.init.c_str(), r.paced ? "paced in real time" : "fast",
-               r.stress_threads, r.rt ? "requested" : "off", r.rate_hz,
+  std::fprintf(out, "\n%s: %s, variant %s, init %s, %s, %d stress threads, rt %s, loop %.0f Hz, %s\n",
+               r.program.c_str(), r.dataset.c_str(), r.variant.c_str(), r.init.c_str(),
+               r.paced ? "paced in real time" : "fast", r.stress_threads, r.rt ? "requested" : "off", r.rate_hz,
                r.predecoded ? "frames predecoded" : "PNG decode in the camera stage");
   std::fprintf(out, "  load average before %.2f %.2f %.2f, after %.2f %.2f %.2f\n", r.load_before[0], r.load_before[1],
                r.load_before[2], r.load_after[0], r.load_after[1], r.load_after[2]);
@@ -105,7 +105,9 @@ void print_table(std::FILE* out, const LatencyRun& r) {
   std::fprintf(out, "  timer jitter: %llu wake-ups at %.0f us, %llu overruns (cyclictest-style, concurrent)\n",
                static_cast<unsigned long long>(r.jitter->count()), us(r.jitter_interval_ns),
                static_cast<unsigned long long>(r.jitter_overruns));
-  if (r.estimator_allocations < 0) {
+  if (r.allocations_note != nullptr) {
+    std::fprintf(out, "  estimator-thread allocations: %s\n", r.allocations_note);
+  } else if (r.estimator_allocations < 0) {
     std::fprintf(out, "  estimator-thread allocations: not counted (the filter never started)\n");
   } else {
     std::fprintf(out, "  estimator-thread allocations after start-up: %ld (%s)\n", r.estimator_allocations,

@@ -13,6 +13,7 @@ namespace plv::latency {
 
 /// Everything one run measured, handed to the writers.
 struct LatencyRun {
+  std::string program = "plv_latency";  ///< names the table
   std::string dataset, variant, init;
   bool paced = true;
   bool predecoded = false;  ///< camera stage without PNG decode (--predecode)
@@ -26,7 +27,8 @@ struct LatencyRun {
   const plv::platform::LatencyHistogram* jitter = nullptr;  ///< timer wake-up latency, same run
   std::uint64_t jitter_overruns = 0;
   std::int64_t jitter_interval_ns = 0;
-  long estimator_allocations = -1;  ///< -1: start-up never ended
+  long estimator_allocations = -1;         ///< -1: start-up never ended
+  const char* allocations_note = nullptr;  ///< set: allocations were not counted, and why
   bool allocations_hook_malloc = false;
   double ate_se3_m = -1.0;  ///< -1: not evaluated
   std::uint64_t frames_total = 0;

@@ -1,7 +1,8 @@
-# plv_live: V4L2 camera + CAN or SPI IMU from a YAML file, recording an ASL folder (docs/drivers.md).
-# No OpenCV: PNGs are written by png_writer (stored deflate), so the program also links statically
-# for the QEMU end-to-end test.
-add_library(plv_live_lib STATIC live_config.cpp asl_recorder.cpp png_writer.cpp)
+# plv_live: V4L2 camera + CAN or SPI IMU from a YAML file (docs/drivers.md, "plv_live").
+# plv_live_lib (configuration, sources, ASL recorder, --record-only) has no OpenCV: PNGs are written by
+# png_writer (stored deflate), so the record-only program also links statically for the QEMU end-to-end
+# test (tests/drivers/CMakeLists.txt, plv_live_guest).
+add_library(plv_live_lib STATIC live_config.cpp live_sources.cpp record_only.cpp asl_recorder.cpp png_writer.cpp)
 target_include_directories(plv_live_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(plv_live_lib PUBLIC plv::v4l2_camera plv::can_imu plv::spi_imu)
 plv_set_warnings(plv_live_lib)
@@ -9,3 +10,14 @@ add_executable(plv_live plv_live.cpp)
 target_link_libraries(plv_live PRIVATE plv_live_lib)
 plv_set_warnings(plv_live)
 set_target_properties(plv_live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/apps)
+# The estimator mode: the live sources through platform::Pipeline with the VIO engine of apps/replay
+# (host only, like plv_latency). Without it plv_live is record-only.
+if(TARGET plv_replay_lib AND TARGET plv_latency_report)
+  add_library(plv_live_vio STATIC live_vio.cpp)
+  target_link_libraries(plv_live_vio PUBLIC plv_live_lib plv_replay_lib plv_latency_report)
+  plv_set_warnings(plv_live_vio)
+  target_link_libraries(plv_live PRIVATE plv_live_vio)
+  target_compile_definitions(plv_live PRIVATE PLV_LIVE_HAVE_ESTIMATOR=1)
+else()
+  message(STATUS "apps/live: plv_replay_lib not built, plv_live is record-only")
+endif()

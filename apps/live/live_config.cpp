@@ -89,7 +89,7 @@ const char* const kKnown[] = {
     "camera.device",     "camera.width",   "camera.height",      "camera.fps",  "camera.format",   "camera.exposure_us",
     "camera.readout_us", "camera.buffers", "camera.calibration", "imu.type",    "imu.interface",   "imu.fd",
     "imu.base_id",       "imu.spi_device", "imu.spi_speed_hz",   "imu.rate_hz", "imu.calibration", "record.path",
-    "run.duration_s",
+    "run.duration_s",    "run.variant",    "run.rate_hz",        "run.out",
 };
 
 }  // namespace
@@ -200,6 +200,9 @@ bool parse_live_config(const std::string& text, const std::string& name, LiveCon
   r.str("imu.calibration", &c.imu_calibration);
   r.str("record.path", &c.record_path);
   r.num("run.duration_s", &c.duration_s, 0.1, 86400);
+  r.str("run.variant", &c.variant);
+  r.num("run.rate_hz", &c.rate_hz, 1, 2000);
+  r.str("run.out", &c.out_dir);
   if (!r.ok()) return false;
   *out = c;
   return true;

@@ -24,6 +24,10 @@ struct LiveConfig {
   std::string imu_calibration;  ///< imu0 sensor.yaml
   std::string record_path;      ///< empty: do not record
   double duration_s = 10.0;
+  // The estimator (plv_live without --record-only; docs/drivers.md, "plv_live").
+  std::string variant = "plv-iekf";      ///< run.variant: a plv::sim variant name (checked by the program)
+  double rate_hz = 200.0;                ///< run.rate_hz: estimator loop rate
+  std::string out_dir = "plv_live_out";  ///< run.out: trajectory.tum, poses.tum, latency.csv, summary.json
 };
 
 /// Parses `text` (from `name`, used in messages). Returns false with *error on any problem.

@@ -38,8 +38,9 @@ if(_plv_qemu_arch)
   target_link_options(test_drivers_kernel PRIVATE -static)
   # plv_live and plv_can_imu_sender, static, for the end-to-end script (qemu/e2e_live.sh).
   set(_app ${PROJECT_SOURCE_DIR}/apps)
+  # The guest's plv_live is record-only (no OpenCV, no estimator: PLV_LIVE_HAVE_ESTIMATOR is not set).
   add_executable(plv_live_guest ${_app}/live/plv_live.cpp ${_app}/live/live_config.cpp ${_app}/live/asl_recorder.cpp
-    ${_app}/live/png_writer.cpp
+    ${_app}/live/png_writer.cpp ${_app}/live/live_sources.cpp ${_app}/live/record_only.cpp
     ${_drv}/v4l2/src/frame_convert.cpp ${_drv}/v4l2/src/v4l2_camera.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp
     ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp

@@ -36,6 +36,9 @@ record:
   path: /tmp/run
 run:
   duration_s: 3.5
+  variant: pl-msckf
+  rate_hz: 400
+  out: /tmp/run_out
 )";
 
 TEST(LiveConfig, ReadsAllSections) {
@@ -52,6 +55,9 @@ TEST(LiveConfig, ReadsAllSections) {
   EXPECT_EQ(c.adis.poll_period_ns, 2'500'000);
   EXPECT_EQ(c.record_path, "/tmp/run");
   EXPECT_DOUBLE_EQ(c.duration_s, 3.5);
+  EXPECT_EQ(c.variant, "pl-msckf");
+  EXPECT_DOUBLE_EQ(c.rate_hz, 400.0);
+  EXPECT_EQ(c.out_dir, "/tmp/run_out");
 }
 
 TEST(LiveConfig, ErrorsNameFileLineAndKey) {
@@ -71,6 +77,7 @@ TEST(LiveConfig, ErrorsNameFileLineAndKey) {
       {"  width: 5\n", "bad.yaml:1: indented key outside a section"},
       {"camera:\n  just text\n", "bad.yaml:2: expected 'key: value'"},
       {"camera:\n  width: 5\n  width: 6\n", "bad.yaml:3: 'camera.width' given twice"},
+      {"run:\n  rate_hz: 0.5\n", "bad.yaml:2: run.rate_hz: expected a number in [1, 2000]"},
   };
   for (const Case& k : cases) {
     LiveConfig c;
@@ -179,6 +186,19 @@ TEST(PngWriter, DecodesToTheSamePixels) {
   EXPECT_NE(err.find("cannot create"), std::string::npos) << err;
   EXPECT_FALSE(write_grey_png(path, img.data(), 0, h, &err));
   std::system(("rm -rf " + std::string(tmpl)).c_str());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(LiveConfig, TheExampleFileParses) {
+  plv::live::LiveConfig c;
+  std::string err;
+  ASSERT_TRUE(plv::live::load_live_config(PLV_LIVE_EXAMPLE, &c, &err)) << err;
+  EXPECT_FALSE(c.camera_calibration.empty());
+  EXPECT_FALSE(c.imu_calibration.empty());
+  EXPECT_EQ(c.variant, "plv-iekf");
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 #!/bin/sh
-# End to end in the QEMU guest: plv_live records vivid's camera and a CAN IMU that plv_can_imu_sender
+# End to end in the QEMU guest: plv_live --record-only (the static guest build has no estimator) records vivid's camera and a CAN IMU that plv_can_imu_sender
 # feeds over vcan0 from a generated ASL imu0/data.csv (30 s at 200 Hz, stopped when plv_live ends); the recording's layout and counts are checked.
 set -u
 fail() { echo "E2E FAIL: $*"; exit 1; }
@@ -22,7 +22,7 @@ run:
 YAML
 /opt/plv_can_imu_sender --iface vcan0 --csv /tmp/imu.csv >/tmp/sender.log 2>&1 &
 sender=$!
-/opt/plv_live /tmp/live.yaml --record /tmp/rec >/tmp/live.log 2>&1
+/opt/plv_live /tmp/live.yaml --record-only --record /tmp/rec >/tmp/live.log 2>&1
 rc=$?
 kill "$sender" 2>/dev/null
 wait "$sender" 2>/dev/null

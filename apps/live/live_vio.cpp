@@ -1,0 +1,470 @@
+#include "live_vio.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <thread>
+
+#include "asl_recorder.hpp"
+#include "latency_report.hpp"
+#include "plv/eval/tum_io.hpp"
+#include "plv/frontend/camera_yaml.hpp"
+#include "plv/platform/buffer_pool.hpp"
+#include "plv/platform/jitter.hpp"
+#include "plv/platform/spsc_ring.hpp"
+#include "plv/sim/monte_carlo.hpp"
+#include "png_writer.hpp"
+
+namespace plv::live {
+
+namespace {
+
+using plv::frontend::FramePacket;
+using plv::platform::Clock;
+using plv::platform::SourceStatus;
+
+constexpr std::size_t kRecordFrames = 16;  // ~0.8 s of 20 Hz frames the recorder may lag behind
+constexpr std::size_t kRecordImu = 8192;   // ~40 s of 200 Hz IMU
+constexpr TimeNs kMonitorPeriodNs = 5 * plv::platform::kNsPerMs;
+
+void sleep_ns(TimeNs ns) {
+  const timespec ts{static_cast<time_t>(ns / plv::platform::kNsPerS), static_cast<long>(ns % plv::platform::kNsPerS)};
+  nanosleep(&ts, nullptr);
+}
+
+/// The engine as the pipeline sees it: the VIO engine, with a copy of what it processes for the recorder.
+/// Front-end thread: frontend_frame (the frame copy, producer of pool_); estimator thread: estimator_imu
+/// (producer of imu_). Neither waits: a full pool or ring is a counted recording drop.
+class RecordingTee final : public plv::platform::Engine<FramePacket> {
+ public:
+  RecordingTee(replay::VioEngine& inner, std::size_t image_bytes, bool enabled)
+      : inner_(inner),
+        enabled_(enabled),
+        pool_(std::make_unique<plv::platform::ImagePool<kRecordFrames>>(enabled ? image_bytes : 1)),
+        imu_(std::make_unique<plv::platform::SpscRing<plv::platform::ImuSample, kRecordImu>>()) {}
+
+  void frontend_imu(const plv::platform::ImuSample& s) override { inner_.frontend_imu(s); }
+  void frontend_frame(const plv::platform::ImageMeta& meta, const std::uint8_t* pixels, FramePacket* out) override {
+    if (enabled_) capture(meta, pixels);
+    inner_.frontend_frame(meta, pixels, out);
+  }
+  void estimator_imu(const plv::platform::ImuSample& s) override {
+    if (enabled_ && !imu_->try_push(s)) imu_drops_.fetch_add(1, std::memory_order_relaxed);
+    inner_.estimator_imu(s);
+  }
+  void estimator_frame(const FramePacket& p) override { inner_.estimator_frame(p); }
+  bool predict(const plv::platform::ImuSample* newer, std::size_t n, plv::platform::PoseStamped* out) override {
+    return inner_.predict(newer, n, out);
+  }
+
+  plv::platform::ImagePool<kRecordFrames>& pool() { return *pool_; }
+  plv::platform::SpscRing<plv::platform::ImuSample, kRecordImu>& imu() { return *imu_; }
+  std::uint64_t frame_drops() const { return frame_drops_.load(std::memory_order_relaxed); }
+  std::uint64_t imu_drops() const { return imu_drops_.load(std::memory_order_relaxed); }
+
+ private:
+  void capture(const plv::platform::ImageMeta& meta, const std::uint8_t* pixels) {
+    const std::size_t bytes = static_cast<std::size_t>(meta.width) * meta.height;
+    const std::int32_t idx = pool_->acquire();
+    if (idx < 0 || bytes > pool_->buffer_bytes()) {
+      if (idx >= 0) pool_->release(idx);
+      frame_drops_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    std::uint8_t* dst = pool_->data(idx);
+    for (std::uint32_t r = 0; r < meta.height; ++r) {
+      std::memcpy(dst + static_cast<std::size_t>(r) * meta.width, pixels + static_cast<std::size_t>(r) * meta.stride,
+                  meta.width);
+    }
+    plv::platform::FrameInfo info;
+    info.index = idx;
+    info.width = meta.width;
+    info.height = meta.height;
+    info.stride = meta.width;
+    info.bytes = static_cast<std::uint32_t>(bytes);
+    info.sequence = meta.sequence;
+    info.stamp_ns = meta.stamp_ns;
+    pool_->publish(info);
+  }
+
+  replay::VioEngine& inner_;
+  bool enabled_;
+  std::unique_ptr<plv::platform::ImagePool<kRecordFrames>> pool_;
+  std::unique_ptr<plv::platform::SpscRing<plv::platform::ImuSample, kRecordImu>> imu_;
+  std::atomic<std::uint64_t> frame_drops_{0}, imu_drops_{0};
+};
+
+bool is_identity(const Eigen::Matrix4d& T) { return (T - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() < 1e-9; }
+
+void print_source(std::FILE* out, const char* name, const plv::platform::SourceStats& s, const char* last) {
+  std::fprintf(out, "  %-7s %llu delivered, %llu dropped, %llu errors; last message: %s\n", name,
+               static_cast<unsigned long long>(s.delivered), static_cast<unsigned long long>(s.dropped),
+               static_cast<unsigned long long>(s.errors), last[0] != '\0' ? last : "-");
+}
+
+}  // namespace
+
+bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_yaml, drivers::euroc::EurocSequence* seq,
+                           std::string* error) {
+  if (cam_yaml.empty() || imu_yaml.empty()) {
+    *error =
+        "the estimator needs camera.calibration and imu.calibration (Kalibr/EuRoC sensor.yaml files) in the "
+        "configuration; --record-only records without them";
+    return false;
+  }
+  frontend::CameraModel cam;
+  drivers::euroc::ImuCalibration imu;
+  if (!frontend::load_camera_yaml(cam_yaml, &cam, error) || !drivers::euroc::load_imu_yaml(imu_yaml, &imu, error)) {
+    return false;
+  }
+  if (!is_identity(imu.T_B_S)) {
+    *error = imu_yaml +
+             ": T_BS is not the identity; plv takes the body frame to be the IMU frame, so give the camera's "
+             "T_BS relative to the IMU and the IMU's as the identity";
+    return false;
+  }
+  if (!(imu.gyro_noise_density > 0 && imu.gyro_random_walk > 0 && imu.accel_noise_density > 0 &&
+        imu.accel_random_walk > 0)) {
+    *error = imu_yaml + ": the estimator needs positive gyroscope/accelerometer noise densities and random walks";
+    return false;
+  }
+  seq->cam = cam;
+  seq->imu_calib = imu;
+  return true;
+}
+
+bool check_image_size(const frontend::CameraModel& cam, std::uint32_t width, std::uint32_t height, std::string* error) {
+  if (static_cast<std::uint32_t>(cam.width) == width && static_cast<std::uint32_t>(cam.height) == height) return true;
+  *error = "the camera calibration is for " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+           " but the camera delivers " + std::to_string(width) + "x" + std::to_string(height);
+  return false;
+}
+
+struct LiveSystem::Impl {
+  LiveOptions opt;
+  const drivers::euroc::EurocSequence& calib;
+  plv::platform::ImuSource& imu;
+  plv::platform::CameraSource& camera;
+  std::unique_ptr<replay::VioEngine> engine;
+  std::unique_ptr<RecordingTee> tee;
+  std::unique_ptr<plv::platform::Pipeline<FramePacket>> pipeline;
+  std::unique_ptr<AslRecorder> recorder;
+  RecordCounters rec;
+  std::FILE* poses = nullptr;
+  std::uint64_t poses_streamed = 0;
+  std::unique_ptr<plv::platform::JitterResult> jitter = std::make_unique<plv::platform::JitterResult>();
+  std::int64_t jitter_interval_ns = plv::platform::kNsPerMs;
+  std::uint64_t jitter_overruns = 0;
+  double load_before[3] = {-1, -1, -1}, load_after[3] = {-1, -1, -1};
+  double run_s = 0;
+  bool ran = false;
+
+  Impl(const LiveOptions& o, const drivers::euroc::EurocSequence& c, plv::platform::ImuSource& i,
+       plv::platform::CameraSource& cam)
+      : opt(o), calib(c), imu(i), camera(cam) {}
+  ~Impl() {
+    if (poses != nullptr) std::fclose(poses);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  /// The recorder thread: drains the tee until `done` and nothing is left.
+  void record_loop(const std::atomic<bool>& done) {
+    std::string err;
+    for (;;) {
+      const bool last_pass = done.load(std::memory_order_acquire);
+      plv::platform::ImuSample s;
+      while (tee->imu().try_pop(s)) {
+        if (!rec.error.empty()) {
+          ++rec.imu_dropped;
+        } else if (recorder->add_imu(s, &err)) {
+          ++rec.imu_rows;
+        } else {
+          rec.error = err;
+          ++rec.imu_dropped;
+        }
+      }
+      plv::platform::FrameInfo f;
+      // A few frames per pass while running (the IMU ring is drained between them); all on the last.
+      for (int k = 0; (last_pass || k < 4) && tee->pool().try_take(f); ++k) {
+        const plv::platform::ImageMeta m{f.stamp_ns, f.width, f.height, f.stride, f.sequence};
+        if (!rec.error.empty()) {
+          ++rec.frames_dropped;
+        } else if (recorder->add_image(m, tee->pool().data(f.index), &err)) {
+          ++rec.images;
+        } else {
+          rec.error = err;
+          ++rec.frames_dropped;
+        }
+        tee->pool().release(f.index);
+      }
+      if (last_pass) break;  // the pipeline has joined: nothing more is produced
+      sleep_ns(2 * plv::platform::kNsPerMs);
+    }
+  }
+
+  void stream_pose() {
+    plv::platform::PoseStamped p;
+    if (!pipeline->latest_pose(&p) || p.t_ns <= last_pose_t_) return;
+    last_pose_t_ = p.t_ns;
+    plv::eval::StampedPose sp;
+    sp.t_ns = p.t_ns;
+    sp.p_I_in_W = Vec3(p.p_I_in_G[0], p.p_I_in_G[1], p.p_I_in_G[2]);
+    sp.R_W_I = Eigen::Quaterniond(p.q_G_I_xyzw[3], p.q_G_I_xyzw[0], p.q_G_I_xyzw[1], p.q_G_I_xyzw[2])
+                   .normalized()
+                   .toRotationMatrix();
+    std::fprintf(poses, "%s\n", plv::eval::format_tum_line(sp).c_str());
+    ++poses_streamed;
+    last_pose_ = p;
+  }
+
+  void print_status(double t_s) const {
+    if (opt.status == nullptr) return;
+    if (last_pose_t_ == 0) {
+      std::fprintf(opt.status, "t=%6.1f s  no estimate yet (static initialization: keep the robot at rest)\n", t_s);
+    } else {
+      std::fprintf(opt.status, "t=%6.1f s  %llu frames updated  p_I_in_G = (%.3f, %.3f, %.3f) m", t_s,
+                   static_cast<unsigned long long>(last_pose_.frames), last_pose_.p_I_in_G[0], last_pose_.p_I_in_G[1],
+                   last_pose_.p_I_in_G[2]);
+      if (recorder) {
+        std::fprintf(opt.status, "  record drops %llu frames %llu IMU",
+                     static_cast<unsigned long long>(tee->frame_drops()),
+                     static_cast<unsigned long long>(tee->imu_drops()));
+      }
+      std::fprintf(opt.status, "\n");
+    }
+    std::fflush(opt.status);
+  }
+
+  TimeNs last_pose_t_ = 0;
+  plv::platform::PoseStamped last_pose_;
+};
+
+namespace {
+
+void load_average(double out[3]) {
+  out[0] = out[1] = out[2] = -1.0;
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf %lf %lf", &out[0], &out[1], &out[2]) != 3) out[0] = out[1] = out[2] = -1.0;
+    std::fclose(f);
+  }
+}
+
+}  // namespace
+
+LiveSystem::LiveSystem(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+LiveSystem::~LiveSystem() = default;
+
+std::unique_ptr<LiveSystem> LiveSystem::create(const drivers::euroc::EurocSequence& calib, platform::ImuSource& imu,
+                                               platform::CameraSource& camera, const LiveOptions& opt,
+                                               std::string* error) {
+  plv::sim::Variant v;
+  if (!plv::sim::variant_from_name(opt.variant, v)) {
+    *error = "unknown variant '" + opt.variant + "' (known: " + plv::sim::known_variant_names() + ")";
+    return nullptr;
+  }
+  if (opt.out_dir.empty()) {
+    *error = "no output folder (run.out / --out)";
+    return nullptr;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(opt.out_dir, ec);
+  if (ec) {
+    *error = "cannot create " + opt.out_dir + ": " + ec.message();
+    return nullptr;
+  }
+  auto impl = std::make_unique<Impl>(opt, calib, imu, camera);
+  const std::string poses_path = opt.out_dir + "/poses.tum";
+  impl->poses = std::fopen(poses_path.c_str(), "w");
+  if (impl->poses == nullptr) {
+    *error = "cannot write " + poses_path + ": " + std::strerror(errno);
+    return nullptr;
+  }
+  std::fprintf(impl->poses, "# timestamp tx ty tz qx qy qz qw (published pose stream, sampled every 5 ms)\n");
+  if (!opt.record_path.empty()) {
+    impl->recorder = AslRecorder::create(opt.record_path, write_grey_png, opt.cam_yaml, opt.imu_yaml, error);
+    if (!impl->recorder) return nullptr;
+  }
+  impl->engine = replay::make_vio_engine(calib, opt.variant, opt.init, opt.max_frames);
+  impl->tee = std::make_unique<RecordingTee>(*impl->engine, camera.max_image_bytes(), impl->recorder != nullptr);
+  plv::platform::PipelineConfig cfg;
+  cfg.backpressure = false;  // live: a full ring or pool drops the newest data, counted
+  cfg.fixed_rate = true;
+  cfg.rate_hz = opt.rate_hz;
+  cfg.stamp_to_mono_ns = opt.stamp_to_mono_ns;
+  cfg.max_frames = opt.max_frames;
+  if (opt.rt) {
+    cfg.imu_thread.fifo_priority = 80;
+    cfg.estimator_thread.fifo_priority = 75;
+    cfg.camera_thread.fifo_priority = 70;
+    cfg.frontend_thread.fifo_priority = 60;
+  }
+  if (opt.pin) {
+    cfg.imu_thread.cpu = cfg.estimator_thread.cpu = 1;
+    cfg.camera_thread.cpu = cfg.frontend_thread.cpu = 0;
+  }
+  impl->pipeline = std::make_unique<plv::platform::Pipeline<FramePacket>>(cfg, imu, camera, *impl->tee);
+  return std::unique_ptr<LiveSystem>(new LiveSystem(std::move(impl)));
+}
+
+void LiveSystem::run(const std::atomic<bool>& stop) {
+  Impl& m = *impl_;
+  if (m.ran) return;
+  m.ran = true;
+  load_average(m.load_before);
+  std::atomic<bool> pipeline_done{false}, record_done{false}, jitter_stop{false};
+  std::thread recorder;
+  if (m.recorder) recorder = std::thread([&] { m.record_loop(record_done); });
+  // Timer jitter in chunks of 0.5 s, so it ends with the run.
+  std::thread jitter;
+  if (m.opt.measure_jitter) {
+    jitter = std::thread([&] {
+      auto part = std::make_unique<plv::platform::JitterResult>();
+      plv::platform::JitterConfig jc;
+      jc.interval_ns = m.jitter_interval_ns;
+      jc.loops = 500;
+      if (m.opt.rt) jc.rt.fifo_priority = 75;
+      if (m.opt.pin) jc.rt.cpu = 1;
+      while (!jitter_stop.load()) {
+        plv::platform::measure_jitter(jc, *part);
+        m.jitter->wake_latency.merge(part->wake_latency);
+        m.jitter_overruns += part->loop.overruns;
+      }
+    });
+  }
+  const TimeNs start = Clock::now();
+  const TimeNs end = m.opt.duration_s > 0 ? start + static_cast<TimeNs>(m.opt.duration_s * 1e9) : 0;
+  std::thread runner([&] {
+    m.pipeline->run();
+    pipeline_done.store(true, std::memory_order_release);
+  });
+  TimeNs next_status = start + plv::platform::kNsPerS;
+  bool stop_sent = false;
+  while (!pipeline_done.load(std::memory_order_acquire)) {
+    const TimeNs now = Clock::now();
+    if (!stop_sent && (stop.load() || (end != 0 && now >= end))) {
+      m.pipeline->request_stop();
+      stop_sent = true;
+    }
+    m.stream_pose();
+    if (now >= next_status) {
+      next_status += plv::platform::kNsPerS;
+      m.print_status(static_cast<double>(now - start) / 1e9);
+    }
+    sleep_ns(kMonitorPeriodNs);
+  }
+  runner.join();
+  m.stream_pose();
+  m.run_s = static_cast<double>(Clock::now() - start) / 1e9;
+  record_done.store(true, std::memory_order_release);
+  if (recorder.joinable()) recorder.join();
+  jitter_stop.store(true);
+  if (jitter.joinable()) jitter.join();
+  load_average(m.load_after);
+  m.rec.imu_dropped += m.tee->imu_drops();
+  m.rec.frames_dropped += m.tee->frame_drops();
+}
+
+bool LiveSystem::finish(std::FILE* out, std::string* error) {
+  Impl& m = *impl_;
+  bool ok = true;
+  auto fail = [&](const std::string& e) {
+    if (ok && error != nullptr) *error = e;
+    ok = false;
+  };
+  if (m.poses != nullptr) {
+    if (std::fclose(m.poses) != 0) fail("cannot write " + m.opt.out_dir + "/poses.tum");
+    m.poses = nullptr;
+  }
+  std::string err;
+  if (m.recorder && !m.recorder->finish(&err)) fail(err);
+  if (!m.rec.error.empty()) fail("recording: " + m.rec.error);
+
+  plv::latency::LatencyRun run;
+  run.program = "plv_live";
+  run.dataset = m.opt.label;
+  run.variant = m.opt.variant;
+  run.init = m.opt.init == replay::InitMode::kStatic ? "static" : "gt";
+  run.paced = true;
+  run.rt = m.opt.rt;
+  run.rate_hz = m.opt.rate_hz;
+  run.predecoded = !m.opt.camera_decodes_png;  // live: the camera stage is the driver's conversion
+  std::copy(m.load_before, m.load_before + 3, run.load_before);
+  std::copy(m.load_after, m.load_after + 3, run.load_after);
+  run.stats = &m.pipeline->stats();
+  run.hist = &m.pipeline->histograms();
+  run.frames.assign(m.pipeline->timings(), m.pipeline->timings() + m.pipeline->num_timings());
+  run.jitter = &m.jitter->wake_latency;
+  run.jitter_overruns = m.jitter_overruns;
+  run.jitter_interval_ns = m.jitter_interval_ns;
+  run.allocations_note = "not counted in plv_live (plv_latency counts them)";
+  run.frames_total = m.pipeline->stats().frames_read;
+  plv::latency::print_table(out, run);
+
+  const std::string& dir = m.opt.out_dir;
+  if (!plv::eval::write_tum(dir + "/trajectory.tum", m.engine->trajectory(), &err)) fail(err);
+  if (!plv::latency::write_latency_csv(dir + "/latency.csv", run, &err)) fail(err);
+  if (!plv::latency::write_summary_json(dir + "/summary.json", run, &err)) fail(err);
+  if (!plv::latency::write_latency_png(dir + "/latency.png", run, &err)) {
+    std::fprintf(out, "  latency.png not written: %s\n", err.c_str());
+  }
+
+  const plv::platform::PipelineStats& st = m.pipeline->stats();
+  const replay::EngineCounters c = m.engine->counters();
+  std::fprintf(out, "plv_live summary (%.1f s):\n", m.run_s);
+  print_source(out, "imu", m.imu.stats(), m.imu.last_error());
+  print_source(out, "camera", m.camera.stats(), m.camera.last_error());
+  std::fprintf(
+      out,
+      "  pipeline: %llu IMU samples, %llu frames read, %llu updated; drops: %llu frames (no pool buffer), "
+      "%llu packets (estimator behind); overflows: %llu IMU rings, %llu IMU queues; loop overruns %llu\n",
+      static_cast<unsigned long long>(st.imu_samples), static_cast<unsigned long long>(st.frames_read),
+      static_cast<unsigned long long>(st.frames_updated), static_cast<unsigned long long>(st.frames_dropped_pool),
+      static_cast<unsigned long long>(st.packets_dropped), static_cast<unsigned long long>(st.imu_ring_overflows),
+      static_cast<unsigned long long>(st.imu_queue_overflows), static_cast<unsigned long long>(st.loop.overruns));
+  if (c.filter_started) {
+    std::fprintf(out,
+                 "  estimator: filter started at t=%lld ns; %zu frame estimates, %llu held at standstill, %llu "
+                 "updates\n",
+                 static_cast<long long>(c.t_init_ns), m.engine->trajectory().size(),
+                 static_cast<unsigned long long>(c.frames_static_hold), static_cast<unsigned long long>(c.updates));
+  } else if (c.frames_static_hold > 0) {
+    std::fprintf(out,
+                 "  estimator: at rest, %llu frames held at the standstill estimate; the filter starts when the "
+                 "robot moves\n",
+                 static_cast<unsigned long long>(c.frames_static_hold));
+  } else {
+    std::fprintf(out, "  estimator: no estimate: static initialization did not succeed (%s)\n",
+                 c.init_reason.empty() ? "no frame processed" : c.init_reason.c_str());
+  }
+  if (c.poses_not_recorded > 0) {
+    std::fprintf(out, "  %llu frame estimates beyond the %zu preallocated records are only in poses.tum\n",
+                 static_cast<unsigned long long>(c.poses_not_recorded), m.opt.max_frames);
+  }
+  std::fprintf(out, "  pose stream: %llu poses in %s/poses.tum\n", static_cast<unsigned long long>(m.poses_streamed),
+               dir.c_str());
+  if (m.recorder) {
+    std::fprintf(out, "  recorded %s: %llu IMU rows, %llu images; not recorded %llu IMU samples, %llu frames%s\n",
+                 m.opt.record_path.c_str(), static_cast<unsigned long long>(m.rec.imu_rows),
+                 static_cast<unsigned long long>(m.rec.images), static_cast<unsigned long long>(m.rec.imu_dropped),
+                 static_cast<unsigned long long>(m.rec.frames_dropped),
+                 m.rec.imu_dropped + m.rec.frames_dropped == 0 ? " (replays this run exactly)"
+                                                               : " (the replay will differ from this run)");
+  }
+  std::fprintf(out, "  outputs in %s/ (poses.tum, trajectory.tum, latency.csv, summary.json)\n", dir.c_str());
+  if (st.imu_end == SourceStatus::kError) fail(std::string("IMU: ") + m.imu.last_error());
+  if (st.camera_end == SourceStatus::kError) fail(std::string("camera: ") + m.camera.last_error());
+  return ok;
+}
+
+const platform::PipelineStats& LiveSystem::stats() const { return impl_->pipeline->stats(); }
+const replay::VioEngine& LiveSystem::engine() const { return *impl_->engine; }
+const RecordCounters& LiveSystem::record() const { return impl_->rec; }
+std::uint64_t LiveSystem::poses_streamed() const { return impl_->poses_streamed; }
+
+}  // namespace plv::live

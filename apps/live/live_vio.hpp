@@ -1,0 +1,101 @@
+#pragma once
+// plv_live's estimator mode (docs/drivers.md, "plv_live"): the live sources drive platform::Pipeline
+// (IMU, camera, front-end and estimator threads over rings, fixed-rate estimator loop) with the VIO
+// engine of apps/replay (front end -> static initialization -> plv::Filter<20>), the same path
+// plv_latency runs with the replay sources. Sources are interfaces, so tests feed this exact wiring with
+// the EuRoC replay sources (tests/live/test_live_vio.cpp).
+//
+// Outputs, in LiveOptions::out_dir:
+//   poses.tum       the published pose stream (IMU pose predicted to the newest sample), sampled every
+//                   5 ms by the monitoring thread and written while the run goes on
+//   trajectory.tum  the filter's estimate per processed frame (what plv_replay writes)
+//   latency.csv, summary.json (and latency.png where plots are built): plv_latency's latency report
+//
+// Recording (LiveOptions::record_path): an ASL folder of exactly what the estimator processed. The
+// engine is wrapped by a tee that copies every frame the front end takes (into a pool of its own) and
+// every IMU sample the estimator is given (into a ring of its own); a recorder thread writes them. The
+// estimator never waits for the disk: when the recorder falls behind, the tee drops and counts. With no
+// recording drops, run_sequential on the folder (plv_replay) reproduces trajectory.tum to the bit;
+// frames the pipeline itself dropped (pool, packet ring) are not in the folder, as they are not in the
+// estimate.
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "plv/drivers/euroc/dataset.hpp"
+#include "plv/platform/pipeline.hpp"
+#include "plv/platform/sensor_source.hpp"
+#include "vio_engine.hpp"
+
+namespace plv::live {
+
+/// The estimator's calibration from Kalibr/EuRoC sensor.yaml files: seq->cam from the camera's
+/// (intrinsics, distortion, T_BS = T_I_C), seq->imu_calib from the IMU's (noise densities, random walks,
+/// rate). The IMU's T_BS must be the identity (the body frame is the IMU frame, as in the replay).
+/// Nothing else in *seq is touched. False with *error naming the file and the problem.
+bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_yaml, drivers::euroc::EurocSequence* seq,
+                           std::string* error);
+
+/// The camera calibration must be for the image size the camera delivers.
+bool check_image_size(const frontend::CameraModel& cam, std::uint32_t width, std::uint32_t height, std::string* error);
+
+struct LiveOptions {
+  std::string variant = "plv-iekf";
+  /// plv_live: static (the robot starts at rest). kGroundTruth only where the calibration sequence has a
+  /// ground truth (tests feeding a dataset through this wiring).
+  replay::InitMode init = replay::InitMode::kStatic;
+  double rate_hz = 200.0;                ///< estimator loop
+  double duration_s = 0.0;               ///< 0: until stop or the sources end
+  std::size_t max_frames = 20'000;       ///< per-frame records preallocated (more frames: counted, not kept)
+  std::string out_dir = "plv_live_out";  ///< created if missing
+  std::string record_path;               ///< empty: no recording; ROOT/mav0 must not exist
+  std::string cam_yaml, imu_yaml;        ///< copied into the recording
+  TimeNs stamp_to_mono_ns = 0;           ///< 0 for live drivers (their stamps are CLOCK_MONOTONIC)
+  bool rt = false;                       ///< SCHED_FIFO priorities as plv_latency --rt
+  bool pin = false;                      ///< CPU pinning as plv_latency --pin
+  bool measure_jitter = true;            ///< concurrent cyclictest-style timer jitter (1 ms)
+  std::FILE* status = nullptr;           ///< once-per-second status lines, or nullptr
+  std::string label = "live";            ///< what the report calls the input
+  bool camera_decodes_png = false;       ///< the camera stage includes a PNG decode (replay sources)
+};
+
+/// The recording's counters (valid after run()).
+struct RecordCounters {
+  std::uint64_t imu_rows = 0, images = 0;
+  std::uint64_t imu_dropped = 0;     ///< tee ring full (recorder behind) or after a write error
+  std::uint64_t frames_dropped = 0;  ///< tee pool empty (recorder behind) or after a write error
+  std::string error;                 ///< the write error that stopped the recording, if any
+};
+
+class LiveSystem {
+ public:
+  /// calib must outlive the system (the engine reads its calibration; static init never reads
+  /// images or ground truth). False (nullptr) with *error: unknown variant, output folder, recording.
+  static std::unique_ptr<LiveSystem> create(const drivers::euroc::EurocSequence& calib, platform::ImuSource& imu,
+                                            platform::CameraSource& camera, const LiveOptions& opt, std::string* error);
+  ~LiveSystem();
+  LiveSystem(const LiveSystem&) = delete;
+  LiveSystem& operator=(const LiveSystem&) = delete;
+
+  /// Runs until `stop` is set (signal handler), duration_s has passed or both sources have ended, then
+  /// stops the pipeline, drains and closes the recording. Call once.
+  void run(const std::atomic<bool>& stop);
+
+  /// Writes trajectory.tum, latency.csv, summary.json (latency.png) and prints the latency table and the
+  /// per-source summary to `out`. False with *error when an output, the recording or a source failed.
+  bool finish(std::FILE* out, std::string* error);
+
+  const platform::PipelineStats& stats() const;
+  const replay::VioEngine& engine() const;
+  const RecordCounters& record() const;
+  std::uint64_t poses_streamed() const;
+
+ private:
+  struct Impl;
+  explicit LiveSystem(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace plv::live

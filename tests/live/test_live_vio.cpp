@@ -1,0 +1,253 @@
+// plv_live's estimator wiring (apps/live/live_vio.hpp: LiveSystem, what plv_live's main runs) fed by the
+// EuRoC replay sources paced in real time instead of the devices:
+//   - MH_05 (in flight, so initialized from the ground truth): poses come out, finite, in the pose
+//     stream and the per-frame trajectory; the recording holds every processed frame and IMU sample, and
+//     replaying it through plv_replay's path (run_replay -> run_sequential) gives the live trajectory to
+//     the bit.
+//   - V1_01 (at rest: static initialization, plv_live's mode), stopped from outside as Ctrl-C does: the
+//     run ends promptly, the standstill estimate comes out, and the recording replays to the same
+//     estimates.
+//   - the calibration checks (missing files, IMU T_BS, image size) name the problem.
+// Skips when ../shared/data/euroc is absent.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "live_vio.hpp"
+#include "plv/drivers/euroc/replay_source.hpp"
+#include "plv/eval/tum_io.hpp"
+#include "replay_pipeline.hpp"
+#include "replay_sources.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using plv::drivers::euroc::EurocSequence;
+
+std::string clip(const char* name) { return std::string(PLV_EUROC_DIR) + "/" + name; }
+
+bool load(const char* name, EurocSequence* seq) {
+  std::string err;
+  if (!std::ifstream(clip(name) + "/mav0/cam0/data.csv")) return false;
+  EXPECT_TRUE(seq->load(clip(name), &err)) << err;
+  return true;
+}
+
+std::string scratch_dir(const char* tag) {
+  const fs::path p = fs::temp_directory_path() / ("plv_live_vio_" + std::string(tag) + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  return p.string();
+}
+
+/// The replay sources as plv_latency wires them: paced in real time, the first `frames` frames.
+struct ReplayFeed {
+  ReplayFeed(const EurocSequence& seq, std::size_t frames)
+      : pacer(true),
+        imu_src(seq, &pacer, 0),
+        cam_src(seq, &pacer, 0),
+        camera(cam_src, frames, 0),
+        imu(imu_src, 0, plv::replay::last_frame_stamp(seq, frames)) {
+    // Anchor the pacer now, so a sample stamped t is released at t + stamp_to_mono on CLOCK_MONOTONIC.
+    const plv::TimeNs t_first = std::min(seq.imu.front().t_ns, seq.images.front().t_ns);
+    const plv::TimeNs before = plv::platform::now_ns();
+    pacer.wait_until_due(t_first, 0);
+    const plv::TimeNs after = plv::platform::now_ns();
+    stamp_to_mono_ns = before + (after - before) / 2 - t_first;
+  }
+  plv::drivers::euroc::ReplayPacer pacer;
+  plv::drivers::euroc::EurocImuSource imu_src;
+  plv::drivers::euroc::EurocCameraSource cam_src;
+  plv::replay::LimitedCamera camera;
+  plv::replay::ReplayImu imu;
+  plv::TimeNs stamp_to_mono_ns = 0;
+};
+
+plv::live::LiveOptions options(const EurocSequence& seq, const std::string& out, const std::string& rec) {
+  plv::live::LiveOptions o;
+  o.variant = "plv-iekf";
+  o.max_frames = seq.images.size() + 16;
+  o.out_dir = out;
+  o.record_path = rec;
+  o.cam_yaml = seq.mav0_dir + "/cam0/sensor.yaml";
+  o.imu_yaml = seq.mav0_dir + "/imu0/sensor.yaml";
+  o.measure_jitter = false;
+  o.camera_decodes_png = true;
+  o.label = seq.mav0_dir;
+  return o;
+}
+
+void expect_finite(const plv::eval::Trajectory& t, const char* what) {
+  for (const auto& p : t) {
+    ASSERT_TRUE(p.R_W_I.allFinite() && p.p_I_in_W.allFinite()) << what << " at t=" << p.t_ns;
+    EXPECT_NEAR((p.R_W_I.transpose() * p.R_W_I - plv::Mat3::Identity()).norm(), 0.0, 1e-6) << what;
+  }
+}
+
+/// `live` must be the first live.size() poses of `replayed`, to the bit.
+void expect_prefix_bit_identical(const plv::eval::Trajectory& live, const plv::eval::Trajectory& replayed) {
+  ASSERT_LE(live.size(), replayed.size());
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    ASSERT_EQ(live[i].t_ns, replayed[i].t_ns) << i;
+    ASSERT_EQ(std::memcmp(live[i].R_W_I.data(), replayed[i].R_W_I.data(), sizeof(double) * 9), 0)
+        << "rotation differs at " << i;
+    ASSERT_EQ(std::memcmp(live[i].p_I_in_W.data(), replayed[i].p_I_in_W.data(), sizeof(double) * 3), 0)
+        << "position differs at " << i;
+  }
+}
+
+TEST(LiveVio, RunsThePipelineAndTheRecordingReplaysToTheSameTrajectory) {
+  EurocSequence seq;
+  if (!load("MH_05_difficult_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  const std::string out = scratch_dir("mh05_out"), rec = scratch_dir("mh05_rec");
+  constexpr std::size_t kFrames = 60;  // 3 s
+  ReplayFeed feed(seq, kFrames);
+  plv::live::LiveOptions opt = options(seq, out, rec);
+  opt.init = plv::replay::InitMode::kGroundTruth;  // the clip is in flight: no standstill to start from
+  opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
+  opt.measure_jitter = true;
+  std::string err;
+  auto sys = plv::live::LiveSystem::create(seq, feed.imu, feed.camera, opt, &err);
+  ASSERT_TRUE(sys) << err;
+  const std::atomic<bool> stop{false};
+  sys->run(stop);                                 // ends with the sources
+  ASSERT_TRUE(sys->finish(stdout, &err)) << err;  // the summary plv_live prints, in the test log
+
+  const plv::platform::PipelineStats& st = sys->stats();
+  EXPECT_EQ(st.frames_read, kFrames);
+  ASSERT_GT(st.frames_updated, 0u);
+  EXPECT_EQ(st.frames_updated + st.frames_dropped_pool + st.packets_dropped, st.frames_read);
+  const plv::eval::Trajectory& live = sys->engine().trajectory();
+  EXPECT_EQ(live.size(), st.frames_updated);  // ground-truth start: every processed frame is estimated
+  expect_finite(live, "trajectory");
+  EXPECT_GT((live.back().p_I_in_W - live.front().p_I_in_W).norm(), 0.1) << "the estimate follows the flight";
+  EXPECT_GT(sys->poses_streamed(), 0u);
+
+  // The written outputs read back.
+  plv::eval::Trajectory tum, stream;
+  ASSERT_TRUE(plv::eval::read_tum(out + "/trajectory.tum", tum, &err)) << err;
+  EXPECT_EQ(tum.size(), live.size());
+  ASSERT_TRUE(plv::eval::read_tum(out + "/poses.tum", stream, &err)) << err;  // stamps strictly increase
+  EXPECT_EQ(stream.size(), sys->poses_streamed());
+  expect_finite(stream, "pose stream");
+  EXPECT_TRUE(fs::exists(out + "/summary.json") && fs::exists(out + "/latency.csv"));
+
+  // The recording: exactly what the estimator processed, nothing lost.
+  const plv::live::RecordCounters& rc = sys->record();
+  EXPECT_EQ(rc.frames_dropped, 0u);
+  EXPECT_EQ(rc.imu_dropped, 0u);
+  EXPECT_EQ(rc.images, st.frames_updated);
+  EurocSequence recorded;
+  ASSERT_TRUE(recorded.load(rec, &err)) << err;
+  EXPECT_EQ(recorded.images.size(), rc.images);
+  EXPECT_EQ(recorded.imu.size(), rc.imu_rows);
+  recorded.gt = seq.gt;  // the live run started from the source clip's ground truth
+  recorded.gt_poses = seq.gt_poses;
+  plv::replay::ReplayOptions ro;
+  ro.variant = opt.variant;
+  ro.init = plv::replay::InitMode::kGroundTruth;
+  const plv::replay::ReplayResult r = plv::replay::run_replay(recorded, ro);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.est.size(), live.size());
+  expect_prefix_bit_identical(live, r.est);
+  fs::remove_all(out);
+  fs::remove_all(rec);
+}
+
+TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
+  EurocSequence seq;
+  if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  const std::string out = scratch_dir("v101_out"), rec = scratch_dir("v101_rec");
+  ReplayFeed feed(seq, seq.images.size());  // 4.7 s; stopped after 2.5 s
+  plv::live::LiveOptions opt = options(seq, out, rec);
+  opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
+  std::string err;
+  auto sys = plv::live::LiveSystem::create(seq, feed.imu, feed.camera, opt, &err);
+  ASSERT_TRUE(sys) << err;
+  std::atomic<bool> stop{false};
+  std::thread ctrl_c([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    stop.store(true);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  sys->run(stop);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ctrl_c.join();
+  ASSERT_TRUE(sys->finish(stdout, &err)) << err;  // the summary plv_live prints, in the test log
+  EXPECT_LT(run_s, 4.0) << "the stop must end the run before the sources do (4.7 s)";
+  EXPECT_LT(feed.camera.delivered(), seq.images.size());
+
+  // At rest: the standstill estimate (held, the filter waits for motion), at the origin, gravity-aligned.
+  const plv::eval::Trajectory& live = sys->engine().trajectory();
+  const plv::replay::EngineCounters c = sys->engine().counters();
+  ASSERT_GT(live.size(), 0u) << "static initialization did not succeed: " << c.init_reason;
+  EXPECT_EQ(c.frames_static_hold, live.size());
+  expect_finite(live, "trajectory");
+  for (const auto& p : live) EXPECT_EQ(p.p_I_in_W.norm(), 0.0);
+  EXPECT_GT(sys->poses_streamed(), 0u);
+
+  const plv::live::RecordCounters& rc = sys->record();
+  EXPECT_EQ(rc.frames_dropped + rc.imu_dropped, 0u);
+  EurocSequence recorded;
+  ASSERT_TRUE(recorded.load(rec, &err)) << err;
+  EXPECT_TRUE(recorded.gt.empty());
+  plv::replay::ReplayOptions ro;
+  ro.variant = opt.variant;
+  ro.init = plv::replay::InitMode::kStatic;
+  const plv::replay::ReplayResult r = plv::replay::run_replay(recorded, ro);
+  ASSERT_TRUE(r.ok) << r.message;
+  expect_prefix_bit_identical(live, r.est);  // frames taken before the stop but not yet applied follow
+  fs::remove_all(out);
+  fs::remove_all(rec);
+}
+
+std::string write_file(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(LiveVio, CalibrationErrorsNameTheProblem) {
+  EurocSequence seq;
+  if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  const std::string cam = seq.mav0_dir + "/cam0/sensor.yaml", imu = seq.mav0_dir + "/imu0/sensor.yaml";
+  EurocSequence calib;
+  std::string err;
+  ASSERT_TRUE(plv::live::load_live_calibration(cam, imu, &calib, &err)) << err;
+  EXPECT_EQ(calib.cam.width, seq.cam.width);
+  EXPECT_EQ(calib.cam.fx, seq.cam.fx);
+  EXPECT_EQ(calib.cam.R_I_C, seq.cam.R_I_C);
+  EXPECT_EQ(calib.imu_calib.gyro_noise_density, seq.imu_calib.gyro_noise_density);
+  EXPECT_TRUE(calib.images.empty() && calib.gt.empty());
+  EXPECT_TRUE(plv::live::check_image_size(calib.cam, 752, 480, &err)) << err;
+  EXPECT_FALSE(plv::live::check_image_size(calib.cam, 640, 480, &err));
+  EXPECT_NE(err.find("752x480"), std::string::npos) << err;
+  EXPECT_NE(err.find("640x480"), std::string::npos) << err;
+
+  EXPECT_FALSE(plv::live::load_live_calibration("", imu, &calib, &err));
+  EXPECT_NE(err.find("camera.calibration"), std::string::npos) << err;
+  EXPECT_FALSE(plv::live::load_live_calibration(cam, "/nonexistent/imu.yaml", &calib, &err));
+  EXPECT_NE(err.find("/nonexistent/imu.yaml"), std::string::npos) << err;
+
+  // An IMU that is not the body frame.
+  std::stringstream ss;
+  ss << std::ifstream(imu).rdbuf();
+  std::string text = ss.str();
+  const std::string dir = scratch_dir("calib");
+  fs::create_directories(dir);
+  const auto at = text.find("[1.0, 0.0, 0.0, 0.0,");
+  ASSERT_NE(at, std::string::npos);
+  std::string moved = text;
+  moved.replace(at, 20, "[1.0, 0.0, 0.0, 0.05,");  // the IMU 5 cm off the body origin
+  EXPECT_FALSE(plv::live::load_live_calibration(cam, write_file(dir + "/moved.yaml", moved), &calib, &err));
+  EXPECT_NE(err.find("T_BS is not the identity"), std::string::npos) << err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
