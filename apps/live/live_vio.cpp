@@ -98,6 +98,59 @@ class RecordingTee final : public plv::platform::Engine<FramePacket> {
   std::atomic<std::uint64_t> frame_drops_{0}, imu_drops_{0};
 };
 
+/// How a source's stream ended, visible to the monitoring thread: 0 running, 1 kEnd, 2 kError.
+class EndWatch {
+ public:
+  void note(SourceStatus st) {
+    if (st == SourceStatus::kEnd || st == SourceStatus::kError) {
+      int expected = 0;
+      state_.compare_exchange_strong(expected, st == SourceStatus::kEnd ? 1 : 2);
+    }
+  }
+  int state() const { return state_.load(); }
+
+ private:
+  std::atomic<int> state_{0};
+};
+
+/// The sources as the pipeline reads them, with their end noted for the monitor (a failed sensor stops
+/// the run; a sensor that ended lets the other drain for a moment, then stops it).
+class WatchedImu final : public plv::platform::ImuSource {
+ public:
+  explicit WatchedImu(plv::platform::ImuSource& inner) : inner_(inner) {}
+  SourceStatus read(plv::platform::ImuSample* out, TimeNs timeout_ns) override {
+    const SourceStatus st = inner_.read(out, timeout_ns);
+    watch.note(st);
+    return st;
+  }
+  plv::platform::SourceStats stats() const override { return inner_.stats(); }
+  const char* last_error() const override { return inner_.last_error(); }
+  EndWatch watch;
+
+ private:
+  plv::platform::ImuSource& inner_;
+};
+
+class WatchedCamera final : public plv::platform::CameraSource {
+ public:
+  explicit WatchedCamera(plv::platform::CameraSource& inner) : inner_(inner) {}
+  std::size_t max_image_bytes() const override { return inner_.max_image_bytes(); }
+  SourceStatus read(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta, TimeNs timeout_ns) override {
+    const SourceStatus st = inner_.read(dst, meta, timeout_ns);
+    watch.note(st);
+    return st;
+  }
+  plv::platform::SourceStats stats() const override { return inner_.stats(); }
+  const char* last_error() const override { return inner_.last_error(); }
+  EndWatch watch;
+
+ private:
+  plv::platform::CameraSource& inner_;
+};
+
+/// After one source ended, the other gets this long before the run is stopped.
+constexpr TimeNs kEndGraceNs = plv::platform::kNsPerS;
+
 bool is_identity(const Eigen::Matrix4d& T) { return (T - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() < 1e-9; }
 
 void print_source(std::FILE* out, const char* name, const plv::platform::SourceStats& s, const char* last) {
@@ -151,6 +204,8 @@ struct LiveSystem::Impl {
   plv::platform::CameraSource& camera;
   std::unique_ptr<replay::VioEngine> engine;
   std::unique_ptr<RecordingTee> tee;
+  WatchedImu watched_imu;
+  WatchedCamera watched_camera;
   std::unique_ptr<plv::platform::Pipeline<FramePacket>> pipeline;
   std::unique_ptr<AslRecorder> recorder;
   RecordCounters rec;
@@ -165,7 +220,7 @@ struct LiveSystem::Impl {
 
   Impl(const LiveOptions& o, const drivers::euroc::EurocSequence& c, plv::platform::ImuSource& i,
        plv::platform::CameraSource& cam)
-      : opt(o), calib(c), imu(i), camera(cam) {}
+      : opt(o), calib(c), imu(i), camera(cam), watched_imu(i), watched_camera(cam) {}
   ~Impl() {
     if (poses != nullptr) std::fclose(poses);
   }
@@ -308,7 +363,8 @@ std::unique_ptr<LiveSystem> LiveSystem::create(const drivers::euroc::EurocSequen
     cfg.imu_thread.cpu = cfg.estimator_thread.cpu = 1;
     cfg.camera_thread.cpu = cfg.frontend_thread.cpu = 0;
   }
-  impl->pipeline = std::make_unique<plv::platform::Pipeline<FramePacket>>(cfg, imu, camera, *impl->tee);
+  impl->pipeline =
+      std::make_unique<plv::platform::Pipeline<FramePacket>>(cfg, impl->watched_imu, impl->watched_camera, *impl->tee);
   return std::unique_ptr<LiveSystem>(new LiveSystem(std::move(impl)));
 }
 
@@ -344,10 +400,22 @@ void LiveSystem::run(const std::atomic<bool>& stop) {
     pipeline_done.store(true, std::memory_order_release);
   });
   TimeNs next_status = start + plv::platform::kNsPerS;
+  TimeNs first_end = 0;  // when the first source ended
   bool stop_sent = false;
   while (!pipeline_done.load(std::memory_order_acquire)) {
     const TimeNs now = Clock::now();
-    if (!stop_sent && (stop.load() || (end != 0 && now >= end))) {
+    const int imu_end = m.watched_imu.watch.state(), cam_end = m.watched_camera.watch.state();
+    if ((imu_end != 0 || cam_end != 0) && first_end == 0) first_end = now;
+    const bool failed = imu_end == 2 || cam_end == 2;
+    const bool one_ended = first_end != 0 && now - first_end >= kEndGraceNs;
+    if (!stop_sent && (stop.load() || (end != 0 && now >= end) || failed || one_ended)) {
+      if ((failed || one_ended) && m.opt.status != nullptr) {
+        const char* why = imu_end == 2   ? "the IMU failed"
+                          : cam_end == 2 ? "the camera failed"
+                          : imu_end != 0 ? "the IMU ended"
+                                         : "the camera ended";
+        std::fprintf(m.opt.status, "plv_live: stopping: %s\n", why);
+      }
       m.pipeline->request_stop();
       stop_sent = true;
     }

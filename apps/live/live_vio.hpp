@@ -79,8 +79,9 @@ class LiveSystem {
   LiveSystem(const LiveSystem&) = delete;
   LiveSystem& operator=(const LiveSystem&) = delete;
 
-  /// Runs until `stop` is set (signal handler), duration_s has passed or both sources have ended, then
-  /// stops the pipeline, drains and closes the recording. Call once.
+  /// Runs until `stop` is set (signal handler), duration_s has passed, both sources have ended, a source
+  /// failed (kError), or one source ended and a second has passed; then stops the pipeline and drains
+  /// the recording. Call once.
   void run(const std::atomic<bool>& stop);
 
   /// Writes trajectory.tum, latency.csv, summary.json (latency.png) and prints the latency table and the

@@ -7,6 +7,7 @@
 //   - V1_01 (at rest: static initialization, plv_live's mode), stopped from outside as Ctrl-C does: the
 //     run ends promptly, the standstill estimate comes out, and the recording replays to the same
 //     estimates.
+//   - an IMU that fails stops the run, and finish() names it.
 //   - the calibration checks (missing files, IMU T_BS, image size) name the problem.
 // Skips when ../shared/data/euroc is absent.
 #include <gtest/gtest.h>
@@ -206,6 +207,46 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   expect_prefix_bit_identical(live, r.est);  // frames taken before the stop but not yet applied follow
   fs::remove_all(out);
   fs::remove_all(rec);
+}
+
+/// An IMU that fails for good after `n` samples, as a driver does on a fatal error.
+class FailingImu final : public plv::platform::ImuSource {
+ public:
+  FailingImu(plv::platform::ImuSource& inner, std::uint64_t n) : inner_(inner), n_(n) {}
+  plv::platform::SourceStatus read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) override {
+    if (delivered_ >= n_) return plv::platform::SourceStatus::kError;
+    const plv::platform::SourceStatus st = inner_.read(out, timeout_ns);
+    if (st == plv::platform::SourceStatus::kOk) ++delivered_;
+    return st;
+  }
+  plv::platform::SourceStats stats() const override { return inner_.stats(); }
+  const char* last_error() const override { return delivered_ >= n_ ? "test IMU: bus gone" : ""; }
+
+ private:
+  plv::platform::ImuSource& inner_;
+  std::uint64_t n_, delivered_ = 0;
+};
+
+TEST(LiveVio, AFailedSensorStopsTheRunWithItsMessage) {
+  EurocSequence seq;
+  if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  const std::string out = scratch_dir("fail_out");
+  ReplayFeed feed(seq, seq.images.size());
+  FailingImu imu(feed.imu, 200);  // 1 s of IMU, then an error; the camera goes on (4.7 s)
+  plv::live::LiveOptions opt = options(seq, out, "");
+  opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
+  std::string err;
+  auto sys = plv::live::LiveSystem::create(seq, imu, feed.camera, opt, &err);
+  ASSERT_TRUE(sys) << err;
+  const std::atomic<bool> stop{false};
+  const auto t0 = std::chrono::steady_clock::now();
+  sys->run(stop);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(run_s, 3.0) << "a failed IMU must stop the run";
+  EXPECT_EQ(sys->stats().imu_end, plv::platform::SourceStatus::kError);
+  EXPECT_FALSE(sys->finish(stdout, &err));
+  EXPECT_NE(err.find("IMU: test IMU: bus gone"), std::string::npos) << err;
+  fs::remove_all(out);
 }
 
 std::string write_file(const std::string& path, const std::string& text) {
