@@ -7,6 +7,9 @@
 //   - V1_01 (at rest: static initialization, plv_live's mode), stopped from outside as Ctrl-C does: the
 //     run ends promptly, the standstill estimate comes out, and the recording replays to the same
 //     estimates.
+//   - a rendered room (core/render: at rest for a second, then moving), static initialization as on the
+//     robot: held first, then the filter runs; ATE against the renderer's truth; the recording replays
+//     to the bit.
 //   - an IMU that fails stops the run, and finish() names it.
 //   - the calibration checks (missing files, IMU T_BS, image size) name the problem.
 // Skips when ../shared/data/euroc is absent.
@@ -25,8 +28,12 @@
 #include "live_vio.hpp"
 #include "plv/drivers/euroc/replay_source.hpp"
 #include "plv/eval/tum_io.hpp"
+#include "replay_metrics.hpp"
 #include "replay_pipeline.hpp"
 #include "replay_sources.hpp"
+#if defined(PLV_HAVE_RENDER)
+#include "plv/render/sequence.hpp"
+#endif
 
 namespace {
 
@@ -208,6 +215,62 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   fs::remove_all(out);
   fs::remove_all(rec);
 }
+
+#if defined(PLV_HAVE_RENDER)
+#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSlowBuild = true;
+#else
+constexpr bool kSlowBuild = false;
+#endif
+
+// plv_live's own situation: the robot at rest for a second, then moving (a rendered room, core/render).
+TEST(LiveVio, StaticStartThenMotionOnARenderedSequence) {
+  if (kSlowBuild) GTEST_SKIP() << "rendering skipped in unoptimised / sanitizer / emulator builds";
+  const std::string data = scratch_dir("render"), out = scratch_dir("render_out"), rec = scratch_dir("render_rec");
+  plv::render::SequenceConfig rc;
+  rc.seconds = 3.0;  // 1 s at rest, then the smooth start
+  rc.seed = 3;
+  plv::render::SequenceStats rs;
+  std::string err;
+  ASSERT_TRUE(plv::render::write_sequence(data, rc, &rs, &err)) << err;
+  EurocSequence seq;
+  ASSERT_TRUE(seq.load(data, &err)) << err;
+  ReplayFeed feed(seq, seq.images.size());
+  plv::live::LiveOptions opt = options(seq, out, rec);
+  opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
+  auto sys = plv::live::LiveSystem::create(seq, feed.imu, feed.camera, opt, &err);
+  ASSERT_TRUE(sys) << err;
+  const std::atomic<bool> stop{false};
+  sys->run(stop);
+  ASSERT_TRUE(sys->finish(stdout, &err)) << err;
+
+  const plv::replay::EngineCounters c = sys->engine().counters();
+  const plv::eval::Trajectory& live = sys->engine().trajectory();
+  EXPECT_GT(c.frames_static_hold, 0u) << "held at rest first";
+  ASSERT_TRUE(c.filter_started) << "the filter starts when the robot moves: " << c.init_reason;
+  EXPECT_GT(c.updates, 5u);
+  expect_finite(live, "trajectory");
+  const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(live, seq.gt_poses);
+  ASSERT_TRUE(m.ok) << m.message;
+  EXPECT_GT(m.path_length_m, 0.3);
+  EXPECT_LT(m.ate_se3.position_rmse_m, 0.15);  // test_replay_rendered's bound (over 8 s there)
+  std::printf("rendered, through the live wiring: %zu poses, path %.2f m, ATE RMSE (SE3) %.4f m\n", live.size(),
+              m.path_length_m, m.ate_se3.position_rmse_m);
+
+  const plv::live::RecordCounters& k = sys->record();
+  EXPECT_EQ(k.frames_dropped + k.imu_dropped, 0u);
+  EurocSequence recorded;
+  ASSERT_TRUE(recorded.load(rec, &err)) << err;
+  plv::replay::ReplayOptions ro;
+  ro.variant = opt.variant;
+  ro.init = plv::replay::InitMode::kStatic;
+  const plv::replay::ReplayResult r = plv::replay::run_replay(recorded, ro);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.est.size(), live.size());
+  expect_prefix_bit_identical(live, r.est);
+  for (const std::string& d : {data, out, rec}) fs::remove_all(d);
+}
+#endif
 
 /// An IMU that fails for good after `n` samples, as a driver does on a fatal error.
 class FailingImu final : public plv::platform::ImuSource {
