@@ -74,6 +74,29 @@ const char* dominant_stage(const FrameTiming& t) {
   return std::max_element(s.begin(), s.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
 }
 
+void apply_thread_policy(bool rt, bool pin, plv::platform::PipelineConfig* cfg, plv::platform::RtConfig* jitter) {
+  if (rt) {
+    cfg->imu_thread.fifo_priority = 80;
+    cfg->estimator_thread.fifo_priority = 75;
+    cfg->camera_thread.fifo_priority = 70;
+    cfg->frontend_thread.fifo_priority = 60;
+    jitter->fifo_priority = 75;
+  }
+  if (pin) {
+    cfg->imu_thread.cpu = cfg->estimator_thread.cpu = 1;
+    cfg->camera_thread.cpu = cfg->frontend_thread.cpu = 0;
+    jitter->cpu = 1;
+  }
+}
+
+void load_average(double out[3]) {
+  out[0] = out[1] = out[2] = -1.0;
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf %lf %lf", &out[0], &out[1], &out[2]) != 3) out[0] = out[1] = out[2] = -1.0;
+    std::fclose(f);
+  }
+}
+
 void print_table(std::FILE* out, const LatencyRun& r) {
   std::fprintf(out, "\n%s: %s, variant %s, init %s, %s, %d stress threads, rt %s, loop %.0f Hz, %s\n",
                r.program.c_str(), r.dataset.c_str(), r.variant.c_str(), r.init.c_str(),

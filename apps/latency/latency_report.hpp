@@ -8,6 +8,7 @@
 
 #include "plv/platform/histogram.hpp"
 #include "plv/platform/pipeline.hpp"
+#include "plv/platform/rt_setup.hpp"
 
 namespace plv::latency {
 
@@ -38,6 +39,14 @@ struct LatencyRun {
 /// "tick" = e2e minus the other stages: the packet waiting in its ring for the estimator loop's next
 /// tick, the front end waiting for the IMU sample at or after the frame, and the pose publication).
 const char* dominant_stage(const plv::platform::FrameTiming& t);
+
+/// The threads' real-time policy of plv_latency and plv_live (docs/platform.md): rt: SCHED_FIFO IMU 80,
+/// estimator 75, camera 70, front end 60 (the jitter thread 75); pin: IMU + estimator (+ jitter) on CPU 1,
+/// camera + front end on CPU 0.
+void apply_thread_policy(bool rt, bool pin, plv::platform::PipelineConfig* cfg, plv::platform::RtConfig* jitter);
+
+/// /proc/loadavg (1, 5, 15 min) into out; -1 each where it cannot be read.
+void load_average(double out[3]);
 
 void print_table(std::FILE* out, const LatencyRun& r);
 bool write_latency_csv(const std::string& path, const LatencyRun& r, std::string* error);

@@ -49,14 +49,6 @@ int usage(const char* argv0) {
   return 2;
 }
 
-void load_average(double out[3]) {
-  out[0] = out[1] = out[2] = -1.0;
-  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
-    if (std::fscanf(f, "%lf %lf %lf", &out[0], &out[1], &out[2]) != 3) out[0] = out[1] = out[2] = -1.0;
-    std::fclose(f);
-  }
-}
-
 void print_thread_report(const char* name, const plv::platform::ThreadReport& r) {
   std::printf("  thread %-10s", name);
   std::printf(" priority %s: %s; affinity %s\n", plv::platform::to_string(r.priority.status), r.priority.detail,
@@ -138,7 +130,7 @@ int main(int argc, char** argv) {
   run.rt = rt;
   run.rate_hz = rate_hz;
   run.predecoded = predecode;
-  load_average(run.load_before);
+  plv::latency::load_average(run.load_before);
 
   // Process-wide real-time setup (memory) first, so everything touched later is locked.
   if (rt) {
@@ -170,16 +162,8 @@ int main(int argc, char** argv) {
   cfg.fixed_rate = true;
   cfg.rate_hz = rate_hz;
   cfg.max_frames = total + 16;
-  if (rt) {
-    cfg.imu_thread.fifo_priority = 80;
-    cfg.estimator_thread.fifo_priority = 75;
-    cfg.camera_thread.fifo_priority = 70;
-    cfg.frontend_thread.fifo_priority = 60;
-  }
-  if (pin) {
-    cfg.imu_thread.cpu = cfg.estimator_thread.cpu = 1;
-    cfg.camera_thread.cpu = cfg.frontend_thread.cpu = 0;
-  }
+  plv::platform::JitterConfig jc;
+  plv::latency::apply_thread_policy(rt, pin, &cfg, &jc.rt);
   // Anchor the pacer now (before any thread reads), so sensor stamps map to CLOCK_MONOTONIC exactly:
   // a sample stamped t is released at t + stamp_to_mono.
   const plv::TimeNs t_first = std::min(seq.imu.front().t_ns, seq.images.front().t_ns);
@@ -200,12 +184,9 @@ int main(int argc, char** argv) {
     });
   }
   auto jitter = std::make_unique<plv::platform::JitterResult>();
-  plv::platform::JitterConfig jc;
   jc.interval_ns = static_cast<plv::TimeNs>(jitter_interval_us * 1e3);
   const plv::TimeNs span = seq.images[total - 1].t_ns - seq.images.front().t_ns;
   jc.loops = fast ? 2000 : static_cast<std::uint64_t>(std::max<plv::TimeNs>(span / jc.interval_ns, 100));
-  if (rt) jc.rt.fifo_priority = 75;
-  if (pin) jc.rt.cpu = 1;
   std::thread jitter_thread([&] { plv::platform::measure_jitter(jc, *jitter); });
 
   std::printf("plv_latency: %zu frames of %s, %s\n", total, seq.mav0_dir.c_str(),
@@ -215,7 +196,7 @@ int main(int argc, char** argv) {
   jitter_thread.join();
   stop_stress = true;
   for (auto& t : stressors) t.join();
-  load_average(run.load_after);
+  plv::latency::load_average(run.load_after);
 
   if (rt || pin) {
     const char* names[4] = {"estimator", "frontend", "camera", "imu"};

@@ -27,7 +27,7 @@ using plv::frontend::FramePacket;
 using plv::platform::Clock;
 using plv::platform::SourceStatus;
 
-constexpr std::size_t kRecordFrames = 16;  // ~0.8 s of 20 Hz frames the recorder may lag behind
+constexpr std::size_t kRecordFrames = 32;  // 1.6 s of 20 Hz frames the recorder may lag behind (11.6 MB at 752x480)
 constexpr std::size_t kRecordImu = 8192;   // ~40 s of 200 Hz IMU
 constexpr TimeNs kMonitorPeriodNs = 5 * plv::platform::kNsPerMs;
 
@@ -148,9 +148,6 @@ class WatchedCamera final : public plv::platform::CameraSource {
   plv::platform::CameraSource& inner_;
 };
 
-/// After one source ended, the other gets this long before the run is stopped.
-constexpr TimeNs kEndGraceNs = plv::platform::kNsPerS;
-
 bool is_identity(const Eigen::Matrix4d& T) { return (T - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() < 1e-9; }
 
 void print_source(std::FILE* out, const char* name, const plv::platform::SourceStats& s, const char* last) {
@@ -213,6 +210,7 @@ struct LiveSystem::Impl {
   std::uint64_t poses_streamed = 0;
   std::unique_ptr<plv::platform::JitterResult> jitter = std::make_unique<plv::platform::JitterResult>();
   std::int64_t jitter_interval_ns = plv::platform::kNsPerMs;
+  plv::platform::RtConfig jitter_rt;  ///< the jitter thread's priority and CPU
   std::uint64_t jitter_overruns = 0;
   double load_before[3] = {-1, -1, -1}, load_after[3] = {-1, -1, -1};
   double run_s = 0;
@@ -299,18 +297,6 @@ struct LiveSystem::Impl {
   plv::platform::PoseStamped last_pose_;
 };
 
-namespace {
-
-void load_average(double out[3]) {
-  out[0] = out[1] = out[2] = -1.0;
-  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
-    if (std::fscanf(f, "%lf %lf %lf", &out[0], &out[1], &out[2]) != 3) out[0] = out[1] = out[2] = -1.0;
-    std::fclose(f);
-  }
-}
-
-}  // namespace
-
 LiveSystem::LiveSystem(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 LiveSystem::~LiveSystem() = default;
@@ -353,16 +339,7 @@ std::unique_ptr<LiveSystem> LiveSystem::create(const drivers::euroc::EurocSequen
   cfg.rate_hz = opt.rate_hz;
   cfg.stamp_to_mono_ns = opt.stamp_to_mono_ns;
   cfg.max_frames = opt.max_frames;
-  if (opt.rt) {
-    cfg.imu_thread.fifo_priority = 80;
-    cfg.estimator_thread.fifo_priority = 75;
-    cfg.camera_thread.fifo_priority = 70;
-    cfg.frontend_thread.fifo_priority = 60;
-  }
-  if (opt.pin) {
-    cfg.imu_thread.cpu = cfg.estimator_thread.cpu = 1;
-    cfg.camera_thread.cpu = cfg.frontend_thread.cpu = 0;
-  }
+  plv::latency::apply_thread_policy(opt.rt, opt.pin, &cfg, &impl->jitter_rt);
   impl->pipeline =
       std::make_unique<plv::platform::Pipeline<FramePacket>>(cfg, impl->watched_imu, impl->watched_camera, *impl->tee);
   return std::unique_ptr<LiveSystem>(new LiveSystem(std::move(impl)));
@@ -372,7 +349,7 @@ void LiveSystem::run(const std::atomic<bool>& stop) {
   Impl& m = *impl_;
   if (m.ran) return;
   m.ran = true;
-  load_average(m.load_before);
+  plv::latency::load_average(m.load_before);
   std::atomic<bool> pipeline_done{false}, record_done{false}, jitter_stop{false};
   std::thread recorder;
   if (m.recorder) recorder = std::thread([&] { m.record_loop(record_done); });
@@ -384,8 +361,7 @@ void LiveSystem::run(const std::atomic<bool>& stop) {
       plv::platform::JitterConfig jc;
       jc.interval_ns = m.jitter_interval_ns;
       jc.loops = 500;
-      if (m.opt.rt) jc.rt.fifo_priority = 75;
-      if (m.opt.pin) jc.rt.cpu = 1;
+      jc.rt = m.jitter_rt;
       while (!jitter_stop.load()) {
         plv::platform::measure_jitter(jc, *part);
         m.jitter->wake_latency.merge(part->wake_latency);
@@ -400,14 +376,17 @@ void LiveSystem::run(const std::atomic<bool>& stop) {
     pipeline_done.store(true, std::memory_order_release);
   });
   TimeNs next_status = start + plv::platform::kNsPerS;
-  TimeNs first_end = 0;  // when the first source ended
+  TimeNs first_end = 0;  // when one source ended while the other runs
+  const double grace_ns = m.opt.end_grace_s * 1e9;
   bool stop_sent = false;
   while (!pipeline_done.load(std::memory_order_acquire)) {
     const TimeNs now = Clock::now();
     const int imu_end = m.watched_imu.watch.state(), cam_end = m.watched_camera.watch.state();
-    if ((imu_end != 0 || cam_end != 0) && first_end == 0) first_end = now;
+    // Both ended: the pipeline drains and returns by itself. One ended: the other gets kEndGraceNs.
+    const bool only_one = (imu_end != 0) != (cam_end != 0);
+    if (only_one && first_end == 0) first_end = now;
     const bool failed = imu_end == 2 || cam_end == 2;
-    const bool one_ended = first_end != 0 && now - first_end >= kEndGraceNs;
+    const bool one_ended = only_one && m.opt.end_grace_s > 0 && static_cast<double>(now - first_end) >= grace_ns;
     if (!stop_sent && (stop.load() || (end != 0 && now >= end) || failed || one_ended)) {
       if ((failed || one_ended) && m.opt.status != nullptr) {
         const char* why = imu_end == 2   ? "the IMU failed"
@@ -433,7 +412,7 @@ void LiveSystem::run(const std::atomic<bool>& stop) {
   if (recorder.joinable()) recorder.join();
   jitter_stop.store(true);
   if (jitter.joinable()) jitter.join();
-  load_average(m.load_after);
+  plv::latency::load_average(m.load_after);
   m.rec.imu_dropped += m.tee->imu_drops();
   m.rec.frames_dropped += m.tee->frame_drops();
 }

@@ -55,10 +55,13 @@ struct LiveOptions {
   TimeNs stamp_to_mono_ns = 0;           ///< 0 for live drivers (their stamps are CLOCK_MONOTONIC)
   bool rt = false;                       ///< SCHED_FIFO priorities as plv_latency --rt
   bool pin = false;                      ///< CPU pinning as plv_latency --pin
-  bool measure_jitter = true;            ///< concurrent cyclictest-style timer jitter (1 ms)
-  std::FILE* status = nullptr;           ///< once-per-second status lines, or nullptr
-  std::string label = "live";            ///< what the report calls the input
-  bool camera_decodes_png = false;       ///< the camera stage includes a PNG decode (replay sources)
+  /// One source ended (kEnd) while the other runs: the run stops this much later (<= 0: it waits for the
+  /// other; tests feeding replay sources, whose camera can lag its stamps when decoding is slow).
+  double end_grace_s = 1.0;
+  bool measure_jitter = true;       ///< concurrent cyclictest-style timer jitter (1 ms)
+  std::FILE* status = nullptr;      ///< once-per-second status lines, or nullptr
+  std::string label = "live";       ///< what the report calls the input
+  bool camera_decodes_png = false;  ///< the camera stage includes a PNG decode (replay sources)
 };
 
 /// The recording's counters (valid after run()).
@@ -80,8 +83,8 @@ class LiveSystem {
   LiveSystem& operator=(const LiveSystem&) = delete;
 
   /// Runs until `stop` is set (signal handler), duration_s has passed, both sources have ended, a source
-  /// failed (kError), or one source ended and a second has passed; then stops the pipeline and drains
-  /// the recording. Call once.
+  /// failed (kError), or one source ended end_grace_s ago; then stops the pipeline and drains the
+  /// recording. Call once.
   void run(const std::atomic<bool>& stop);
 
   /// Writes trajectory.tum, latency.csv, summary.json (latency.png) and prints the latency table and the

@@ -10,7 +10,7 @@
 //   - a rendered room (core/render: at rest for a second, then moving), static initialization as on the
 //     robot: held first, then the filter runs; ATE against the renderer's truth; the recording replays
 //     to the bit.
-//   - an IMU that fails stops the run, and finish() names it.
+//   - an IMU that fails stops the run, and finish() names it; one that ends stops it after the grace.
 //   - the calibration checks (missing files, IMU T_BS, image size) name the problem.
 // Skips when ../shared/data/euroc is absent.
 #include <gtest/gtest.h>
@@ -24,6 +24,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "live_vio.hpp"
 #include "plv/drivers/euroc/replay_source.hpp"
@@ -38,6 +39,15 @@
 namespace {
 
 namespace fs = std::filesystem;
+
+// Unoptimised, sanitizer and emulator builds run the front end and the PNG writer many times slower, so
+// the paced pipeline and the recorder drop frames there (counted): exactness is then checked only when
+// nothing was lost.
+#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSlowBuild = true;
+#else
+constexpr bool kSlowBuild = false;
+#endif
 using plv::drivers::euroc::EurocSequence;
 
 std::string clip(const char* name) { return std::string(PLV_EUROC_DIR) + "/" + name; }
@@ -54,6 +64,15 @@ std::string scratch_dir(const char* tag) {
   fs::remove_all(p);
   return p.string();
 }
+
+/// Removes the test's folders however the test ends.
+struct Cleanup {
+  std::vector<std::string> dirs;
+  ~Cleanup() {
+    std::error_code ec;
+    for (const std::string& d : dirs) fs::remove_all(d, ec);
+  }
+};
 
 /// The replay sources as plv_latency wires them: paced in real time, the first `frames` frames.
 struct ReplayFeed {
@@ -87,6 +106,7 @@ plv::live::LiveOptions options(const EurocSequence& seq, const std::string& out,
   o.cam_yaml = seq.mav0_dir + "/cam0/sensor.yaml";
   o.imu_yaml = seq.mav0_dir + "/imu0/sensor.yaml";
   o.measure_jitter = false;
+  o.end_grace_s = 0;  // the replay camera lags its stamps when decoding is slow: wait for both sources
   o.camera_decodes_png = true;
   o.label = seq.mav0_dir;
   return o;
@@ -97,6 +117,20 @@ void expect_finite(const plv::eval::Trajectory& t, const char* what) {
     ASSERT_TRUE(p.R_W_I.allFinite() && p.p_I_in_W.allFinite()) << what << " at t=" << p.t_ns;
     EXPECT_NEAR((p.R_W_I.transpose() * p.R_W_I - plv::Mat3::Identity()).norm(), 0.0, 1e-6) << what;
   }
+}
+
+/// In optimised builds the recorder keeps up and loses nothing; in slow builds it may fall behind.
+bool recording_complete(const plv::live::RecordCounters& rc) {
+  if (!kSlowBuild) {
+    EXPECT_EQ(rc.frames_dropped, 0u);
+    EXPECT_EQ(rc.imu_dropped, 0u);
+  } else if (rc.frames_dropped + rc.imu_dropped > 0) {
+    std::printf(
+        "slow build: the recorder fell behind (%llu frames, %llu IMU samples not recorded): the replay "
+        "comparison is skipped\n",
+        static_cast<unsigned long long>(rc.frames_dropped), static_cast<unsigned long long>(rc.imu_dropped));
+  }
+  return rc.frames_dropped + rc.imu_dropped == 0;
 }
 
 /// `live` must be the first live.size() poses of `replayed`, to the bit.
@@ -115,6 +149,7 @@ TEST(LiveVio, RunsThePipelineAndTheRecordingReplaysToTheSameTrajectory) {
   EurocSequence seq;
   if (!load("MH_05_difficult_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
   const std::string out = scratch_dir("mh05_out"), rec = scratch_dir("mh05_rec");
+  const Cleanup cleanup{{out, rec}};
   constexpr std::size_t kFrames = 60;  // 3 s
   ReplayFeed feed(seq, kFrames);
   plv::live::LiveOptions opt = options(seq, out, rec);
@@ -149,8 +184,7 @@ TEST(LiveVio, RunsThePipelineAndTheRecordingReplaysToTheSameTrajectory) {
 
   // The recording: exactly what the estimator processed, nothing lost.
   const plv::live::RecordCounters& rc = sys->record();
-  EXPECT_EQ(rc.frames_dropped, 0u);
-  EXPECT_EQ(rc.imu_dropped, 0u);
+  if (!recording_complete(rc)) return;
   EXPECT_EQ(rc.images, st.frames_updated);
   EurocSequence recorded;
   ASSERT_TRUE(recorded.load(rec, &err)) << err;
@@ -165,14 +199,13 @@ TEST(LiveVio, RunsThePipelineAndTheRecordingReplaysToTheSameTrajectory) {
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.est.size(), live.size());
   expect_prefix_bit_identical(live, r.est);
-  fs::remove_all(out);
-  fs::remove_all(rec);
 }
 
 TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   EurocSequence seq;
   if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
   const std::string out = scratch_dir("v101_out"), rec = scratch_dir("v101_rec");
+  const Cleanup cleanup{{out, rec}};
   ReplayFeed feed(seq, seq.images.size());  // 4.7 s; stopped after 2.5 s
   plv::live::LiveOptions opt = options(seq, out, rec);
   opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
@@ -189,20 +222,25 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ctrl_c.join();
   ASSERT_TRUE(sys->finish(stdout, &err)) << err;  // the summary plv_live prints, in the test log
-  EXPECT_LT(run_s, 4.0) << "the stop must end the run before the sources do (4.7 s)";
-  EXPECT_LT(feed.camera.delivered(), seq.images.size());
+  EXPECT_LT(feed.camera.delivered(), seq.images.size()) << "the stop must end the run before the sources end";
+  // Optimised: within about a frame of the stop (the recorder's backlog is small). Slow builds: the
+  // front end's frame in progress and the recorder's backlog take longer.
+  EXPECT_LT(run_s, kSlowBuild ? 15.0 : 3.5);
 
   // At rest: the standstill estimate (held, the filter waits for motion), at the origin, gravity-aligned.
   const plv::eval::Trajectory& live = sys->engine().trajectory();
   const plv::replay::EngineCounters c = sys->engine().counters();
+  if (kSlowBuild && live.empty()) {  // the frames processed by the stop cover less than the 1 s window
+    std::printf("slow build: static initialization not reached before the stop (%s)\n", c.init_reason.c_str());
+    return;
+  }
   ASSERT_GT(live.size(), 0u) << "static initialization did not succeed: " << c.init_reason;
   EXPECT_EQ(c.frames_static_hold, live.size());
   expect_finite(live, "trajectory");
   for (const auto& p : live) EXPECT_EQ(p.p_I_in_W.norm(), 0.0);
   EXPECT_GT(sys->poses_streamed(), 0u);
 
-  const plv::live::RecordCounters& rc = sys->record();
-  EXPECT_EQ(rc.frames_dropped + rc.imu_dropped, 0u);
+  if (!recording_complete(sys->record())) return;
   EurocSequence recorded;
   ASSERT_TRUE(recorded.load(rec, &err)) << err;
   EXPECT_TRUE(recorded.gt.empty());
@@ -212,21 +250,15 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   const plv::replay::ReplayResult r = plv::replay::run_replay(recorded, ro);
   ASSERT_TRUE(r.ok) << r.message;
   expect_prefix_bit_identical(live, r.est);  // frames taken before the stop but not yet applied follow
-  fs::remove_all(out);
-  fs::remove_all(rec);
 }
 
 #if defined(PLV_HAVE_RENDER)
-#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSlowBuild = true;
-#else
-constexpr bool kSlowBuild = false;
-#endif
 
 // plv_live's own situation: the robot at rest for a second, then moving (a rendered room, core/render).
 TEST(LiveVio, StaticStartThenMotionOnARenderedSequence) {
   if (kSlowBuild) GTEST_SKIP() << "rendering skipped in unoptimised / sanitizer / emulator builds";
   const std::string data = scratch_dir("render"), out = scratch_dir("render_out"), rec = scratch_dir("render_rec");
+  const Cleanup cleanup{{data, out, rec}};
   plv::render::SequenceConfig rc;
   rc.seconds = 3.0;  // 1 s at rest, then the smooth start
   rc.seed = 3;
@@ -257,8 +289,7 @@ TEST(LiveVio, StaticStartThenMotionOnARenderedSequence) {
   std::printf("rendered, through the live wiring: %zu poses, path %.2f m, ATE RMSE (SE3) %.4f m\n", live.size(),
               m.path_length_m, m.ate_se3.position_rmse_m);
 
-  const plv::live::RecordCounters& k = sys->record();
-  EXPECT_EQ(k.frames_dropped + k.imu_dropped, 0u);
+  ASSERT_TRUE(recording_complete(sys->record()));
   EurocSequence recorded;
   ASSERT_TRUE(recorded.load(rec, &err)) << err;
   plv::replay::ReplayOptions ro;
@@ -268,32 +299,40 @@ TEST(LiveVio, StaticStartThenMotionOnARenderedSequence) {
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.est.size(), live.size());
   expect_prefix_bit_identical(live, r.est);
-  for (const std::string& d : {data, out, rec}) fs::remove_all(d);
 }
 #endif
 
-/// An IMU that fails for good after `n` samples, as a driver does on a fatal error.
+/// An IMU that ends (`end`: kEnd, a closed socket; kError, a fatal driver error) after `n` samples.
 class FailingImu final : public plv::platform::ImuSource {
  public:
-  FailingImu(plv::platform::ImuSource& inner, std::uint64_t n) : inner_(inner), n_(n) {}
+  FailingImu(plv::platform::ImuSource& inner, std::uint64_t n,
+             plv::platform::SourceStatus end = plv::platform::SourceStatus::kError)
+      : inner_(inner), n_(n), end_(end) {}
   plv::platform::SourceStatus read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) override {
-    if (delivered_ >= n_) return plv::platform::SourceStatus::kError;
+    if (delivered_ >= n_) {
+      plv::TimeNs zero = 0;
+      ended_ns.compare_exchange_strong(zero, plv::platform::now_ns());
+      return end_;
+    }
     const plv::platform::SourceStatus st = inner_.read(out, timeout_ns);
     if (st == plv::platform::SourceStatus::kOk) ++delivered_;
     return st;
   }
   plv::platform::SourceStats stats() const override { return inner_.stats(); }
   const char* last_error() const override { return delivered_ >= n_ ? "test IMU: bus gone" : ""; }
+  std::atomic<plv::TimeNs> ended_ns{0};  ///< CLOCK_MONOTONIC when it first returned end_
 
  private:
   plv::platform::ImuSource& inner_;
   std::uint64_t n_, delivered_ = 0;
+  plv::platform::SourceStatus end_;
 };
 
 TEST(LiveVio, AFailedSensorStopsTheRunWithItsMessage) {
   EurocSequence seq;
   if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
   const std::string out = scratch_dir("fail_out");
+  const Cleanup cleanup{{out}};
   ReplayFeed feed(seq, seq.images.size());
   FailingImu imu(feed.imu, 200);  // 1 s of IMU, then an error; the camera goes on (4.7 s)
   plv::live::LiveOptions opt = options(seq, out, "");
@@ -305,11 +344,34 @@ TEST(LiveVio, AFailedSensorStopsTheRunWithItsMessage) {
   const auto t0 = std::chrono::steady_clock::now();
   sys->run(stop);
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(run_s, 3.0) << "a failed IMU must stop the run";
+  EXPECT_LT(run_s, kSlowBuild ? 15.0 : 3.0) << "a failed IMU must stop the run";
   EXPECT_EQ(sys->stats().imu_end, plv::platform::SourceStatus::kError);
   EXPECT_FALSE(sys->finish(stdout, &err));
   EXPECT_NE(err.find("IMU: test IMU: bus gone"), std::string::npos) << err;
-  fs::remove_all(out);
+}
+
+TEST(LiveVio, AnEndedSensorStopsTheRunAfterTheGrace) {
+  EurocSequence seq;
+  if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  const std::string out = scratch_dir("end_out");
+  const Cleanup cleanup{{out}};
+  ReplayFeed feed(seq, seq.images.size());
+  FailingImu imu(feed.imu, 200, plv::platform::SourceStatus::kEnd);  // 1 s, then a closed socket
+  plv::live::LiveOptions opt = options(seq, out, "");
+  opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
+  opt.end_grace_s = 0.5;
+  std::string err;
+  auto sys = plv::live::LiveSystem::create(seq, imu, feed.camera, opt, &err);
+  ASSERT_TRUE(sys) << err;
+  const std::atomic<bool> stop{false};
+  sys->run(stop);
+  ASSERT_NE(imu.ended_ns.load(), 0);
+  const double after_end_s = static_cast<double>(plv::platform::now_ns() - imu.ended_ns.load()) / 1e9;
+  EXPECT_GT(after_end_s, 0.45) << "the camera goes on for the grace (0.5 s) after the IMU ended";
+  EXPECT_LT(after_end_s, kSlowBuild ? 15.0 : 1.5) << "an ended IMU must stop the run (the camera runs 4.7 s)";
+  EXPECT_EQ(sys->stats().imu_end, plv::platform::SourceStatus::kEnd);
+  EXPECT_LT(feed.camera.delivered(), seq.images.size());
+  EXPECT_TRUE(sys->finish(stdout, &err)) << err;  // an ended source is not an error
 }
 
 std::string write_file(const std::string& path, const std::string& text) {
@@ -344,6 +406,7 @@ TEST(LiveVio, CalibrationErrorsNameTheProblem) {
   ss << std::ifstream(imu).rdbuf();
   std::string text = ss.str();
   const std::string dir = scratch_dir("calib");
+  const Cleanup cleanup{{dir}};
   fs::create_directories(dir);
   const auto at = text.find("[1.0, 0.0, 0.0, 0.0,");
   ASSERT_NE(at, std::string::npos);
@@ -351,7 +414,6 @@ TEST(LiveVio, CalibrationErrorsNameTheProblem) {
   moved.replace(at, 20, "[1.0, 0.0, 0.0, 0.05,");  // the IMU 5 cm off the body origin
   EXPECT_FALSE(plv::live::load_live_calibration(cam, write_file(dir + "/moved.yaml", moved), &calib, &err));
   EXPECT_NE(err.find("T_BS is not the identity"), std::string::npos) << err;
-  fs::remove_all(dir);
 }
 
 }  // namespace
