@@ -50,11 +50,21 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
   std::atomic<int> imu_state{0};                             // 0 running, 1 ended, 2 error
   std::atomic<int> cam_state{0};
   std::atomic<std::uint64_t> cam_pool_drops{0};
+  // The sources' counters as their reading threads last saw them (the main thread must not call stats()
+  // while a reader may be inside read()).
+  struct Counters {
+    std::atomic<std::uint64_t> delivered{0}, dropped{0};
+    void take(const platform::SourceStats& s) {
+      delivered.store(s.delivered, std::memory_order_relaxed);
+      dropped.store(s.dropped, std::memory_order_relaxed);
+    }
+  } imu_counts, cam_counts;
 
   std::thread imu_thread([&] {
     platform::ImuSample s;
     while (!stop.load()) {
       const SourceStatus st = imu.read(&s, 100 * platform::kNsPerMs);
+      imu_counts.take(imu.stats());
       if (st == SourceStatus::kOk) {
         if (!imu_ring->try_push(s)) continue;  // counted by the ring
       } else if (st == SourceStatus::kEnd || st == SourceStatus::kError) {
@@ -71,6 +81,7 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
       platform::ImageBuffer dst = idx >= 0 ? platform::ImageBuffer{pool->data(idx), pool->buffer_bytes()}
                                            : platform::ImageBuffer{scratch.data(), scratch.size()};
       const SourceStatus st = cam.read(dst, &m, 200 * platform::kNsPerMs);
+      cam_counts.take(cam.stats());
       if (st == SourceStatus::kOk) {
         if (idx < 0) {
           cam_pool_drops.fetch_add(1);  // read into scratch to keep the driver draining: no pool buffer free
@@ -98,34 +109,35 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
   const auto end = start + static_cast<plv::TimeNs>(cfg.duration_s * 1e9);
   plv::TimeNs next_report = start + platform::kNsPerS;
   bool failed = false;
-  while (!stop.load() && Clock::now() < end && imu_state.load() == 0 && cam_state.load() == 0) {
+  // Hands what the readers queued to the recorder. While running at most two images per pass, so a slow
+  // disk shows as pool starvation (counted), never as a main loop that stops checking the time; after
+  // the readers have stopped, everything (nothing they delivered is lost).
+  auto drain = [&](bool all) {
     platform::ImuSample s;
     while (imu_ring->try_pop(s)) {
       imu_lat.record(Clock::now() - s.stamp_ns);
-      if (rec && !rec->add_imu(s, &err)) failed = true;
+      if (rec && !failed && !rec->add_imu(s, &err)) failed = true;
     }
     platform::FrameInfo f;
-    // At most two images per pass, so a slow disk shows as pool starvation (counted), never as a
-    // main loop that stops checking the time.
-    for (int k = 0; k < 2 && pool->try_take(f); ++k) {
+    for (int k = 0; (all || k < 2) && pool->try_take(f); ++k) {
       cam_lat.record(Clock::now() - f.stamp_ns);
-      platform::ImageMeta m{f.stamp_ns, f.width, f.height, f.stride, f.sequence};
-      if (rec && !rec->add_image(m, pool->data(f.index), &err)) failed = true;
+      const platform::ImageMeta m{f.stamp_ns, f.width, f.height, f.stride, f.sequence};
+      if (rec && !failed && !rec->add_image(m, pool->data(f.index), &err)) failed = true;
       pool->release(f.index);
     }
-    if (failed) {
-      std::fprintf(stderr, "error: recording: %s\n", err.c_str());
-      break;
-    }
+  };
+  while (!stop.load() && Clock::now() < end && imu_state.load() == 0 && cam_state.load() == 0) {
+    drain(false);
+    if (failed) break;
     const plv::TimeNs now = Clock::now();
     if (now >= next_report) {
       next_report += platform::kNsPerS;
-      const auto is = imu.stats();
-      const auto cs = cam.stats();
       std::printf("t=%5.1f s  imu %llu ok %llu dropped  |  camera %llu ok %llu dropped (%llu no pool buffer)\n",
-                  static_cast<double>(now - start) / 1e9, static_cast<unsigned long long>(is.delivered),
-                  static_cast<unsigned long long>(is.dropped), static_cast<unsigned long long>(cs.delivered),
-                  static_cast<unsigned long long>(cs.dropped), static_cast<unsigned long long>(cam_pool_drops.load()));
+                  static_cast<double>(now - start) / 1e9, static_cast<unsigned long long>(imu_counts.delivered.load()),
+                  static_cast<unsigned long long>(imu_counts.dropped.load()),
+                  static_cast<unsigned long long>(cam_counts.delivered.load()),
+                  static_cast<unsigned long long>(cam_counts.dropped.load()),
+                  static_cast<unsigned long long>(cam_pool_drops.load()));
       std::fflush(stdout);
     }
     timespec ts{0, 1'000'000};
@@ -134,6 +146,8 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
   stop.store(true);
   imu_thread.join();
   cam_thread.join();
+  drain(true);
+  if (failed) std::fprintf(stderr, "error: recording: %s\n", err.c_str());
   std::printf("summary (%s):\n", cfg.record_path.empty() ? "not recorded" : cfg.record_path.c_str());
   std::printf("  imu: %llu delivered, %llu dropped, ring overflows %llu; last message: %s\n",
               static_cast<unsigned long long>(imu.stats().delivered),

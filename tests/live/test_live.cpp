@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <time.h>
+
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -16,6 +19,7 @@
 #include "asl_recorder.hpp"
 #include "live_config.hpp"
 #include "png_writer.hpp"
+#include "record_only.hpp"
 
 namespace {
 using namespace plv::live;
@@ -199,6 +203,115 @@ TEST(LiveConfig, TheExampleFileParses) {
   EXPECT_FALSE(c.camera_calibration.empty());
   EXPECT_FALSE(c.imu_calibration.empty());
   EXPECT_EQ(c.variant, "plv-iekf");
+}
+
+}  // namespace
+
+// --record-only (record_only.hpp) with fake sources in place of the devices: a 200 Hz IMU and a 20 Hz
+// camera, stamped on CLOCK_MONOTONIC as the drivers do, stopped by the configured duration. Everything
+// they delivered is in the folder (the readers' queues are drained after they stop), pixels exact.
+namespace {
+
+class FakeImu final : public plv::platform::ImuSource {
+ public:
+  plv::platform::SourceStatus read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) override {
+    const plv::TimeNs now = plv::platform::now_ns();
+    if (next_ == 0) next_ = now;
+    if (next_ > now + timeout_ns) {
+      sleep_to(now + timeout_ns);
+      return plv::platform::SourceStatus::kTimeout;
+    }
+    sleep_to(next_);
+    out->stamp_ns = next_;
+    out->gyro_rad_s = {0.001 * static_cast<double>(n_), 0.02, -0.03};
+    out->accel_m_s2 = {0.1, 0.2, 9.81};
+    out->sequence = n_++;
+    next_ += 5'000'000;
+    ++stats_.delivered;
+    return plv::platform::SourceStatus::kOk;
+  }
+  plv::platform::SourceStats stats() const override { return stats_; }
+  const char* last_error() const override { return ""; }
+  static void sleep_to(plv::TimeNs t) {
+    const timespec ts = plv::platform::to_timespec(t);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  }
+
+ private:
+  plv::TimeNs next_ = 0;
+  std::uint64_t n_ = 0;
+  plv::platform::SourceStats stats_;
+};
+
+class FakeCamera final : public plv::platform::CameraSource {
+ public:
+  static constexpr std::uint32_t kW = 64, kH = 48;
+  std::size_t max_image_bytes() const override { return kW * kH; }
+  plv::platform::SourceStatus read(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
+                                   plv::TimeNs timeout_ns) override {
+    const plv::TimeNs now = plv::platform::now_ns();
+    if (next_ == 0) next_ = now;
+    if (next_ > now + timeout_ns) {
+      FakeImu::sleep_to(now + timeout_ns);
+      return plv::platform::SourceStatus::kTimeout;
+    }
+    FakeImu::sleep_to(next_);
+    for (std::uint32_t i = 0; i < kW * kH; ++i) dst.data[i] = pixel(n_, i);
+    *meta = plv::platform::ImageMeta{next_, kW, kH, kW, n_};
+    ++n_;
+    next_ += 50'000'000;
+    ++stats_.delivered;
+    return plv::platform::SourceStatus::kOk;
+  }
+  plv::platform::SourceStats stats() const override { return stats_; }
+  const char* last_error() const override { return ""; }
+  static std::uint8_t pixel(std::uint64_t frame, std::uint32_t i) {
+    return static_cast<std::uint8_t>((i * 7 + frame * 13) & 0xFF);
+  }
+
+ private:
+  plv::TimeNs next_ = 0;
+  std::uint64_t n_ = 0;
+  plv::platform::SourceStats stats_;
+};
+
+TEST(RecordOnly, RecordsEverythingTheSourcesDelivered) {
+  const std::string root = ::testing::TempDir() + "plv_record_only_" + std::to_string(getpid());
+  std::string rm = "rm -rf '" + root + "'";
+  ASSERT_EQ(std::system(rm.c_str()), 0);
+  plv::live::LiveConfig cfg;
+  cfg.record_path = root;
+  cfg.duration_s = 1.0;
+  FakeImu imu;
+  FakeCamera cam;
+  std::atomic<bool> stop{false};
+  ASSERT_EQ(plv::live::run_record_only(cfg, imu, cam, stop), 0);
+  EXPECT_GE(imu.stats().delivered, 150u);  // 1 s at 200 Hz, minus start-up
+  EXPECT_GE(cam.stats().delivered, 15u);
+
+  std::ifstream imu_csv(root + "/mav0/imu0/data.csv");
+  ASSERT_TRUE(imu_csv) << root;
+  std::string line;
+  std::uint64_t rows = 0;
+  std::getline(imu_csv, line);  // header
+  while (std::getline(imu_csv, line)) ++rows;
+  EXPECT_EQ(rows, imu.stats().delivered);
+  std::ifstream cam_csv(root + "/mav0/cam0/data.csv");
+  ASSERT_TRUE(cam_csv);
+  std::getline(cam_csv, line);
+  std::uint64_t frames = 0;
+  while (std::getline(cam_csv, line)) {
+    const std::string file = line.substr(line.find(',') + 1);
+    const cv::Mat img = cv::imread(root + "/mav0/cam0/data/" + file, cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(img.cols, static_cast<int>(FakeCamera::kW)) << file;
+    ASSERT_EQ(img.rows, static_cast<int>(FakeCamera::kH)) << file;
+    for (std::uint32_t i = 0; i < FakeCamera::kW * FakeCamera::kH; i += 97) {
+      ASSERT_EQ(img.data[i], FakeCamera::pixel(frames, i)) << file << " pixel " << i;
+    }
+    ++frames;
+  }
+  EXPECT_EQ(frames, cam.stats().delivered);
+  ASSERT_EQ(std::system(rm.c_str()), 0);
 }
 
 }  // namespace
