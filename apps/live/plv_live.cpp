@@ -2,7 +2,7 @@
 // -- configured by a YAML file with Kalibr/EuRoC calibration files (docs/drivers.md, "plv_live").
 //
 //   plv_live CONFIG.yaml [--record DIR] [--record-only] [--duration S] [--out DIR] [--variant V]
-//            [--rate-hz R] [--rt] [--pin]
+//            [--rate-hz R] [--rt] [--pin] [--no-jitter]
 //
 // Default: platform::Pipeline with the VIO engine (live_vio.hpp), static initialization (keep the robot
 // at rest at start), pose stream and per-frame trajectory (TUM) and plv_latency's latency report in
@@ -23,6 +23,8 @@
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
 #include "live_vio.hpp"
 #include "plv/platform/rt_setup.hpp"
+#include "plv/sim/monte_carlo.hpp"
+#include "replay_pipeline.hpp"
 #endif
 
 namespace {
@@ -33,16 +35,15 @@ void on_signal(int /*sig*/) { g_stop.store(true); }
 int usage() {
   std::fprintf(stderr,
                "usage: plv_live CONFIG.yaml [--record DIR] [--record-only] [--duration S] [--out DIR] "
-               "[--variant V] [--rate-hz R] [--rt] [--pin]\n");
+               "[--variant V] [--rate-hz R] [--rt] [--pin] [--no-jitter]\n");
   return 2;
 }
 
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
-int run_estimator(const plv::live::LiveConfig& cfg, plv::live::LiveSources& src, bool rt, bool pin) {
+int run_estimator(const plv::live::LiveConfig& cfg, const plv::drivers::euroc::EurocSequence& calib,
+                  plv::live::LiveSources& src, bool rt, bool pin, bool jitter) {
   std::string err;
-  plv::drivers::euroc::EurocSequence calib;
-  if (!plv::live::load_live_calibration(cfg.camera_calibration, cfg.imu_calibration, &calib, &err) ||
-      !plv::live::check_image_size(calib.cam, src.camera->width(), src.camera->height(), &err)) {
+  if (!plv::live::check_image_size(calib.cam, src.camera->width(), src.camera->height(), &err)) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
@@ -61,6 +62,7 @@ int run_estimator(const plv::live::LiveConfig& cfg, plv::live::LiveSources& src,
   opt.imu_yaml = cfg.imu_calibration;
   opt.rt = rt;
   opt.pin = pin;
+  opt.measure_jitter = jitter;
   opt.status = stdout;
   opt.label = "live " + cfg.camera.device +
               (cfg.imu == plv::live::ImuKind::kCan ? " + CAN " + cfg.can.interface : " + ADIS16448 " + cfg.spi.path);
@@ -98,7 +100,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
-  bool record_only = false, rt = false, pin = false;
+  bool record_only = false, rt = false, pin = false, jitter = true;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -118,6 +120,8 @@ int main(int argc, char** argv) {
       rt = true;
     } else if (a == "--pin") {
       pin = true;
+    } else if (a == "--no-jitter") {
+      jitter = false;
     } else {
       std::fprintf(stderr, "error: unknown or incomplete option %s\n", a.c_str());
       return usage();
@@ -136,6 +140,19 @@ int main(int argc, char** argv) {
   }
 #endif
 
+#ifdef PLV_LIVE_HAVE_ESTIMATOR
+  // The estimator's calibration before any device is opened.
+  plv::drivers::euroc::EurocSequence calib;
+  if (!record_only && !plv::replay::known_variant(cfg.variant)) {
+    std::fprintf(stderr, "error: unknown variant '%s' (known: %s)\n", cfg.variant.c_str(),
+                 plv::sim::known_variant_names());
+    return 2;
+  }
+  if (!record_only && !plv::live::load_live_calibration(cfg.camera_calibration, cfg.imu_calibration, &calib, &err)) {
+    std::fprintf(stderr, "error: %s\n", err.c_str());
+    return 1;
+  }
+#endif
   // Sources. Any failure names the device and the step.
   plv::live::LiveSources src;
   if (!plv::live::open_live_sources(cfg, &src, &err)) {
@@ -145,10 +162,11 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
-  if (!record_only) return run_estimator(cfg, src, rt, pin);
+  if (!record_only) return run_estimator(cfg, calib, src, rt, pin, jitter);
 #else
   (void)rt;
   (void)pin;
+  (void)jitter;
 #endif
   return plv::live::run_record_only(cfg, *src.imu, *src.camera, g_stop);
 }
