@@ -440,7 +440,7 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
   run.paced = true;
   run.rt = m.opt.rt;
   run.rate_hz = m.opt.rate_hz;
-  run.predecoded = !m.opt.camera_decodes_png;  // live: the camera stage is the driver's conversion
+  run.live_camera = !m.opt.camera_decodes_png;  // live: the camera stage is the driver's conversion
   std::copy(m.load_before, m.load_before + 3, run.load_before);
   std::copy(m.load_after, m.load_after + 3, run.load_after);
   run.stats = &m.pipeline->stats();

@@ -61,7 +61,7 @@ struct LiveOptions {
   bool measure_jitter = true;       ///< concurrent cyclictest-style timer jitter (1 ms)
   std::FILE* status = nullptr;      ///< once-per-second status lines, or nullptr
   std::string label = "live";       ///< what the report calls the input
-  bool camera_decodes_png = false;  ///< the camera stage includes a PNG decode (replay sources)
+  bool camera_decodes_png = false;  ///< replay sources: the report describes the replay camera
 };
 
 /// The recording's counters (valid after run()).

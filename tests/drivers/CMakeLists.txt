@@ -26,7 +26,8 @@ if(_plv_qemu_arch)
     ${_drv}/v4l2/src/frame_convert.cpp ${_drv}/v4l2/src/v4l2_camera.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp ${_drv}/can/src/can_sender.cpp
     ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp
-    ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp)
+    ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/wakeup.cpp)
   plv_set_warnings(test_drivers_kernel)
   target_include_directories(test_drivers_kernel PRIVATE
     ${_drv}/can/include ${_drv}/spi/include ${_drv}/v4l2/include ${_drv}/common/include
@@ -45,6 +46,7 @@ if(_plv_qemu_arch)
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp
     ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp
     ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/wakeup.cpp
     ${PROJECT_SOURCE_DIR}/platform/src/histogram.cpp)
   add_executable(plv_can_imu_sender_guest ${_app}/can_sender/plv_can_imu_sender.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_sender.cpp)
