@@ -74,11 +74,35 @@ const char* dominant_stage(const FrameTiming& t) {
   return std::max_element(s.begin(), s.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
 }
 
+void apply_thread_policy(bool rt, bool pin, plv::platform::PipelineConfig* cfg, plv::platform::RtConfig* jitter) {
+  if (rt) {
+    cfg->imu_thread.fifo_priority = 80;
+    cfg->estimator_thread.fifo_priority = 75;
+    cfg->camera_thread.fifo_priority = 70;
+    cfg->frontend_thread.fifo_priority = 60;
+    jitter->fifo_priority = 75;
+  }
+  if (pin) {
+    cfg->imu_thread.cpu = cfg->estimator_thread.cpu = 1;
+    cfg->camera_thread.cpu = cfg->frontend_thread.cpu = 0;
+    jitter->cpu = 1;
+  }
+}
+
+void load_average(double out[3]) {
+  out[0] = out[1] = out[2] = -1.0;
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf %lf %lf", &out[0], &out[1], &out[2]) != 3) out[0] = out[1] = out[2] = -1.0;
+    std::fclose(f);
+  }
+}
+
 void print_table(std::FILE* out, const LatencyRun& r) {
-  std::fprintf(out, "\nplv_latency: %s, variant %s, init %s, %s, %d stress threads, rt %s, loop %.0f Hz, %s\n",
-               r.dataset.c_str(), r.variant.c_str(), r.init.c_str(), r.paced ? "paced in real time" : "fast",
-               r.stress_threads, r.rt ? "requested" : "off", r.rate_hz,
-               !r.paced         ? "camera decodes in read"
+  std::fprintf(out, "\n%s: %s, variant %s, init %s, %s, %d stress threads, rt %s, loop %.0f Hz, %s\n",
+               r.program.c_str(), r.dataset.c_str(), r.variant.c_str(), r.init.c_str(),
+               r.paced ? "paced in real time" : "fast", r.stress_threads, r.rt ? "requested" : "off", r.rate_hz,
+               r.live_camera    ? "live camera (driver conversion, no decode)"
+               : !r.paced       ? "camera decodes in read"
                : r.decode_ahead ? "camera decodes ahead of release"
                                 : "camera decodes at release (PNG decode in the camera stage)");
   std::fprintf(out, "  load average before %.2f %.2f %.2f, after %.2f %.2f %.2f\n", r.load_before[0], r.load_before[1],
@@ -113,7 +137,9 @@ void print_table(std::FILE* out, const LatencyRun& r) {
   std::fprintf(out, "  timer jitter: %llu wake-ups at %.0f us, %llu overruns (cyclictest-style, concurrent)\n",
                static_cast<unsigned long long>(r.jitter->count()), us(r.jitter_interval_ns),
                static_cast<unsigned long long>(r.jitter_overruns));
-  if (r.estimator_allocations < 0) {
+  if (r.allocations_note != nullptr) {
+    std::fprintf(out, "  estimator-thread allocations: %s\n", r.allocations_note);
+  } else if (r.estimator_allocations < 0) {
     std::fprintf(out, "  estimator-thread allocations: not counted (the filter never started)\n");
   } else {
     std::fprintf(out, "  estimator-thread allocations after start-up: %ld (%s)\n", r.estimator_allocations,
@@ -177,7 +203,9 @@ bool write_summary_json(const std::string& path, const LatencyRun& r, std::strin
   std::fprintf(f, "{\n  \"dataset\": \"%s\",\n  \"variant\": \"%s\",\n  \"init\": \"%s\",\n", r.dataset.c_str(),
                r.variant.c_str(), r.init.c_str());
   std::fprintf(f, "  \"camera_decode\": \"%s\",\n",
-               !r.paced ? "in read (fast)" : (r.decode_ahead ? "ahead of release" : "at release"));
+               r.live_camera ? "live"
+               : !r.paced    ? "in read (fast)"
+                             : (r.decode_ahead ? "ahead of release" : "at release"));
   std::fprintf(f, "  \"paced\": %s,\n  \"stress_threads\": %d,\n  \"rt_requested\": %s,\n  \"rate_hz\": %s,\n",
                r.paced ? "true" : "false", r.stress_threads, r.rt ? "true" : "false", num(r.rate_hz).c_str());
   std::fprintf(f, "  \"load_average_before\": [%s, %s, %s],\n  \"load_average_after\": [%s, %s, %s],\n",

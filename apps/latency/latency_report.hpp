@@ -8,16 +8,19 @@
 
 #include "plv/platform/histogram.hpp"
 #include "plv/platform/pipeline.hpp"
+#include "plv/platform/rt_setup.hpp"
 
 namespace plv::latency {
 
 /// Everything one run measured, handed to the writers.
 struct LatencyRun {
+  std::string program = "plv_latency";  ///< names the table
   std::string dataset, variant, init;
   bool paced = true;
   /// Paced replay camera: true decodes each PNG ahead of its release time (the camera stage is the
   /// release + hand-over, as with a live camera); false (--decode-at-release) decodes after it.
   bool decode_ahead = true;
+  bool live_camera = false;  ///< plv_live on a live camera: no decode at all (decode_ahead not used)
   int stress_threads = 0;
   bool rt = false;
   double rate_hz = 200.0;
@@ -28,7 +31,8 @@ struct LatencyRun {
   const plv::platform::LatencyHistogram* jitter = nullptr;  ///< timer wake-up latency, same run
   std::uint64_t jitter_overruns = 0;
   std::int64_t jitter_interval_ns = 0;
-  long estimator_allocations = -1;  ///< -1: start-up never ended
+  long estimator_allocations = -1;         ///< -1: start-up never ended
+  const char* allocations_note = nullptr;  ///< set: allocations were not counted, and why
   bool allocations_hook_malloc = false;
   double ate_se3_m = -1.0;  ///< -1: not evaluated
   std::uint64_t frames_total = 0;
@@ -38,6 +42,14 @@ struct LatencyRun {
 /// "tick" = e2e minus the other stages: the front end waiting for the IMU sample at or after the frame,
 /// the estimator's wake-up for the packet, and the pose publication).
 const char* dominant_stage(const plv::platform::FrameTiming& t);
+
+/// The threads' real-time policy of plv_latency and plv_live (docs/platform.md): rt: SCHED_FIFO IMU 80,
+/// estimator 75, camera 70, front end 60 (the jitter thread 75); pin: IMU + estimator (+ jitter) on CPU 1,
+/// camera + front end on CPU 0.
+void apply_thread_policy(bool rt, bool pin, plv::platform::PipelineConfig* cfg, plv::platform::RtConfig* jitter);
+
+/// /proc/loadavg (1, 5, 15 min) into out; -1 each where it cannot be read.
+void load_average(double out[3]);
 
 void print_table(std::FILE* out, const LatencyRun& r);
 bool write_latency_csv(const std::string& path, const LatencyRun& r, std::string* error);

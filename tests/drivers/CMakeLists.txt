@@ -26,7 +26,8 @@ if(_plv_qemu_arch)
     ${_drv}/v4l2/src/frame_convert.cpp ${_drv}/v4l2/src/v4l2_camera.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp ${_drv}/can/src/can_sender.cpp
     ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp
-    ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp)
+    ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/wakeup.cpp)
   plv_set_warnings(test_drivers_kernel)
   target_include_directories(test_drivers_kernel PRIVATE
     ${_drv}/can/include ${_drv}/spi/include ${_drv}/v4l2/include ${_drv}/common/include
@@ -38,12 +39,14 @@ if(_plv_qemu_arch)
   target_link_options(test_drivers_kernel PRIVATE -static)
   # plv_live and plv_can_imu_sender, static, for the end-to-end script (qemu/e2e_live.sh).
   set(_app ${PROJECT_SOURCE_DIR}/apps)
+  # The guest's plv_live is record-only (no OpenCV, no estimator: PLV_LIVE_HAVE_ESTIMATOR is not set).
   add_executable(plv_live_guest ${_app}/live/plv_live.cpp ${_app}/live/live_config.cpp ${_app}/live/asl_recorder.cpp
-    ${_app}/live/png_writer.cpp
+    ${_app}/live/png_writer.cpp ${_app}/live/live_sources.cpp ${_app}/live/record_only.cpp
     ${_drv}/v4l2/src/frame_convert.cpp ${_drv}/v4l2/src/v4l2_camera.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp
     ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp
     ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp
+    ${PROJECT_SOURCE_DIR}/platform/src/wakeup.cpp
     ${PROJECT_SOURCE_DIR}/platform/src/histogram.cpp)
   add_executable(plv_can_imu_sender_guest ${_app}/can_sender/plv_can_imu_sender.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_sender.cpp)
