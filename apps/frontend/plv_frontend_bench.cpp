@@ -203,6 +203,8 @@ int main(int argc, char** argv) {
       cfg.tracks.max_lines = std::atoi(next("a count").c_str());
     else if (a == "--lsd-quant")
       cfg.lines.lsd_quant = std::atof(next("a bound").c_str());
+    else if (a == "--opencv-lsd")
+      cfg.lines.opencv_lsd = true;
     else if (a == "--no-merge")
       cfg.lines.merge_gap_px = -1.0;
     else if (a == "--rematch-distance")
@@ -230,7 +232,7 @@ int main(int argc, char** argv) {
           stderr,
           "usage: %s [--seq MAV0] [--no-prior] [--no-lines] [--no-vps] [--frames N] [--alloc-breakdown] [--png DIR "
           "--png-from A --png-to B]\n  tuning: --max-points N --klt-levels N --klt-window PX "
-          "--klt-iterations N --lsd-level L --lsd-quant Q --no-merge --max-misses N --rematch-distance D "
+          "--klt-iterations N --lsd-level L --lsd-quant Q --opencv-lsd --no-merge --max-misses N --rematch-distance D "
           "--rematch-perp PX --max-perp PX --max-lines N --min-length PX "
           "--desc-samples N --vp-hypotheses N\n",
           argv[0]);

@@ -20,6 +20,7 @@ add_library(plv_frontend STATIC
   src/camera_yaml.cpp
   src/undistort.cpp
   src/point_tracker.cpp
+  src/level_line_detector.cpp
   src/line_detector.cpp
   src/line_descriptor.cpp
   src/line_matcher.cpp

@@ -29,6 +29,7 @@ plv_add_test(test_frontend_camera SOURCES test_camera_model.cpp test_camera_yaml
              LIBS plv::frontend opencv_calib3d)
 plv_add_test(test_frontend_units SOURCES test_point_tracker.cpp test_line_descriptor.cpp test_line_matcher.cpp
              test_vanishing_points.cpp test_estimator_adapter.cpp test_line_tracker.cpp test_png_gray.cpp
+             test_level_line_detector.cpp
              LIBS plv::frontend plv_test_png)
 plv_add_test(test_frontend_no_alloc SOURCES test_no_alloc.cpp LIBS plv::frontend plv::alloc_counter)
 # A few real frames through the whole front end on every target (host and aarch64 under qemu),
@@ -36,7 +37,7 @@ plv_add_test(test_frontend_no_alloc SOURCES test_no_alloc.cpp LIBS plv::frontend
 plv_add_test(test_frontend_portable SOURCES test_portable.cpp LIBS plv::frontend plv::drivers_euroc plv_test_png)
 target_compile_definitions(test_frontend_portable PRIVATE
                            PLV_PORTABLE_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/data/portable_golden.txt")
-set(_euroc_tests test_frontend_camera test_frontend_portable)
+set(_euroc_tests test_frontend_camera test_frontend_portable test_frontend_units)
 if(NOT CMAKE_CROSSCOMPILING)
   # The whole clips (too slow under qemu); they read PNGs with imgcodecs, a host-only test dependency.
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)

@@ -8,7 +8,9 @@
 #include <random>
 #include <vector>
 
+#include "plv/frontend/level_line_detector.hpp"
 #include "plv/frontend/line_descriptor.hpp"
+#include "plv/frontend/line_detector.hpp"
 #include "plv/frontend/line_matcher.hpp"
 #include "plv/frontend/line_tracker.hpp"
 #include "plv/frontend/vanishing_points.hpp"
@@ -85,6 +87,28 @@ TEST(NoAlloc, DescriptorMatcherTrackerMergeAndVpsAllocateNothing) {
   for (int m : match) matched += m >= 0;
   EXPECT_GT(matched, kN / 2);
   EXPECT_GT(tracker.num_out(), kN / 2);
+}
+
+TEST(NoAlloc, LineDetectionAllocatesNothing) {
+  // Our level-line detector, merging and selection on the reduced image as the front end runs them
+  // (OpenCV's LSD, the comparison option, does allocate).
+  const cv::Mat img = test::textured_image(752, 480, 5);
+  cv::Mat level;
+  cv::pyrDown(img, level);
+  cv::pyrDown(level, level);
+  static LineDetector det(752, 480, LineDetectorConfig{});
+  LevelLineDetector regions(level.cols, level.rows);
+  det.detect(img, &level);
+  regions.detect(level);
+  alloc_counter::start();
+  int n = 0, m = 0;
+  for (int frame = 0; frame < 10; ++frame) {
+    n += det.detect(img, &level);
+    m += regions.detect(level);
+  }
+  EXPECT_EQ(alloc_counter::stop(), 0);
+  EXPECT_GT(n, 10 * 10);  // the work was real
+  EXPECT_GT(m, 10 * 20);
 }
 
 }  // namespace

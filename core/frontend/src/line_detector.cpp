@@ -4,9 +4,19 @@
 #include <cmath>
 
 namespace plv::frontend {
+namespace {
+int level_size(int n, int level) {
+  for (int l = 1; l <= std::clamp(level, 0, 3); ++l) n = (n + 1) / 2;
+  return n;
+}
+}  // namespace
 
 LineDetector::LineDetector(int width, int height, const LineDetectorConfig& cfg)
-    : cfg_(cfg), width_(width), height_(height) {
+    : cfg_(cfg),
+      width_(width),
+      height_(height),
+      regions_(level_size(width, cfg.level), level_size(height, cfg.level),
+               LevelLineConfig{cfg.lsd_quant, 22.5, cfg.lsd_bins}) {
   cfg_.level = std::clamp(cfg_.level, 0, 3);
   cfg_.max_lines = std::clamp(cfg_.max_lines, 1, kMaxLines);
   levels_.resize(static_cast<std::size_t>(cfg_.level) + 1);
@@ -18,8 +28,9 @@ LineDetector::LineDetector(int width, int height, const LineDetectorConfig& cfg)
   }
   // No refinement (the costly part of LSD); sigma_scale, ang_th, log_eps, density_th are OpenCV's
   // defaults.
-  lsd_ = cv::createLineSegmentDetector(cv::LSD_REFINE_NONE, cfg_.lsd_scale, 0.6, cfg_.lsd_quant, 22.5, 0.0, 0.7,
-                                       cfg_.lsd_bins);
+  if (cfg_.opencv_lsd)
+    lsd_ = cv::createLineSegmentDetector(cv::LSD_REFINE_NONE, cfg_.lsd_scale, 0.6, cfg_.lsd_quant, 22.5, 0.0, 0.7,
+                                         cfg_.lsd_bins);
   raw_.reserve(4096);
   pieces_.reserve(4096);
   order_.reserve(4096);
@@ -78,7 +89,14 @@ int LineDetector::detect(const cv::Mat& gray, const cv::Mat* level_img) {
       in = &levels_[l];
     }
   }
-  lsd_->detect(*in, raw_);
+  if (cfg_.opencv_lsd) {
+    lsd_->detect(*in, raw_);
+  } else {
+    raw_.clear();
+    const int n = regions_.detect(*in);
+    const LevelLineSegment* r = regions_.segments();
+    for (int i = 0; i < n && raw_.size() < raw_.capacity(); ++i) raw_.emplace_back(r[i].sx, r[i].sy, r[i].ex, r[i].ey);
+  }
   // Level-L pixel i is full-resolution pixel 2^L i (pyrDown keeps pixel centres at 2i).
   const double k = std::ldexp(1.0, cfg_.level);
   pieces_.clear();

@@ -11,12 +11,14 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "plv/frontend/level_line_detector.hpp"
 #include "plv/frontend/packet.hpp"
 
 namespace plv::frontend {
 
 struct LineDetectorConfig {
   int level = 2;                ///< pyramid level LSD runs on (0 = full resolution, each level halves)
+  bool opencv_lsd = false;      ///< OpenCV's LSD instead of our level-line region detector (comparison)
   double lsd_scale = 1.0;       ///< LSD's own internal scale on that level
   double lsd_quant = 3.0;       ///< LSD's gradient quantisation bound (OpenCV default 2): fewer weak edges, 10 % faster
   int lsd_bins = 256;           ///< LSD's gradient pseudo-ordering bins (OpenCV default 1024; same output here, faster)
@@ -60,6 +62,7 @@ class LineDetector {
   int width_, height_;
   std::vector<cv::Mat> levels_;
   cv::Ptr<cv::LineSegmentDetector> lsd_;
+  LevelLineDetector regions_;
   std::vector<cv::Vec4f> raw_;
   std::vector<Segment> pieces_;
   std::vector<int> order_;
