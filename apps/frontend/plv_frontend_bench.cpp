@@ -191,6 +191,8 @@ int main(int argc, char** argv) {
       alloc_breakdown_frames = 50;
     else if (a == "--max-points")
       cfg.points.max_points = std::atoi(next("a count").c_str());
+    else if (a == "--redetect-below")
+      cfg.points.redetect_below = std::atoi(next("a count").c_str());
     else if (a == "--klt-levels")
       cfg.points.klt_levels = std::atoi(next("a count").c_str());
     else if (a == "--klt-window")
@@ -232,7 +234,8 @@ int main(int argc, char** argv) {
           stderr,
           "usage: %s [--seq MAV0] [--no-prior] [--no-lines] [--no-vps] [--frames N] [--alloc-breakdown] [--png DIR "
           "--png-from A --png-to B]\n  tuning: --max-points N --klt-levels N --klt-window PX "
-          "--klt-iterations N --lsd-level L --lsd-quant Q --opencv-lsd --no-merge --max-misses N --rematch-distance D "
+          "--redetect-below N --klt-iterations N --lsd-level L --lsd-quant Q --opencv-lsd --no-merge --max-misses N "
+          "--rematch-distance D "
           "--rematch-perp PX --max-perp PX --max-lines N --min-length PX "
           "--desc-samples N --vp-hypotheses N\n",
           argv[0]);
