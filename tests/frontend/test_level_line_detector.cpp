@@ -147,6 +147,41 @@ TEST(LevelLineDetector, FlatImageAndCapacity) {
   EXPECT_EQ(LevelLineDetector::min_region_size(188, 120, 22.5), 13);
 }
 
+// Random sizes (down to 2 x 2) and contents (noise, constant, steps, stripes) in one detector sized
+// for the largest: finite segments near the image, at least two pixels' worth of region each, never
+// a crash (the host-debug preset runs this under ASan + UBSan).
+TEST(LevelLineDetector, RandomImagesStayInBounds) {
+  cv::RNG rng(11);
+  LevelLineDetector d(64, 48);
+  for (int it = 0; it < 300; ++it) {
+    const int w = rng.uniform(2, 65), h = rng.uniform(2, 49);
+    cv::Mat img(h, w, CV_8UC1);
+    switch (it % 4) {
+      case 0: rng.fill(img, cv::RNG::UNIFORM, 0, 256); break;
+      case 1: img.setTo(cv::Scalar(rng.uniform(0, 256))); break;
+      case 2:
+        img.setTo(cv::Scalar(10));
+        img(cv::Rect(0, 0, rng.uniform(1, w + 1), h)).setTo(cv::Scalar(250));
+        break;
+      default:
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x)
+            img.at<unsigned char>(y, x) = static_cast<unsigned char>(((x + 2 * y) / 3) % 2 * 200);
+    }
+    const int n = d.detect(img);
+    ASSERT_GE(n, 0);
+    if (it % 4 == 1) {
+      EXPECT_EQ(n, 0);
+    }
+    for (int i = 0; i < n; ++i) {
+      const LevelLineSegment& sg = d.segments()[i];
+      for (float v : {sg.sx, sg.sy, sg.ex, sg.ey}) ASSERT_TRUE(std::isfinite(v));
+      for (float v : {sg.sx, sg.ex}) EXPECT_TRUE(v >= -1.0F && v <= static_cast<float>(w)) << v << " w " << w;
+      for (float v : {sg.sy, sg.ey}) EXPECT_TRUE(v >= -1.0F && v <= static_cast<float>(h)) << v << " h " << h;
+    }
+  }
+}
+
 TEST(LevelLineDetector, SameSegmentsAsOpenCvLsdOnRealFrames) {
   const LevelLineConfig cfg;
   for (const char* clip : {"MH_05_difficult_clip", "V1_01_easy_clip"}) {

@@ -1,8 +1,8 @@
 // The front end's own code allocates nothing per frame: with plv::alloc_counter linked, global
 // operator new / delete and (outside sanitizer builds) malloc & co. are counting versions, and the descriptor,
-// the line matcher and the VP estimator run on warm objects with the counters on. (OpenCV's calls in
-// the point tracker and the LSD detector do allocate internally; plv_frontend_bench counts those and
-// docs/frontend.md lists them.)
+// the line matcher, the VP estimator and the line detector run on warm objects with the counters on.
+// (OpenCV's calls in the point tracker, and OpenCV's LSD when chosen instead of ours, do allocate; plv_frontend_bench
+// counts those and docs/frontend.md lists them.)
 #include <gtest/gtest.h>
 
 #include <random>

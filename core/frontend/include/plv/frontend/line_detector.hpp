@@ -1,5 +1,6 @@
 #pragma once
-// Line segments: OpenCV's LSD (imgproc) run on a reduced pyramid level for speed; collinear pieces of
+// Line segments: line-support regions (our LevelLineDetector, LSD's region growing; OpenCV's LSD as a
+// comparison option) on a reduced pyramid level for speed; collinear pieces of
 // one edge that LSD split (a gap, a crossing edge, a noisy stretch) merged back into one segment;
 // segments shorter than a minimum length dropped, the longest kept up to a cap, in decreasing length.
 // Endpoints are reported in full-resolution distorted pixels. LSD orients every segment by its level-line angle (the
@@ -19,7 +20,7 @@ namespace plv::frontend {
 struct LineDetectorConfig {
   int level = 2;                ///< pyramid level LSD runs on (0 = full resolution, each level halves)
   bool opencv_lsd = false;      ///< OpenCV's LSD instead of our level-line region detector (comparison)
-  double lsd_scale = 1.0;       ///< LSD's own internal scale on that level
+  double lsd_scale = 1.0;       ///< OpenCV's LSD only (opencv_lsd): its own internal scale on that level
   double lsd_quant = 3.0;       ///< LSD's gradient quantisation bound (OpenCV default 2): fewer weak edges, 10 % faster
   int lsd_bins = 256;           ///< LSD's gradient pseudo-ordering bins (OpenCV default 1024; same output here, faster)
   double min_length_px = 30.0;  ///< [full-resolution px] shorter segments are dropped (after merging)
