@@ -2,7 +2,7 @@
 // and Proposition 1 (additive vs invariant landmark error give the same projected Jacobian).
 #include <gtest/gtest.h>
 
-#include <Eigen/QR>
+#include <Eigen/LU>
 
 #include "jacobian_check.hpp"
 #include "plv/estimator/point_model.hpp"
@@ -104,12 +104,14 @@ TEST(PointModel, Proposition1ProjectedJacobiansAreEqual) {
   }
   // The anchor's own rotation block vanishes: H'_11 = [0, -R^T] (paper appendix).
   EXPECT_LT((Hx_inv.block<2, 3>(0, 0).norm()), 1e-12);
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(Hf);
-  const Eigen::MatrixXd Q = qr.householderQ();
-  const Eigen::MatrixXd A = Q.rightCols(2 * n - 3);
-  EXPECT_LT((A.transpose() * Hf).norm(), 1e-10);
-  EXPECT_GT((Hx - Hx_inv).norm(), 1e-3);  // the Jacobians themselves differ
-  EXPECT_LT((A.transpose() * Hx - A.transpose() * Hx_inv).norm(), 1e-10 * Hx.norm());  // ... not once projected
+  // The projector onto the left null space of Hf, P = I - Hf (Hf^T Hf)^-1 Hf^T = A A^T for any
+  // orthonormal basis A of it (no QR needed: A^T X = 0 exactly when P X = 0).
+  const Mat3 G = Hf.transpose() * Hf;
+  const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(2 * n, 2 * n) - Hf * G.inverse() * Hf.transpose();
+  EXPECT_LT((P * Hf).norm(), 1e-10);
+  EXPECT_NEAR(P.trace(), 2 * n - 3, 1e-9);                     // rank 2n - 3: Hf has full column rank
+  EXPECT_GT((Hx - Hx_inv).norm(), 1e-3);                       // the Jacobians themselves differ
+  EXPECT_LT((P * Hx - P * Hx_inv).norm(), 1e-10 * Hx.norm());  // ... not once projected
 }
 
 }  // namespace
