@@ -9,7 +9,7 @@ find_package(OpenCV REQUIRED COMPONENTS core)
 # vio_engine.cpp is the only translation unit that instantiates plv::Filter<20>.
 add_library(plv_replay_lib STATIC replay_pipeline.cpp vio_engine.cpp vio_config.cpp load_sequence.cpp replay_metrics.cpp replay_report.cpp)
 target_include_directories(plv_replay_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(plv_replay_lib PUBLIC plv::drivers_euroc plv::platform plv::frontend plv::estimator plv::eval plv::init
+target_link_libraries(plv_replay_lib PUBLIC plv::drivers_euroc plv::platform plv::frontend plv::filter plv::eval plv::init
                                             plv::sim_core opencv_core)
 if(TARGET plv_plot)
   target_link_libraries(plv_replay_lib PRIVATE plv_plot)

@@ -4,7 +4,8 @@
 // (core/estimator) on the estimator side. Both plv_replay (platform::run_sequential) and plv_latency
 // (platform::Pipeline) run this engine, so they compute the same thing (docs/replay.md, "Engine").
 //
-// vio_engine.cpp is the only translation unit that instantiates plv::Filter<20>.
+// vio_engine.cpp is the only translation unit of the app that uses plv::Filter<20> (compiled once, in
+// core/estimator/src/filter_20.cpp).
 //
 // Determinism: the front-end half never reads estimator state. Its gyro prior uses a bias fixed at
 // construction: the ground-truth b_g at the first frame inside the ground truth for --init gt, zero

@@ -14,3 +14,10 @@ target_link_libraries(plv_estimator PUBLIC Eigen3::Eigen)
 # forbid it at run time); large fixed-size objects must not be created on the stack.
 target_compile_definitions(plv_estimator PUBLIC EIGEN_MPL2_ONLY)
 plv_set_warnings(plv_estimator)
+
+# plv::filter: the robot's window, Filter<20>, instantiated once (filter.hpp declares it extern). Link
+# it wherever Filter<20> is used; other window sizes are instantiated where they are used.
+add_library(plv_filter STATIC src/filter_20.cpp)
+add_library(plv::filter ALIAS plv_filter)
+target_link_libraries(plv_filter PUBLIC plv_estimator)
+plv_set_warnings(plv_filter)

@@ -27,5 +27,5 @@ plv_set_warnings(plv_sim_core)
 
 add_library(plv_sim_study STATIC src/filter_study.cpp)
 add_library(plv::sim_study ALIAS plv_sim_study)
-target_link_libraries(plv_sim_study PUBLIC plv_sim_core plv::estimator)
+target_link_libraries(plv_sim_study PUBLIC plv_sim_core plv::filter)
 plv_set_warnings(plv_sim_study)

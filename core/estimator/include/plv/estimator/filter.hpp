@@ -104,53 +104,7 @@ class Filter {
   }
 
   /// Propagate state and covariance to time t using the queued IMU samples.
-  void propagate_to(TimeNs t) {
-    if (!initialized_ || t <= x_.t_ns) return;
-    while (imu_count_ > 0 && imu_buf_[imu_head_].t_ns <= t) {
-      const ImuSample s = imu_buf_[imu_head_];
-      imu_head_ = (imu_head_ + 1) % kImuBuffer;
-      --imu_count_;
-      if (s.t_ns <= x_.t_ns) {
-        prev_sample_ = s;
-        have_prev_ = true;
-        continue;
-      }
-      if (!have_prev_) {
-        prev_sample_ = s;
-        have_prev_ = true;
-      }
-      step(prev_sample_, s);
-      prev_sample_ = s;
-    }
-    if (t > x_.t_ns) {
-      ImuSample end;
-      end.t_ns = t;
-      if (imu_count_ > 0 && have_prev_) {
-        const ImuSample& nxt = imu_buf_[imu_head_];
-        const double a = static_cast<double>(t - prev_sample_.t_ns) / static_cast<double>(nxt.t_ns - prev_sample_.t_ns);
-        end.gyro_rad_s = (1.0 - a) * prev_sample_.gyro_rad_s + a * nxt.gyro_rad_s;
-        end.accel_m_s2 = (1.0 - a) * prev_sample_.accel_m_s2 + a * nxt.accel_m_s2;
-      } else if (have_prev_) {
-        ++stats_.imu_extrapolations;
-        end.gyro_rad_s = prev_sample_.gyro_rad_s;
-        end.accel_m_s2 = prev_sample_.accel_m_s2;
-      } else if (imu_count_ > 0) {
-        end.gyro_rad_s = imu_buf_[imu_head_].gyro_rad_s;
-        end.accel_m_s2 = imu_buf_[imu_head_].accel_m_s2;
-        prev_sample_ = end;
-        prev_sample_.t_ns = x_.t_ns;
-        have_prev_ = true;
-      } else {
-        return;  // no IMU data at all: nothing to propagate with
-      }
-      if (!have_prev_) {
-        prev_sample_ = end;
-        have_prev_ = true;
-      }
-      step(prev_sample_, end);
-      prev_sample_ = end;
-    }
-  }
+  void propagate_to(TimeNs t);
 
   /// Process one camera frame at time t with its point observations (undistorted, normalised).
   FrameReport add_frame(TimeNs t, const PointObservation* obs, int count) {
@@ -159,33 +113,7 @@ class Filter {
 
   /// Process one camera frame with point and line observations (lines are used when
   /// config().use_lines; their VPs when config().use_vps).
-  FrameReport add_frame(TimeNs t, const PointObservation* obs, int count, const LineObservation* lines,
-                        int line_count) {
-    FrameReport rep;
-    if (!initialized_) {
-      ++stats_.frames_rejected[static_cast<int>(FrameReject::kNotInitialized)];
-      return rep;
-    }
-    if (t < x_.t_ns || (num_clones_ > 0 && t <= newest_clone_t_)) {
-      ++stats_.frames_rejected[static_cast<int>(FrameReject::kTimeBackwards)];
-      return rep;
-    }
-    rep.accepted = true;
-    ++stats_.frames;
-    propagate_to(t);
-    flush_cross_covariance();
-    ingest(tracks_, obs, count);
-    if (cfg_.use_lines) ingest(line_tracks_, lines, line_count);
-    const std::uint64_t oldest_bit = num_clones_ == N ? (std::uint64_t{1} << oldest_slot()) : 0;
-    num_selected_ = select_tracks(tracks_, selected_, oldest_bit, rep.tracks_too_short, stats_.tracks_too_short);
-    num_selected_lines_ =
-        select_tracks(line_tracks_, selected_lines_, oldest_bit, rep.lines_too_short, stats_.lines_too_short);
-    run_update(rep);
-    if (num_clones_ == N) marginalize_oldest();
-    augment(t);
-    attach_pending();
-    return rep;
-  }
+  FrameReport add_frame(TimeNs t, const PointObservation* obs, int count, const LineObservation* lines, int line_count);
 
  private:
   using PMap = typename linalg::Buffer<kDim, kDim>::MapT;
@@ -227,35 +155,10 @@ class Filter {
   }
 
   /// One IMU interval [a.t, b.t] with the averaged samples.
-  void step(const ImuSample& a, const ImuSample& b) {
-    const double dt = ns_to_s(b.t_ns - x_.t_ns);
-    if (!(dt > 0.0)) return;
-    const Vec3 w = 0.5 * (a.gyro_rad_s + b.gyro_rad_s);
-    const Vec3 f = 0.5 * (a.accel_m_s2 + b.accel_m_s2);
-    propagate_imu_interval(cfg_.error_form, cfg_.imu_noise, cfg_.gravity_in_G, w, f, dt, x_, phi_, qd_);
-    x_.t_ns = b.t_ns;
-    auto Pii = P().template topLeftCorner<15, 15>();
-    tmp15_.noalias() = phi_ * Pii;
-    Pii.noalias() = tmp15_ * phi_.transpose();
-    Pii += qd_;
-    if (num_clones_ > 0) {
-      tmp15_.noalias() = phi_ * phi_acc_;
-      phi_acc_ = tmp15_;
-      cross_dirty_ = true;
-    }
-  }
+  void step(const ImuSample& a, const ImuSample& b);
 
   /// P_IC <- Phi_acc P_IC for the IMU steps since the last flush (O(N) instead of O(N) per step).
-  void flush_cross_covariance() {
-    if (!cross_dirty_) return;
-    auto Pm = P();
-    linalg::gemm(ws_, linalg::Op::kNone, linalg::Op::kNone, 15, kCloneBlock, 15, 1.0, phi_acc_.data(), 15,
-                 Pm.data() + static_cast<std::ptrdiff_t>(15) * kDim, kDim, 0.0, cross_.data(), 15);
-    Pm.template block<15, kCloneBlock>(0, 15) = cross_;
-    Pm.template block<kCloneBlock, 15>(15, 0) = cross_.transpose();
-    phi_acc_.setIdentity();
-    cross_dirty_ = false;
-  }
+  void flush_cross_covariance();
 
   /// Observations of one kind into their track store; invalid ones, a full store and a second
   /// observation of a track in the same frame are counted drops (FilterStats::obs_rejected).
@@ -326,130 +229,14 @@ class Filter {
     }
   }
 
-  void run_update(FrameReport& rep) {
-    update_.begin();
-    for (int i = 0; i < num_selected_; ++i) {
-      const int t = selected_[i];
-      const typename Update::TrackResult res = update_.add_track(cfg_.error_form, tracks_[t], clones_, Pc(), ws_);
-      if (res.status == Update::TrackStatus::kUsed) {
-        ++rep.tracks_used;
-        ++stats_.tracks_used;
-        rep.rows_stacked += res.rows;
-      } else if (res.status == Update::TrackStatus::kChi2) {
-        ++rep.tracks_chi2;
-        ++stats_.tracks_chi2;
-      } else {
-        ++rep.tracks_geometry;
-        ++stats_.tracks_geometry[static_cast<int>(res.geometry)];
-      }
-      retire(tracks_, t);
-    }
-    for (int i = 0; i < num_selected_lines_; ++i) {
-      const int t = selected_lines_[i];
-      typename Update::LineTrackResult res =
-          update_.add_line_track(cfg_.error_form, cfg_.line_error_form, line_tracks_[t], clones_, Pc(), cfg_.use_vps);
-      if (res.status == Update::TrackStatus::kChi2 && res.vp_rows > 0) {
-        // The VP rows are gated with their line: a track that fails with them (a line assigned to the
-        // wrong VP, or a VP off by more than its sigma) is tried once more as a plain line track.
-        res = update_.add_line_track(cfg_.error_form, cfg_.line_error_form, line_tracks_[t], clones_, Pc(), false);
-        if (res.status == Update::TrackStatus::kUsed) {
-          ++rep.lines_vp_dropped;
-          ++stats_.lines_vp_dropped;
-        }
-      }
-      if (res.status == Update::TrackStatus::kUsed) {
-        ++rep.lines_used;
-        ++stats_.lines_used;
-        rep.rows_stacked += res.rows;
-        rep.vp_rows += res.vp_rows;
-        stats_.vp_rows += static_cast<std::uint64_t>(res.vp_rows);
-      } else if (res.status == Update::TrackStatus::kChi2) {
-        ++rep.lines_chi2;
-        ++stats_.lines_chi2;
-      } else {
-        ++rep.lines_geometry;
-        ++stats_.lines_geometry[static_cast<int>(res.geometry)];
-      }
-      retire(line_tracks_, t);
-    }
-    if (rep.tracks_used == 0 && rep.lines_used == 0) return;
-    const int rows = update_.compress();
-    rep.rows_compressed = rows;
-    if (rows == 0) return;
-    if (!update_.apply(P(), ws_, dx_)) {
-      ++stats_.update_failures;
-      return;
-    }
-    retract(dx_);
-    rep.updated = true;
-    ++stats_.updates;
-  }
+  void run_update(FrameReport& rep);
 
-  void retract(const Vec<kDim>& dx) {
-    retract_imu(cfg_.error_form, dx.template head<15>(), x_);
-    for (int s = 0; s < N; ++s) {
-      if (!slot_used_[s]) continue;
-      const int c = idx::clone(s);
-      retract_rt(cfg_.error_form, dx.template segment<3>(c), dx.template segment<3>(c + 3), clones_[s].R_G_C,
-                 clones_[s].p_C_in_G);
-    }
-  }
+  void retract(const Vec<kDim>& dx);
 
-  void marginalize_oldest() {
-    const int s = oldest_slot();
-    if (s < 0) return;
-    auto Pm = P();
-    const int c = idx::clone(s);
-    Pm.template middleRows<6>(c).setZero();
-    Pm.template middleCols<6>(c).setZero();
-    slot_used_[s] = false;
-    --num_clones_;
-    // Remaining observations on that slot (tracks too short to use) are dropped with it.
-    const std::uint64_t bit = std::uint64_t{1} << s;
-    for (int t = 0; t < MaxTracks; ++t) {
-      if (tracks_.active(t)) tracks_[t].slot_mask &= ~bit;
-    }
-    for (int t = 0; t < MaxLineTracks; ++t) {
-      if (line_tracks_.active(t)) line_tracks_[t].slot_mask &= ~bit;
-    }
-  }
+  void marginalize_oldest();
 
   /// Clone the camera pose at the current IMU state into a free slot (paper: clone augmentation).
-  void augment(TimeNs t) {
-    int s = 0;
-    while (s < N && slot_used_[s]) ++s;
-    const Mat3& R = x_.R_G_I;
-    CameraClone& c = clones_[s];
-    c.t_ns = t;
-    c.R_G_C = so3::normalized(R * cfg_.T_I_C.R_I_C);
-    c.p_C_in_G = x_.p_I_in_G + R * cfg_.T_I_C.p_C_in_I;
-
-    // Clone error = J * IMU error. Invariant: [th; p] (state independent). Standard:
-    // d_pC = d_p - [R p_C_in_I]x d_th.
-    auto Pm = P();
-    const int ci = idx::clone(s);
-    aug_rows_.template topRows<3>() = Pm.template middleRows<3>(idx::kTh);
-    aug_rows_.template bottomRows<3>() = Pm.template middleRows<3>(idx::kPos);
-    if (cfg_.error_form == ErrorForm::kStandard) {
-      const Mat3 M = so3::hat(R * cfg_.T_I_C.p_C_in_I);
-      aug_rows_.template bottomRows<3>() -= M.lazyProduct(Pm.template middleRows<3>(idx::kTh));
-    }
-    Mat6 corner;
-    corner.template leftCols<3>() = aug_rows_.template middleCols<3>(idx::kTh);
-    corner.template rightCols<3>() = aug_rows_.template middleCols<3>(idx::kPos);
-    if (cfg_.error_form == ErrorForm::kStandard) {
-      const Mat3 M = so3::hat(R * cfg_.T_I_C.p_C_in_I);
-      corner.template rightCols<3>() -= corner.template leftCols<3>() * M.transpose();
-    }
-    Pm.template middleRows<6>(ci) = aug_rows_;
-    Pm.template middleCols<6>(ci) = aug_rows_.transpose();
-    Pm.template block<6, 6>(ci, ci) = 0.5 * (corner + corner.transpose());
-    slot_used_[s] = true;
-    slot_seq_[s] = ++seq_;
-    ++num_clones_;
-    newest_clone_t_ = t;
-    new_slot_ = s;
-  }
+  void augment(TimeNs t);
 
   void attach_pending() {
     attach_pending(tracks_);
@@ -507,5 +294,248 @@ class Filter {
   Update update_;
   FilterStats stats_;
 };
+
+// ---- Out-of-class members: the frame-processing path (and through it the MSCKF update) is
+// instantiated only where it is needed. Filter<20>, the robot's window, is compiled once, in
+// core/estimator/src/filter_20.cpp; other translation units use that instantiation (extern below).
+
+template <int N, int MaxTracks, int MaxLineTracks>
+void Filter<N, MaxTracks, MaxLineTracks>::propagate_to(TimeNs t) {
+  if (!initialized_ || t <= x_.t_ns) return;
+  while (imu_count_ > 0 && imu_buf_[imu_head_].t_ns <= t) {
+    const ImuSample s = imu_buf_[imu_head_];
+    imu_head_ = (imu_head_ + 1) % kImuBuffer;
+    --imu_count_;
+    if (s.t_ns <= x_.t_ns) {
+      prev_sample_ = s;
+      have_prev_ = true;
+      continue;
+    }
+    if (!have_prev_) {
+      prev_sample_ = s;
+      have_prev_ = true;
+    }
+    step(prev_sample_, s);
+    prev_sample_ = s;
+  }
+  if (t > x_.t_ns) {
+    ImuSample end;
+    end.t_ns = t;
+    if (imu_count_ > 0 && have_prev_) {
+      const ImuSample& nxt = imu_buf_[imu_head_];
+      const double a = static_cast<double>(t - prev_sample_.t_ns) / static_cast<double>(nxt.t_ns - prev_sample_.t_ns);
+      end.gyro_rad_s = (1.0 - a) * prev_sample_.gyro_rad_s + a * nxt.gyro_rad_s;
+      end.accel_m_s2 = (1.0 - a) * prev_sample_.accel_m_s2 + a * nxt.accel_m_s2;
+    } else if (have_prev_) {
+      ++stats_.imu_extrapolations;
+      end.gyro_rad_s = prev_sample_.gyro_rad_s;
+      end.accel_m_s2 = prev_sample_.accel_m_s2;
+    } else if (imu_count_ > 0) {
+      end.gyro_rad_s = imu_buf_[imu_head_].gyro_rad_s;
+      end.accel_m_s2 = imu_buf_[imu_head_].accel_m_s2;
+      prev_sample_ = end;
+      prev_sample_.t_ns = x_.t_ns;
+      have_prev_ = true;
+    } else {
+      return;  // no IMU data at all: nothing to propagate with
+    }
+    if (!have_prev_) {
+      prev_sample_ = end;
+      have_prev_ = true;
+    }
+    step(prev_sample_, end);
+    prev_sample_ = end;
+  }
+}
+
+template <int N, int MaxTracks, int MaxLineTracks>
+FrameReport Filter<N, MaxTracks, MaxLineTracks>::add_frame(TimeNs t, const PointObservation* obs, int count,
+                                                           const LineObservation* lines, int line_count) {
+  FrameReport rep;
+  if (!initialized_) {
+    ++stats_.frames_rejected[static_cast<int>(FrameReject::kNotInitialized)];
+    return rep;
+  }
+  if (t < x_.t_ns || (num_clones_ > 0 && t <= newest_clone_t_)) {
+    ++stats_.frames_rejected[static_cast<int>(FrameReject::kTimeBackwards)];
+    return rep;
+  }
+  rep.accepted = true;
+  ++stats_.frames;
+  propagate_to(t);
+  flush_cross_covariance();
+  ingest(tracks_, obs, count);
+  if (cfg_.use_lines) ingest(line_tracks_, lines, line_count);
+  const std::uint64_t oldest_bit = num_clones_ == N ? (std::uint64_t{1} << oldest_slot()) : 0;
+  num_selected_ = select_tracks(tracks_, selected_, oldest_bit, rep.tracks_too_short, stats_.tracks_too_short);
+  num_selected_lines_ =
+      select_tracks(line_tracks_, selected_lines_, oldest_bit, rep.lines_too_short, stats_.lines_too_short);
+  run_update(rep);
+  if (num_clones_ == N) marginalize_oldest();
+  augment(t);
+  attach_pending();
+  return rep;
+}
+
+template <int N, int MaxTracks, int MaxLineTracks>
+void Filter<N, MaxTracks, MaxLineTracks>::step(const ImuSample& a, const ImuSample& b) {
+  const double dt = ns_to_s(b.t_ns - x_.t_ns);
+  if (!(dt > 0.0)) return;
+  const Vec3 w = 0.5 * (a.gyro_rad_s + b.gyro_rad_s);
+  const Vec3 f = 0.5 * (a.accel_m_s2 + b.accel_m_s2);
+  propagate_imu_interval(cfg_.error_form, cfg_.imu_noise, cfg_.gravity_in_G, w, f, dt, x_, phi_, qd_);
+  x_.t_ns = b.t_ns;
+  auto Pii = P().template topLeftCorner<15, 15>();
+  tmp15_.noalias() = phi_ * Pii;
+  Pii.noalias() = tmp15_ * phi_.transpose();
+  Pii += qd_;
+  if (num_clones_ > 0) {
+    tmp15_.noalias() = phi_ * phi_acc_;
+    phi_acc_ = tmp15_;
+    cross_dirty_ = true;
+  }
+}
+
+template <int N, int MaxTracks, int MaxLineTracks>
+void Filter<N, MaxTracks, MaxLineTracks>::flush_cross_covariance() {
+  if (!cross_dirty_) return;
+  auto Pm = P();
+  linalg::gemm(ws_, linalg::Op::kNone, linalg::Op::kNone, 15, kCloneBlock, 15, 1.0, phi_acc_.data(), 15,
+               Pm.data() + static_cast<std::ptrdiff_t>(15) * kDim, kDim, 0.0, cross_.data(), 15);
+  Pm.template block<15, kCloneBlock>(0, 15) = cross_;
+  Pm.template block<kCloneBlock, 15>(15, 0) = cross_.transpose();
+  phi_acc_.setIdentity();
+  cross_dirty_ = false;
+}
+
+template <int N, int MaxTracks, int MaxLineTracks>
+void Filter<N, MaxTracks, MaxLineTracks>::run_update(FrameReport& rep) {
+  update_.begin();
+  for (int i = 0; i < num_selected_; ++i) {
+    const int t = selected_[i];
+    const typename Update::TrackResult res = update_.add_track(cfg_.error_form, tracks_[t], clones_, Pc(), ws_);
+    if (res.status == Update::TrackStatus::kUsed) {
+      ++rep.tracks_used;
+      ++stats_.tracks_used;
+      rep.rows_stacked += res.rows;
+    } else if (res.status == Update::TrackStatus::kChi2) {
+      ++rep.tracks_chi2;
+      ++stats_.tracks_chi2;
+    } else {
+      ++rep.tracks_geometry;
+      ++stats_.tracks_geometry[static_cast<int>(res.geometry)];
+    }
+    retire(tracks_, t);
+  }
+  for (int i = 0; i < num_selected_lines_; ++i) {
+    const int t = selected_lines_[i];
+    typename Update::LineTrackResult res =
+        update_.add_line_track(cfg_.error_form, cfg_.line_error_form, line_tracks_[t], clones_, Pc(), cfg_.use_vps);
+    if (res.status == Update::TrackStatus::kChi2 && res.vp_rows > 0) {
+      // The VP rows are gated with their line: a track that fails with them (a line assigned to the
+      // wrong VP, or a VP off by more than its sigma) is tried once more as a plain line track.
+      res = update_.add_line_track(cfg_.error_form, cfg_.line_error_form, line_tracks_[t], clones_, Pc(), false);
+      if (res.status == Update::TrackStatus::kUsed) {
+        ++rep.lines_vp_dropped;
+        ++stats_.lines_vp_dropped;
+      }
+    }
+    if (res.status == Update::TrackStatus::kUsed) {
+      ++rep.lines_used;
+      ++stats_.lines_used;
+      rep.rows_stacked += res.rows;
+      rep.vp_rows += res.vp_rows;
+      stats_.vp_rows += static_cast<std::uint64_t>(res.vp_rows);
+    } else if (res.status == Update::TrackStatus::kChi2) {
+      ++rep.lines_chi2;
+      ++stats_.lines_chi2;
+    } else {
+      ++rep.lines_geometry;
+      ++stats_.lines_geometry[static_cast<int>(res.geometry)];
+    }
+    retire(line_tracks_, t);
+  }
+  if (rep.tracks_used == 0 && rep.lines_used == 0) return;
+  const int rows = update_.compress();
+  rep.rows_compressed = rows;
+  if (rows == 0) return;
+  if (!update_.apply(P(), ws_, dx_)) {
+    ++stats_.update_failures;
+    return;
+  }
+  retract(dx_);
+  rep.updated = true;
+  ++stats_.updates;
+}
+
+template <int N, int MaxTracks, int MaxLineTracks>
+void Filter<N, MaxTracks, MaxLineTracks>::retract(const Vec<kDim>& dx) {
+  retract_imu(cfg_.error_form, dx.template head<15>(), x_);
+  for (int s = 0; s < N; ++s) {
+    if (!slot_used_[s]) continue;
+    const int c = idx::clone(s);
+    retract_rt(cfg_.error_form, dx.template segment<3>(c), dx.template segment<3>(c + 3), clones_[s].R_G_C,
+               clones_[s].p_C_in_G);
+  }
+}
+
+template <int N, int MaxTracks, int MaxLineTracks>
+void Filter<N, MaxTracks, MaxLineTracks>::marginalize_oldest() {
+  const int s = oldest_slot();
+  if (s < 0) return;
+  auto Pm = P();
+  const int c = idx::clone(s);
+  Pm.template middleRows<6>(c).setZero();
+  Pm.template middleCols<6>(c).setZero();
+  slot_used_[s] = false;
+  --num_clones_;
+  // Remaining observations on that slot (tracks too short to use) are dropped with it.
+  const std::uint64_t bit = std::uint64_t{1} << s;
+  for (int t = 0; t < MaxTracks; ++t) {
+    if (tracks_.active(t)) tracks_[t].slot_mask &= ~bit;
+  }
+  for (int t = 0; t < MaxLineTracks; ++t) {
+    if (line_tracks_.active(t)) line_tracks_[t].slot_mask &= ~bit;
+  }
+}
+
+template <int N, int MaxTracks, int MaxLineTracks>
+void Filter<N, MaxTracks, MaxLineTracks>::augment(TimeNs t) {
+  int s = 0;
+  while (s < N && slot_used_[s]) ++s;
+  const Mat3& R = x_.R_G_I;
+  CameraClone& c = clones_[s];
+  c.t_ns = t;
+  c.R_G_C = so3::normalized(R * cfg_.T_I_C.R_I_C);
+  c.p_C_in_G = x_.p_I_in_G + R * cfg_.T_I_C.p_C_in_I;
+
+  // Clone error = J * IMU error. Invariant: [th; p] (state independent). Standard:
+  // d_pC = d_p - [R p_C_in_I]x d_th.
+  auto Pm = P();
+  const int ci = idx::clone(s);
+  aug_rows_.template topRows<3>() = Pm.template middleRows<3>(idx::kTh);
+  aug_rows_.template bottomRows<3>() = Pm.template middleRows<3>(idx::kPos);
+  if (cfg_.error_form == ErrorForm::kStandard) {
+    const Mat3 M = so3::hat(R * cfg_.T_I_C.p_C_in_I);
+    aug_rows_.template bottomRows<3>() -= M.lazyProduct(Pm.template middleRows<3>(idx::kTh));
+  }
+  Mat6 corner;
+  corner.template leftCols<3>() = aug_rows_.template middleCols<3>(idx::kTh);
+  corner.template rightCols<3>() = aug_rows_.template middleCols<3>(idx::kPos);
+  if (cfg_.error_form == ErrorForm::kStandard) {
+    const Mat3 M = so3::hat(R * cfg_.T_I_C.p_C_in_I);
+    corner.template rightCols<3>() -= corner.template leftCols<3>() * M.transpose();
+  }
+  Pm.template middleRows<6>(ci) = aug_rows_;
+  Pm.template middleCols<6>(ci) = aug_rows_.transpose();
+  Pm.template block<6, 6>(ci, ci) = 0.5 * (corner + corner.transpose());
+  slot_used_[s] = true;
+  slot_seq_[s] = ++seq_;
+  ++num_clones_;
+  newest_clone_t_ = t;
+  new_slot_ = s;
+}
+
+extern template class Filter<20>;
 
 }  // namespace plv
