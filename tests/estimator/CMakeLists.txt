@@ -6,3 +6,4 @@ plv_add_test(test_estimator_no_alloc SOURCES test_no_alloc.cpp LIBS plv::estimat
 plv_add_test(test_estimator_lines SOURCES test_line_model.cpp test_line_triangulation.cpp test_line_update.cpp
              LIBS plv::estimator)
 plv_add_test(test_estimator_observability SOURCES test_observability.cpp LIBS plv::estimator)
+plv_add_test(test_estimator_zupt SOURCES test_zupt.cpp LIBS plv::estimator)

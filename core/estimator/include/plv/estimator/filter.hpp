@@ -25,6 +25,7 @@
 #include "plv/estimator/msckf_update.hpp"
 #include "plv/estimator/point_tracks.hpp"
 #include "plv/estimator/stats.hpp"
+#include "plv/estimator/zupt_update.hpp"
 
 namespace plv {
 
@@ -186,6 +187,23 @@ class Filter {
     attach_pending();
     return rep;
   }
+
+  /// Zero-velocity update (zupt_model.hpp, docs/estimator.md "Zero-velocity update") at the filter's
+  /// state time: the caller's standstill detector says the platform is at rest. Call propagate_to(t)
+  /// first to apply it at time t (add_frame(t, ...) may follow). Gated with the chi-square test at
+  /// config().chi2_probability; every outcome is counted (zupt_stats()).
+  ZuptResult zero_velocity_update(const ZuptMeasurement& z) {
+    ZuptResult res;
+    if (initialized_) {
+      flush_cross_covariance();
+      res = zupt_.update(cfg_.error_form, x_, P(), ws_, z, dx_);
+      if (res.status == ZuptStatus::kApplied) retract(dx_);
+    }
+    zupt_stats_.count(res.status);
+    return res;
+  }
+
+  const ZuptStats& zupt_stats() const { return zupt_stats_; }
 
  private:
   using PMap = typename linalg::Buffer<kDim, kDim>::MapT;
@@ -506,6 +524,8 @@ class Filter {
   linalg::GemmWorkspace ws_;
   Update update_;
   FilterStats stats_;
+  ZuptUpdate<kDim> zupt_{cfg_.chi2_probability};  // after cfg_ (declaration order)
+  ZuptStats zupt_stats_;
 };
 
 }  // namespace plv
