@@ -43,7 +43,7 @@ namespace {
 int usage(const char* argv0) {
   std::fprintf(stderr,
                "usage: %s --dataset DIR [--variant plv-iekf|pl-iekf|iekf|plv-msckf|pl-msckf|msckf] "
-               "[--init gt|static] [--max-frames N] [--fast] [--stress N] [--rt] [--pin] [--rate-hz R] "
+               "[--init static|gt] [--max-frames N] [--fast] [--stress N] [--rt] [--pin] [--rate-hz R] "
                "[--jitter-interval-us U] [--predecode] [--out DIR]\n",
                argv0);
   return 2;
@@ -108,12 +108,9 @@ int main(int argc, char** argv) {
     }
   }
   if (dataset.empty()) return usage(argv[0]);
-  if (!plv::replay::known_variant(variant)) {
-    std::fprintf(stderr, "unknown variant '%s'\n", variant.c_str());
-    return usage(argv[0]);
-  }
-  if ((init != "gt" && init != "static") || !(rate_hz > 0.0) || !(jitter_interval_us >= 1.0)) {
-    std::fprintf(stderr, "--init must be gt or static, --rate-hz > 0, --jitter-interval-us >= 1\n");
+  if (!plv::replay::check_run_options("plv_latency", variant, init)) return usage(argv[0]);
+  if (!(rate_hz > 0.0) || !(jitter_interval_us >= 1.0)) {
+    std::fprintf(stderr, "plv_latency: --rate-hz must be > 0 and --jitter-interval-us >= 1\n");
     return usage(argv[0]);
   }
   plv::drivers::euroc::EurocSequence seq;
@@ -161,8 +158,8 @@ int main(int argc, char** argv) {
   plv::platform::CameraSource& cam_base = predecoded ? static_cast<plv::platform::CameraSource&>(*predecoded) : cam_src;
   plv::replay::LimitedCamera camera(cam_base, total, 0);
   plv::replay::ReplayImu imu(imu_src, 0, plv::replay::last_frame_stamp(seq, total));
-  const std::unique_ptr<plv::replay::VioEngine> engine = plv::replay::make_vio_engine(
-      seq, variant, init == "gt" ? plv::replay::InitMode::kGroundTruth : plv::replay::InitMode::kStatic, total);
+  const std::unique_ptr<plv::replay::VioEngine> engine =
+      plv::replay::make_vio_engine(seq, variant, plv::replay::init_mode(init), total);
   plv::replay::AllocCountingEngine counting(*engine);
 
   plv::platform::PipelineConfig cfg;

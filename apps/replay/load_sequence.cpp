@@ -2,7 +2,23 @@
 
 #include <cstdio>
 
+#include "plv/sim/monte_carlo.hpp"
+#include "replay_pipeline.hpp"
+
 namespace plv::replay {
+
+bool check_run_options(const char* program, const std::string& variant, const std::string& init) {
+  if (!known_variant(variant)) {
+    std::fprintf(stderr, "%s: unknown variant '%s' (known: %s)\n", program, variant.c_str(),
+                 plv::sim::known_variant_names());
+    return false;
+  }
+  if (init != "gt" && init != "static") {
+    std::fprintf(stderr, "%s: --init must be static or gt, not '%s'\n", program, init.c_str());
+    return false;
+  }
+  return true;
+}
 
 bool load_sequence(const char* program, const std::string& dataset, bool init_given, std::string* init,
                    plv::drivers::euroc::EurocSequence* seq) {

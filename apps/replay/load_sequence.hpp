@@ -1,11 +1,20 @@
 #pragma once
-// The dataset step the replay programs (plv_replay, plv_latency) share: load an ASL folder and settle
-// the initialization mode against what it contains. Errors go to stderr, prefixed with the program.
+// The steps the replay programs (plv_replay, plv_latency) share: check --variant and --init, load an ASL
+// folder and settle the initialization mode against what it contains. Errors go to stderr, prefixed with
+// the program.
 #include <string>
 
 #include "plv/drivers/euroc/dataset.hpp"
+#include "vio_engine.hpp"
 
 namespace plv::replay {
+
+/// The --variant and --init checks: false (message printed) for a variant run_replay does not know or an
+/// --init other than static or gt.
+bool check_run_options(const char* program, const std::string& variant, const std::string& init);
+
+/// The engine's mode for a checked --init value ("gt" or "static").
+inline InitMode init_mode(const std::string& init) { return init == "gt" ? InitMode::kGroundTruth : InitMode::kStatic; }
 
 /// Loads `dataset` into *seq. *init is "gt" or "static"; without an explicit --init (init_given false)
 /// a folder without ground truth falls back to "static". False (message printed) on a load failure or

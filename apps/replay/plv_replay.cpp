@@ -63,17 +63,10 @@ int main(int argc, char** argv) {
     }
   }
   if (dataset.empty()) return usage(argv[0]);
-  if (!plv::replay::known_variant(opt.variant)) {
-    std::fprintf(stderr, "unknown variant '%s'\n", opt.variant.c_str());
-    return usage(argv[0]);
-  }
-  if (init != "gt" && init != "static") {
-    std::fprintf(stderr, "--init must be static or gt\n");
-    return usage(argv[0]);
-  }
+  if (!plv::replay::check_run_options("plv_replay", opt.variant, init)) return usage(argv[0]);
   plv::drivers::euroc::EurocSequence seq;
   if (!plv::replay::load_sequence("plv_replay", dataset, init_given, &init, &seq)) return 1;
-  opt.init = init == "gt" ? plv::replay::InitMode::kGroundTruth : plv::replay::InitMode::kStatic;
+  opt.init = plv::replay::init_mode(init);
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto t_start = std::chrono::steady_clock::now();

@@ -48,6 +48,11 @@ ReplayResult collect_result(const EurocSequence& seq, const VioEngine& engine, c
   r.tracks_geometry = c.tracks_geometry;
   r.lines_chi2 = c.lines_chi2;
   r.lines_geometry = c.lines_geometry;
+  r.lines_vp_dropped = c.lines_vp_dropped;
+  r.zupt_still_frames = c.zupt_still_frames;
+  r.zupt_applied = c.zupt_applied;
+  r.zupt_chi2 = c.zupt_chi2;
+  r.zupt_failures = c.zupt_failures;
   r.warnings = seq.log.messages;
   if (camera.stats().dropped > 0) r.warnings.emplace_back(camera.last_error());
   if (c.poses_not_recorded > 0) {

@@ -43,8 +43,11 @@ struct ReplayResult {
   // Filter counters over the run.
   std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
   std::uint64_t tracks_too_short = 0, tracks_chi2 = 0, tracks_geometry = 0, lines_chi2 = 0, lines_geometry = 0;
-  /// Frames output as the held standstill estimate (static init: at rest, the filter not yet started).
+  std::uint64_t lines_vp_dropped = 0;  ///< line tracks used without their VP rows (those failed the gate)
+  /// Static init: the window's frames before the filter's start, output at the static estimate.
   std::uint64_t frames_static_hold = 0;
+  /// Zero-velocity updates: frames found at rest, and the updates applied / refused by the gate / failed.
+  std::uint64_t zupt_still_frames = 0, zupt_applied = 0, zupt_chi2 = 0, zupt_failures = 0;
 };
 
 /// Run the replay. progress(frames_done, frames_total, est_so_far) is called after each frame.

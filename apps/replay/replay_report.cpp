@@ -120,9 +120,15 @@ bool write_summary_json(const std::string& path, const RunInfo& info, const Repl
                stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.frontend_ms; }))).c_str());
   std::fprintf(f, "  \"backend_ms\": %s,\n",
                stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.backend_ms; }))).c_str());
-  std::fprintf(f, "  \"tracks_used\": %llu,\n  \"lines_used\": %llu,\n  \"vp_rows\": %llu,\n  \"updates\": %llu\n}\n",
+  std::fprintf(f, "  \"tracks_used\": %llu,\n  \"lines_used\": %llu,\n  \"lines_vp_dropped\": %llu,\n",
                static_cast<unsigned long long>(r.tracks_used), static_cast<unsigned long long>(r.lines_used),
-               static_cast<unsigned long long>(r.vp_rows), static_cast<unsigned long long>(r.updates));
+               static_cast<unsigned long long>(r.lines_vp_dropped));
+  std::fprintf(f, "  \"vp_rows\": %llu,\n  \"updates\": %llu,\n", static_cast<unsigned long long>(r.vp_rows),
+               static_cast<unsigned long long>(r.updates));
+  std::fprintf(f, "  \"zupt_still_frames\": %llu,\n  \"zupt_applied\": %llu,\n  \"zupt_chi2\": %llu,\n",
+               static_cast<unsigned long long>(r.zupt_still_frames), static_cast<unsigned long long>(r.zupt_applied),
+               static_cast<unsigned long long>(r.zupt_chi2));
+  std::fprintf(f, "  \"zupt_failures\": %llu\n}\n", static_cast<unsigned long long>(r.zupt_failures));
   return std::fclose(f) == 0;
 }
 
@@ -166,16 +172,22 @@ void print_summary(const RunInfo& info, const ReplayResult& r, const TrajectoryM
   std::printf("  frames processed         %zu (dropped %llu, before initialization %llu); IMU samples dropped %llu\n",
               r.est.size(), static_cast<unsigned long long>(r.frames_dropped),
               static_cast<unsigned long long>(r.frames_before_init), static_cast<unsigned long long>(r.imu_dropped));
-  std::printf("  filter                   %llu point tracks, %llu line tracks, %llu VP rows, %llu updates\n",
-              static_cast<unsigned long long>(r.tracks_used), static_cast<unsigned long long>(r.lines_used),
-              static_cast<unsigned long long>(r.vp_rows), static_cast<unsigned long long>(r.updates));
+  std::printf(
+      "  filter                   %llu point tracks, %llu line tracks (%llu without their VP rows), %llu VP "
+      "rows, %llu updates\n",
+      static_cast<unsigned long long>(r.tracks_used), static_cast<unsigned long long>(r.lines_used),
+      static_cast<unsigned long long>(r.lines_vp_dropped), static_cast<unsigned long long>(r.vp_rows),
+      static_cast<unsigned long long>(r.updates));
+  std::printf("  zero-velocity updates    %llu applied (%llu frames at rest, %llu refused by the gate, %llu failed)\n",
+              static_cast<unsigned long long>(r.zupt_applied), static_cast<unsigned long long>(r.zupt_still_frames),
+              static_cast<unsigned long long>(r.zupt_chi2), static_cast<unsigned long long>(r.zupt_failures));
   std::printf(
       "  rejected tracks          points: %llu short, %llu chi2, %llu geometry; lines: %llu chi2, %llu geometry\n",
       static_cast<unsigned long long>(r.tracks_too_short), static_cast<unsigned long long>(r.tracks_chi2),
       static_cast<unsigned long long>(r.tracks_geometry), static_cast<unsigned long long>(r.lines_chi2),
       static_cast<unsigned long long>(r.lines_geometry));
   if (r.frames_static_hold > 0) {
-    std::printf("  standstill               %llu frames held at the static estimate before the filter started\n",
+    std::printf("  standstill               %llu window frames output at the static estimate before the filter\n",
                 static_cast<unsigned long long>(r.frames_static_hold));
   }
   if (m) {

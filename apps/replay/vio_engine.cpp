@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <opencv2/core.hpp>
 
 #include "plv/estimator/filter.hpp"
@@ -12,6 +14,7 @@
 #include "plv/estimator/so3.hpp"
 #include "plv/frontend/estimator_adapter.hpp"
 #include "plv/frontend/frontend.hpp"
+#include "plv/init/standstill.hpp"
 #include "plv/init/static_init.hpp"
 #include "plv/sim/monte_carlo.hpp"
 
@@ -61,7 +64,8 @@ class SampleFifo {
   std::uint64_t forgotten_ = 0;
 };
 
-/// Median pixel motion of the point tracks of `cur` that were in `prev` (0 if none).
+/// Median pixel motion of the point tracks of `cur` that were in `prev`; NaN if none (no evidence of a
+/// standstill: the standstill tests count it as motion).
 double median_disparity_px(const plv::frontend::PointFeature* prev, int num_prev, const FramePacket& cur) {
   std::array<double, plv::frontend::kMaxPoints> d{};
   int n = 0;
@@ -73,7 +77,7 @@ double median_disparity_px(const plv::frontend::PointFeature* prev, int num_prev
       }
     }
   }
-  if (n == 0) return 0.0;
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
   std::nth_element(d.begin(), d.begin() + n / 2, d.begin() + n);
   return d[n / 2];
 }
@@ -108,7 +112,8 @@ class Engine final : public VioEngine {
         since_(std::make_unique<SampleFifo<kFifo>>()),
         cur_(std::make_unique<PendingFrame>()),
         prev_points_(std::make_unique<std::array<plv::frontend::PointFeature, plv::frontend::kMaxPoints>>()),
-        init_(std::make_unique<plv::init::StaticInitializer>()) {
+        init_(std::make_unique<plv::init::StaticInitializer>()),
+        still_(std::make_unique<plv::init::StandstillDetector>(zupt_standstill_config())) {
     traj_.reserve(max_frames);
     fe_times_.reserve(max_frames);
     be_times_.reserve(max_frames);
@@ -135,6 +140,7 @@ class Engine final : public VioEngine {
   // ---- estimator half ----
   void estimator_imu(const plv::platform::ImuSample& raw) override {
     const plv::ImuSample s = to_estimator(raw);
+    still_->add_imu(s);
     if (filter_->initialized()) {
       filter_->add_imu(s);
       since_->push(s);
@@ -150,10 +156,12 @@ class Engine final : public VioEngine {
     f.t_ns = pkt.t_ns;
     f.num_points = plv::frontend::to_point_observations(pkt, f.points.data(), plv::frontend::kMaxPoints);
     f.num_lines = plv::frontend::to_line_observations(pkt, f.lines.data(), plv::frontend::kMaxLines);
-    const double disparity = have_prev_ ? median_disparity_px(prev_points_->data(), num_prev_points_, pkt) : 0.0;
+    const double disparity = have_prev_ ? median_disparity_px(prev_points_->data(), num_prev_points_, pkt)
+                                        : std::numeric_limits<double>::quiet_NaN();
     std::copy(pkt.points.begin(), pkt.points.begin() + pkt.num_points, prev_points_->begin());
     num_prev_points_ = pkt.num_points;
     have_prev_ = true;
+    still_->add_frame(pkt.t_ns, disparity);
     if (filter_->initialized()) {
       add_frame(f);
     } else {
@@ -167,11 +175,7 @@ class Engine final : public VioEngine {
   }
 
   bool predict(const plv::platform::ImuSample* newer, std::size_t n, plv::platform::PoseStamped* out) override {
-    if (!filter_->initialized()) {
-      if (!have_static_) return false;
-      write_pose(last_static_t_, last_static_.x0.R_G_I, Vec3::Zero(), out);
-      return true;
-    }
+    if (!filter_->initialized()) return false;
     // Mean-only propagation from the filter's state through the samples it holds but has not used
     // (since_) and then the ones it has not been given (newer); averaged consecutive samples as in
     // Filter::step. The filter is not touched.
@@ -224,6 +228,10 @@ class Engine final : public VioEngine {
     c.tracks_too_short = s.tracks_too_short;
     c.tracks_chi2 = s.tracks_chi2;
     for (auto n : s.tracks_geometry) c.tracks_geometry += n;
+    c.lines_vp_dropped = s.lines_vp_dropped;
+    c.zupt_applied = filter_->zupt_stats().applied;
+    c.zupt_chi2 = filter_->zupt_stats().chi2;
+    c.zupt_failures = filter_->zupt_stats().failures + filter_->zupt_stats().bad_input;
     c.lines_chi2 = s.lines_chi2;
     for (auto n : s.lines_geometry) c.lines_geometry += n;
     return c;
@@ -231,6 +239,11 @@ class Engine final : public VioEngine {
 
  private:
   static constexpr int kFifo = 2048;  // > 10 s of 200 Hz IMU between two frames
+  /// ZUPT velocity sigma: at rest the true velocity is rotor vibration, a few mm/s.
+  static constexpr double kZuptSigmaVelocity = 0.01;
+
+  /// The standstill test for zero-velocity updates: the initializer's (one definition of standstill).
+  static plv::init::StandstillConfig zupt_standstill_config() { return plv::init::StaticInitConfig{}.standstill; }
 
   static void write_pose(std::int64_t t, const Mat3& R, const Vec3& p, plv::platform::PoseStamped* out) {
     const Eigen::Quaterniond q(R);
@@ -267,8 +280,41 @@ class Engine final : public VioEngine {
     while (since_->size() > 1 && since_->at(1).t_ns <= t) since_->pop_front();
   }
 
+  /// A zero-velocity update at t when the standstill detector says the platform is at rest
+  /// (docs/replay.md, "Zero-velocity update"): velocity rows, and gyro rows with the mean reading over
+  /// the samples since the previous frame given to the filter (independent of the previous update's).
+  void zero_velocity_update(std::int64_t t) {
+    const plv::init::StandstillResult st = still_->test(t);
+    if (st.status != plv::init::StandstillStatus::kStill) return;
+    ++counters_.zupt_still_frames;
+    filter_->propagate_to(t);
+    ZuptMeasurement z;
+    z.sigma_velocity_m_s = kZuptSigmaVelocity;
+    Vec3 sw = Vec3::Zero(), sww = Vec3::Zero();
+    int n = 0;
+    for (int i = 0; i < since_->size(); ++i) {
+      const plv::ImuSample& s = since_->at(i);
+      if (s.t_ns <= last_filter_frame_t_ || s.t_ns > t) continue;
+      sw += s.gyro_rad_s;
+      sww += s.gyro_rad_s.cwiseProduct(s.gyro_rad_s);
+      ++n;
+    }
+    if (last_filter_frame_t_ > 0 && n >= 2) {
+      z.use_gyro = true;
+      z.gyro_mean_rad_s = sw / n;
+      const Vec3 var = (sww / n - z.gyro_mean_rad_s.cwiseProduct(z.gyro_mean_rad_s)).cwiseMax(0.0);
+      // The mean's sigma: white noise over the interval, or the samples' own spread (vibration) if larger.
+      const double white =
+          filter_->config().imu_noise.gyro_noise_density / std::sqrt(ns_to_s(t - last_filter_frame_t_));
+      z.sigma_gyro_rad_s = std::max(white, std::sqrt(var.maxCoeff() / n));
+    }
+    filter_->zero_velocity_update(z);
+  }
+
   void add_frame(const PendingFrame& f) {
+    zero_velocity_update(f.t_ns);
     filter_->add_frame(f.t_ns, f.points.data(), f.num_points, f.lines.data(), f.num_lines);
+    last_filter_frame_t_ = f.t_ns;
     const ImuState& x = filter_->imu();
     plv::eval::StampedPose p;
     p.t_ns = f.t_ns;
@@ -320,30 +366,17 @@ class Engine final : public VioEngine {
     const std::int64_t t_now = frame.t_ns;
     const plv::init::StaticInitResult r = init_->try_initialize(t_now);
     if (r.status == plv::init::StaticInitStatus::kOk) {
-      // At rest (IMU and images): hold the static estimate (zero velocity, position at the origin,
-      // attitude and gyro bias from the window) and start the filter when the platform moves, from the
-      // last standstill estimate (as OpenVINS's static initializer waits for motion).
-      last_static_ = r;
-      have_static_ = true;
-      for (const auto& b : buffered_) hold_pose(b->t_ns, r.x0.R_G_I);
-      last_static_t_ = t_now;
-      buffered_.clear();
-      // Only the samples from the newest held frame on are needed to start the filter later.
-      const auto keep = std::find_if(pre_init_imu_.begin(), pre_init_imu_.end(),
-                                     [&](const plv::ImuSample& s) { return s.t_ns > t_now; });
-      if (keep - pre_init_imu_.begin() > 1) pre_init_imu_.erase(pre_init_imu_.begin(), keep - 1);
-      return;
-    }
-    if (have_static_) {
-      ImuState x_start = last_static_.x0;
-      x_start.t_ns = last_static_t_;
-      start_filter(x_start, last_static_.P0);
-      for (const auto& b : buffered_) add_frame(*b);
+      // At rest (IMU and images): the window's frames before t_now are output at the static estimate
+      // (zero velocity, position at the origin, attitude and gyro bias from the window); the filter starts
+      // from it at t_now and runs on, with zero-velocity updates while the standstill lasts.
+      for (std::size_t i = 0; i + 1 < buffered_.size(); ++i) hold_pose(buffered_[i]->t_ns, r.x0.R_G_I);
+      start_filter(r.x0, r.P0);
+      add_frame(*buffered_.back());
       buffered_.clear();
       return;
     }
     // Frames older than the window can no longer be part of the standstill: they are dropped.
-    const std::int64_t t_window = t_now - s_to_ns(plv::init::StaticInitConfig{}.window_s);
+    const std::int64_t t_window = t_now - s_to_ns(plv::init::StaticInitConfig{}.standstill.window_s);
     while (buffered_.size() > 1 && buffered_.front()->t_ns < t_window) {
       buffered_.erase(buffered_.begin());
       ++counters_.frames_before_init;
@@ -386,9 +419,8 @@ class Engine final : public VioEngine {
   std::unique_ptr<plv::init::StaticInitializer> init_;
   std::vector<plv::ImuSample> pre_init_imu_;
   std::vector<std::unique_ptr<PendingFrame>> buffered_;
-  plv::init::StaticInitResult last_static_;
-  bool have_static_ = false;
-  std::int64_t last_static_t_ = 0;
+  std::unique_ptr<plv::init::StandstillDetector> still_;  ///< drives the zero-velocity updates
+  std::int64_t last_filter_frame_t_ = 0;
   std::string init_reason_;
   EngineCounters counters_;
   plv::eval::Trajectory traj_;

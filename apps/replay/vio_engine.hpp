@@ -47,7 +47,7 @@ struct BackendTime {
 struct EngineCounters {
   InitMode init = InitMode::kGroundTruth;
   std::uint64_t frames_before_init = 0;  ///< frames never given to the filter (before initialization)
-  std::uint64_t frames_static_hold = 0;  ///< frames output as the held standstill estimate
+  std::uint64_t frames_static_hold = 0;  ///< static init: window frames output at the static estimate
   std::uint64_t imu_rejected = 0;        ///< samples the filter rejected
   std::uint64_t poses_not_recorded = 0;  ///< frames beyond the preallocated max_frames
   std::int64_t t_init_ns = 0;
@@ -55,6 +55,9 @@ struct EngineCounters {
   std::string init_reason;  ///< why initialization has not happened (yet)
   std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
   std::uint64_t tracks_too_short = 0, tracks_chi2 = 0, tracks_geometry = 0, lines_chi2 = 0, lines_geometry = 0;
+  std::uint64_t lines_vp_dropped = 0;   ///< line tracks used without their VP rows (those failed the gate)
+  std::uint64_t zupt_still_frames = 0;  ///< frames the standstill detector found at rest
+  std::uint64_t zupt_applied = 0, zupt_chi2 = 0, zupt_failures = 0;  ///< zero-velocity updates by outcome
 };
 
 class VioEngine : public plv::platform::Engine<plv::frontend::FramePacket> {

@@ -1,7 +1,6 @@
 #include "plv/init/static_init.hpp"
 
 #include <Eigen/Geometry>
-#include <algorithm>
 #include <cmath>
 
 namespace plv::init {
@@ -17,62 +16,20 @@ const char* to_string(StaticInitStatus s) {
   return "?";
 }
 
-void StaticInitializer::add_imu(const ImuSample& s) {
-  if (imu_count_ > 0 && s.t_ns <= imu_[(imu_head_ + imu_count_ - 1) % kImuCapacity].t_ns) return;
-  if (!s.gyro_rad_s.allFinite() || !s.accel_m_s2.allFinite()) return;
-  if (imu_count_ == kImuCapacity) {
-    imu_head_ = (imu_head_ + 1) % kImuCapacity;
-    --imu_count_;
-  }
-  imu_[(imu_head_ + imu_count_) % kImuCapacity] = s;
-  ++imu_count_;
-}
-
-void StaticInitializer::add_frame(TimeNs t_ns, double disparity_px) {
-  if (frame_count_ == kFrameCapacity) {
-    frame_head_ = (frame_head_ + 1) % kFrameCapacity;
-    --frame_count_;
-  }
-  frame_t_[(frame_head_ + frame_count_) % kFrameCapacity] = t_ns;
-  frame_disp_[(frame_head_ + frame_count_) % kFrameCapacity] = std::isfinite(disparity_px) ? disparity_px : 1e9;
-  ++frame_count_;
-}
-
 StaticInitResult StaticInitializer::try_initialize(TimeNs t_init, double gravity_m_s2) const {
   StaticInitResult r;
-  const TimeNs t0 = t_init - s_to_ns(cfg_.window_s);
-  if (imu_count_ < 2 || imu_[imu_head_].t_ns > t0) return r;  // the window's start is not covered
-  Vec3 sw = Vec3::Zero(), sf = Vec3::Zero(), sww = Vec3::Zero(), sff = Vec3::Zero();
-  int n = 0;
-  for (int i = 0; i < imu_count_; ++i) {
-    const ImuSample& s = imu_[(imu_head_ + i) % kImuCapacity];
-    if (s.t_ns < t0 || s.t_ns > t_init) continue;
-    sw += s.gyro_rad_s;
-    sf += s.accel_m_s2;
-    sww += s.gyro_rad_s.cwiseProduct(s.gyro_rad_s);
-    sff += s.accel_m_s2.cwiseProduct(s.accel_m_s2);
-    ++n;
+  const StandstillResult st = det_.test(t_init);
+  r.gyro_std = st.gyro_std;
+  r.accel_std = st.accel_std;
+  r.max_disparity_px = st.max_disparity_px;
+  switch (st.status) {
+    case StandstillStatus::kNotEnoughData: r.status = StaticInitStatus::kNotEnoughData; return r;
+    case StandstillStatus::kImuMoving: r.status = StaticInitStatus::kImuMoving; return r;
+    case StandstillStatus::kImageMoving: r.status = StaticInitStatus::kImageMoving; return r;
+    case StandstillStatus::kStill: break;
   }
-  int frames = 0;
-  for (int i = 0; i < frame_count_; ++i) {
-    const int k = (frame_head_ + i) % kFrameCapacity;
-    if (frame_t_[k] < t0 || frame_t_[k] > t_init) continue;
-    r.max_disparity_px = std::max(r.max_disparity_px, frame_disp_[k]);
-    ++frames;
-  }
-  if (n < 10 || frames < cfg_.min_frames) return r;
-  const double inv = 1.0 / n;
-  const Vec3 w_mean = sw * inv, f_mean = sf * inv;
-  r.gyro_std = (sww * inv - w_mean.cwiseProduct(w_mean)).cwiseMax(0.0).cwiseSqrt();
-  r.accel_std = (sff * inv - f_mean.cwiseProduct(f_mean)).cwiseMax(0.0).cwiseSqrt();
-  if (r.gyro_std.maxCoeff() > cfg_.max_gyro_std_rad_s || r.accel_std.maxCoeff() > cfg_.max_accel_std_m_s2) {
-    r.status = StaticInitStatus::kImuMoving;
-    return r;
-  }
-  if (r.max_disparity_px > cfg_.max_disparity_px) {
-    r.status = StaticInitStatus::kImageMoving;
-    return r;
-  }
+  const Vec3& w_mean = st.gyro_mean;
+  const Vec3& f_mean = st.accel_mean;
   if (std::abs(f_mean.norm() - gravity_m_s2) > 0.1 * gravity_m_s2) {
     r.status = StaticInitStatus::kBadGravity;
     return r;

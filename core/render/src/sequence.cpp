@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <initializer_list>
 #include <mutex>
 #include <thread>
 
@@ -55,50 +56,54 @@ bool write_text(const fs::path& path, const std::string& text, std::string* erro
   return true;
 }
 
+/// A YAML flow list "[a, b, ...]" of shortest round-trip decimals.
+void put_list(std::string* s, std::initializer_list<double> xs) {
+  *s += '[';
+  const char* sep = "";
+  for (const double x : xs) {
+    *s += sep;
+    put(s, x);
+    sep = ", ";
+  }
+  *s += ']';
+}
+
+/// The sensor.yaml T_BS block (4x4, row major, rows aligned under the first) of the transform (R, p).
+void put_t_bs(std::string* s, const Mat3& R, const Vec3& p) {
+  *s += "T_BS:\n  cols: 4\n  rows: 4\n  data: [";
+  for (int r = 0; r < 4; ++r) {
+    for (int k = 0; k < 4; ++k) {
+      put(s, r == 3 ? (k == 3 ? 1.0 : 0.0) : (k < 3 ? R(r, k) : p[r]));
+      if (k < 3) *s += ", ";
+    }
+    *s += r < 3 ? ",\n         " : "]\n";
+  }
+}
+
 std::string camera_yaml(const Camera& c) {
   std::string s = "%YAML:1.0\n# General sensor definitions.\nsensor_type: camera\n";
   s += "comment: PLV rendered cam0 (EuRoC VI-Sensor cam0 model, MT9M034)\n\n";
-  s += "# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [";
-  for (int r = 0; r < 4; ++r) {
-    for (int k = 0; k < 4; ++k) {
-      const double v = r == 3 ? (k == 3 ? 1.0 : 0.0) : (k < 3 ? c.R_I_C(r, k) : c.p_C_in_I[r]);
-      put(&s, v);
-      if (k < 3) s += ", ";
-    }
-    s += r < 3 ? ",\n         " : "]\n\n";
-  }
-  s += "# Camera specific definitions.\nrate_hz: ";
+  s += "# Sensor extrinsics wrt. the body-frame.\n";
+  put_t_bs(&s, c.R_I_C, c.p_C_in_I);
+  s += "\n# Camera specific definitions.\nrate_hz: ";
   put(&s, c.rate_hz);
   s += "\nresolution: [" + std::to_string(c.width) + ", " + std::to_string(c.height) + "]\n";
-  s += "camera_model: pinhole\nintrinsics: [";
-  put(&s, c.fx);
-  s += ", ";
-  put(&s, c.fy);
-  s += ", ";
-  put(&s, c.cx);
-  s += ", ";
-  put(&s, c.cy);
-  s += "] #fu, fv, cu, cv\ndistortion_model: radial-tangential\ndistortion_coefficients: [";
-  put(&s, c.k1);
-  s += ", ";
-  put(&s, c.k2);
-  s += ", ";
-  put(&s, c.p1);
-  s += ", ";
-  put(&s, c.p2);
-  s += "]\n\n";
+  s += "camera_model: pinhole\nintrinsics: ";
+  put_list(&s, {c.fx, c.fy, c.cx, c.cy});
+  s += " #fu, fv, cu, cv\ndistortion_model: radial-tangential\ndistortion_coefficients: ";
+  put_list(&s, {c.k1, c.k2, c.p1, c.p2});
+  s += "\n\n";
   return s;
 }
 
-const char* kIdentityT =
-    "T_BS:\n  cols: 4\n  rows: 4\n  data: [1.0, 0.0, 0.0, 0.0,\n         0.0, 1.0, 0.0, 0.0,\n"
-    "         0.0, 0.0, 1.0, 0.0,\n         0.0, 0.0, 0.0, 1.0]\n";
+/// T_BS = identity: the IMU and the ground truth are the body frame.
+void put_identity_t_bs(std::string* s) { put_t_bs(s, Mat3::Identity(), Vec3::Zero()); }
 
 std::string imu_yaml(const SequenceConfig& c) {
   std::string s = "%YAML:1.0\n#Default imu sensor yaml file\nsensor_type: imu\n";
   s += "comment: PLV rendered IMU (EuRoC VI-Sensor IMU model, ADIS16448)\n\n";
   s += "# Sensor extrinsics wrt. the body-frame.\n";
-  s += kIdentityT;
+  put_identity_t_bs(&s);
   s += "rate_hz: ";
   put(&s, c.imu_rate_hz);
   s += "\n\n# inertial sensor noise model parameters (static)\n";
@@ -118,7 +123,7 @@ std::string groundtruth_yaml() {
   std::string s = "# General sensor definitions.\nsensor_type: visual-inertial\n";
   s += "comment: Exact ground truth of the PLV rendered sequence (the simulated IMU's true state).\n\n";
   s += "# Sensor extrinsics wrt. the body-frame.\n";
-  s += kIdentityT;
+  put_identity_t_bs(&s);
   return s;
 }
 

@@ -1,10 +1,8 @@
 #pragma once
 // Filter initialization (docs/replay.md, "Initialization").
 //
-// Static: the platform stands still for a window of W seconds. Standstill = the IMU's sample spread
-// (per-axis standard deviation of gyro and accel, which still sees rotor vibration on a landed MAV) is
-// below its bounds AND the image disparity (median pixel motion of point tracks between consecutive
-// frames) stays below its bound over the window. Then, with the window means w_mean and f_mean:
+// Static: the platform stands still for a window of W seconds (StandstillDetector, standstill.hpp: IMU
+// sample spread and image disparity under their bounds). Then, with the window means w_mean and f_mean:
 //   gravity alignment: R_G_I is the smallest rotation that takes f_mean / |f_mean| to +z of G (at rest
 //   the specific force is -g, i.e. points up); yaw is unobservable and set by that choice;
 //   gyro bias: b_g = w_mean (Earth rate, 7e-5 rad/s, is below the sensor's noise);
@@ -14,20 +12,16 @@
 // From ground truth (evaluation only): the full state at the first frame and a small P0.
 //
 // Eigen only, fixed capacity, no heap.
-#include <array>
 #include <cstdint>
 
 #include "plv/estimator/imu.hpp"
 #include "plv/estimator/state.hpp"
+#include "plv/init/standstill.hpp"
 
 namespace plv::init {
 
 struct StaticInitConfig {
-  double window_s = 1.0;             ///< standstill window W
-  double max_gyro_std_rad_s = 0.15;  ///< per-axis sample spread bound (rotor vibration passes)
-  double max_accel_std_m_s2 = 2.0;   ///< per-axis sample spread bound
-  double max_disparity_px = 1.0;     ///< median track motion between consecutive frames
-  int min_frames = 5;                ///< frames with a disparity inside the window
+  StandstillConfig standstill;       ///< window W and the standstill bounds
   double sigma_tilt_rad = 0.02;      ///< P0: roll / pitch (accel bias and vibration)
   double sigma_yaw_rad = 0.01;       ///< P0: yaw (a gauge; small)
   double sigma_velocity_m_s = 0.02;  ///< P0
@@ -56,25 +50,18 @@ struct StaticInitResult {
 
 class StaticInitializer {
  public:
-  static constexpr int kImuCapacity = 2048;  ///< > W x rate (1 s x 200 Hz); older samples are forgotten
-  static constexpr int kFrameCapacity = 256;
+  explicit StaticInitializer(const StaticInitConfig& cfg = {}) : cfg_(cfg), det_(cfg.standstill) {}
 
-  explicit StaticInitializer(const StaticInitConfig& cfg = {}) : cfg_(cfg) {}
-
-  void add_imu(const ImuSample& s);
+  void add_imu(const ImuSample& s) { det_.add_imu(s); }
   /// One frame's disparity (median pixel motion of its tracks from the previous frame).
-  void add_frame(TimeNs t_ns, double disparity_px);
+  void add_frame(TimeNs t_ns, double disparity_px) { det_.add_frame(t_ns, disparity_px); }
 
   /// Try to initialize at t_init (usually the newest frame; the window is [t_init - W, t_init]).
   StaticInitResult try_initialize(TimeNs t_init, double gravity_m_s2 = 9.81) const;
 
  private:
   StaticInitConfig cfg_;
-  std::array<ImuSample, kImuCapacity> imu_{};
-  int imu_head_ = 0, imu_count_ = 0;
-  std::array<TimeNs, kFrameCapacity> frame_t_{};
-  std::array<double, kFrameCapacity> frame_disp_{};
-  int frame_head_ = 0, frame_count_ = 0;
+  StandstillDetector det_;
 };
 
 /// P0 for a start from the ground truth: diagonal with these sigmas in [th, v, p, b_g, b_a].
