@@ -2,8 +2,10 @@
 //   MH_05 (in flight, ground-truth start, PLV-IEKF): SE3-aligned ATE RMSE under 0.13 m over the 20 s
 //     clip (measured 0.07-0.09 m over the sensitivity neighbourhood of docs/replay.md, 0.18 m with the
 //     datasheet bias walks; dead reckoning or a broken update drifts by metres);
-//   V1_01 (standstill, static initialization): initialization succeeds and the estimate drifts at most
-//     2 cm from its start against the ground truth;
+//   V1_01 (standstill, static initialization): initialization succeeds, the filter runs with zero-velocity
+//     updates and the estimate drifts at most 2 cm from its start against the ground truth; started from
+//     the ground truth instead it stays within 5 cm (0.56 m without zero-velocity updates);
+//   MH_05 starts in flight: no zero-velocity update;
 //   two fast replays give bit-identical trajectories.
 // Skips when ../shared/data/euroc is absent, and the long runs skip in unoptimised, sanitizer and
 // emulator builds (they are accuracy checks of the algorithm, not of the platform).
@@ -48,6 +50,8 @@ TEST(Replay, Mh05PlvIekfAccuracy) {
   EXPECT_GT(m.path_length_m, 15.0);
   EXPECT_LT(m.ate_se3.position_rmse_m, 0.13);
   EXPECT_LT(m.ate_se3.rotation_rmse_deg, 1.5);
+  EXPECT_EQ(r.zupt_still_frames, 0u);
+  EXPECT_EQ(r.zupt_applied, 0u);
 }
 
 TEST(Replay, V101StaticInitDrift) {
@@ -63,6 +67,24 @@ TEST(Replay, V101StaticInitDrift) {
   const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
   ASSERT_GT(m.pairs, 70);
   EXPECT_LE(m.drift_max_m, 0.02);
+  EXPECT_GT(r.zupt_applied, 50u);  // the filter runs through the standstill
+  EXPECT_LT(r.frames_static_hold, 30u);
+}
+
+TEST(Replay, V101ZeroVelocityUpdatesFromGroundTruthStart) {
+  if (kSlowBuild) GTEST_SKIP() << "95-frame replay skipped in unoptimised / sanitizer / emulator builds";
+  plv::drivers::euroc::EurocSequence seq;
+  if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  plv::replay::ReplayOptions opt;
+  opt.variant = "plv-iekf";
+  opt.init = plv::replay::InitMode::kGroundTruth;  // the filter from the first frame, at rest throughout
+  const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.est.size(), seq.images.size());
+  EXPECT_GT(r.zupt_applied, 50u);
+  const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
+  ASSERT_GT(m.pairs, 70);
+  EXPECT_LE(m.drift_max_m, 0.05);
 }
 
 TEST(Replay, FastReplayIsBitIdentical) {
