@@ -1,7 +1,8 @@
 // The threaded runtime (platform::Pipeline: IMU, camera, front-end and estimator threads over rings)
 // driving the real VIO engine on the MH_05 clip gives the same trajectory as the single-threaded replay
 // (platform::run_sequential, what plv_replay runs), to the bit, and the estimator thread allocates
-// nothing after start-up (counted on that thread with plv::alloc_counter).
+// nothing after start-up (counted on that thread with plv::alloc_counter). The same on the V1_01 clip
+// with static initialization, where the estimator runs the standstill detector and zero-velocity updates.
 // Fast mode with backpressure (deterministic); skips when ../shared/data/euroc is absent and runs a
 // shorter clip in unoptimised / sanitizer / emulator builds.
 #include <gtest/gtest.h>
@@ -32,14 +33,15 @@ struct Threaded {
   long estimator_allocations = -1;
 };
 
-Threaded run_threaded(const plv::drivers::euroc::EurocSequence& seq, int frames, bool fixed_rate) {
+Threaded run_threaded(const plv::drivers::euroc::EurocSequence& seq, int frames, bool fixed_rate,
+                      plv::replay::InitMode init = plv::replay::InitMode::kGroundTruth) {
   plv::drivers::euroc::ReplayPacer pacer(false);
   plv::drivers::euroc::EurocImuSource imu_src(seq, &pacer, 0);
   plv::drivers::euroc::EurocCameraSource cam_src(seq, &pacer, 0);
   const std::size_t total = plv::replay::replay_frames(seq, frames);
   plv::replay::LimitedCamera camera(cam_src, total, 0);
   plv::replay::ReplayImu imu(imu_src, 0, plv::replay::last_frame_stamp(seq, total));
-  auto engine = plv::replay::make_vio_engine(seq, "plv-iekf", plv::replay::InitMode::kGroundTruth, total);
+  auto engine = plv::replay::make_vio_engine(seq, "plv-iekf", init, total);
   plv::replay::AllocCountingEngine counting(*engine);
   plv::platform::PipelineConfig cfg;
   cfg.backpressure = true;
@@ -93,6 +95,36 @@ TEST(VioPipeline, ThreadedEqualsSequentialToTheBitAndEstimatorDoesNotAllocate) {
   // The filter did work (it is not a trivially equal standstill).
   EXPECT_GE(seq_r.updates, static_cast<std::uint64_t>(kFrames / 3));  // 5 of 12 frames, 71 of 80
   EXPECT_GT((seq_r.est.back().p_I_in_W - seq_r.est.front().p_I_in_W).norm(), kFrames >= 40 ? 0.5 : 0.05);
+}
+
+TEST(VioPipeline, StaticStartWithZeroVelocityUpdatesThreadedEqualsSequential) {
+  const std::string dir = std::string(PLV_EUROC_DIR) + "/V1_01_easy_clip";
+  if (!std::ifstream(dir + "/mav0/cam0/data.csv")) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  plv::drivers::euroc::EurocSequence seq;
+  std::string err;
+  ASSERT_TRUE(seq.load(dir, &err)) << err;
+  // Static initialization needs the 1 s window (21 frames); then a few frames with ZUPTs at least.
+  const int frames = kFrames >= 40 ? 0 : 26;
+  plv::replay::ReplayOptions opt;
+  opt.variant = "plv-iekf";
+  opt.init = plv::replay::InitMode::kStatic;
+  opt.max_frames = frames;
+  const plv::replay::ReplayResult seq_r = plv::replay::run_replay(seq, opt);
+  ASSERT_TRUE(seq_r.ok) << seq_r.message;
+  ASSERT_GT(seq_r.zupt_applied, 3u);
+  const Threaded thr = run_threaded(seq, frames, true, plv::replay::InitMode::kStatic);
+  ASSERT_TRUE(thr.result.ok) << thr.result.message;
+  ASSERT_EQ(thr.result.est.size(), seq_r.est.size());
+  for (std::size_t i = 0; i < seq_r.est.size(); ++i) {
+    const auto& a = seq_r.est[i];
+    const auto& b = thr.result.est[i];
+    ASSERT_EQ(a.t_ns, b.t_ns) << i;
+    ASSERT_EQ(std::memcmp(a.R_W_I.data(), b.R_W_I.data(), sizeof(double) * 9), 0) << "rotation differs at " << i;
+    ASSERT_EQ(std::memcmp(a.p_I_in_W.data(), b.p_I_in_W.data(), sizeof(double) * 3), 0) << "position differs at " << i;
+  }
+  EXPECT_EQ(thr.result.zupt_applied, seq_r.zupt_applied);
+  EXPECT_EQ(thr.result.zupt_still_frames, seq_r.zupt_still_frames);
+  EXPECT_EQ(thr.estimator_allocations, 0) << "estimator-thread heap allocations after start-up";
 }
 
 }  // namespace
