@@ -51,6 +51,25 @@ TEST(StaticInit, RecoversGravityDirectionAndGyroBias) {
   EXPECT_DOUBLE_EQ(r.P0(1, 0), 0.0);
 }
 
+TEST(StaticInit, AlignsGravityInEveryAttitudeIncludingUpsideDown) {
+  // Level, tilted, on its side, nearly and exactly upside down (the antiparallel case of the
+  // two-vector rotation): R_G_I must be a rotation taking the measured up direction to G's z.
+  for (const Vec3& rv : {Vec3(0, 0, 0), Vec3(0.3, -0.2, 1.0), Vec3(M_PI / 2, 0, 0), Vec3(M_PI - 1e-6, 0, 0.2),
+                         Vec3(M_PI, 0, 0), Vec3(0, M_PI, 0)}) {
+    StaticInitializer init;
+    Standstill s;
+    s.R_G_I = so3::Exp(rv);
+    feed(init, s, 1.5, 0.2);
+    const StaticInitResult r = init.try_initialize(s_to_ns(1.5));
+    ASSERT_EQ(r.status, StaticInitStatus::kOk) << to_string(r.status);
+    const Mat3& R = r.x0.R_G_I;
+    EXPECT_LT((R.transpose() * R - Mat3::Identity()).norm(), 1e-9) << rv.transpose();
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-9) << rv.transpose();
+    const Vec3 up_true = s.R_G_I.transpose() * Vec3::UnitZ();
+    EXPECT_LT(std::acos(std::min(1.0, (R.transpose() * Vec3::UnitZ()).dot(up_true))), 2e-3) << rv.transpose();
+  }
+}
+
 TEST(StaticInit, RefusesMotionAndMissingData) {
   {
     StaticInitializer init;

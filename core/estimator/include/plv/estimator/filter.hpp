@@ -25,6 +25,7 @@
 #include "plv/estimator/msckf_update.hpp"
 #include "plv/estimator/point_tracks.hpp"
 #include "plv/estimator/stats.hpp"
+#include "plv/estimator/zupt_update.hpp"
 
 namespace plv {
 
@@ -114,6 +115,14 @@ class Filter {
   /// Process one camera frame with point and line observations (lines are used when
   /// config().use_lines; their VPs when config().use_vps).
   FrameReport add_frame(TimeNs t, const PointObservation* obs, int count, const LineObservation* lines, int line_count);
+
+  /// Zero-velocity update (zupt_model.hpp, docs/estimator.md "Zero-velocity update") at the filter's
+  /// state time: the caller's standstill detector says the platform is at rest. Call propagate_to(t)
+  /// first to apply it at time t (add_frame(t, ...) may follow). Gated with the chi-square test at
+  /// config().chi2_probability; every outcome is counted (zupt_stats()).
+  ZuptResult zero_velocity_update(const ZuptMeasurement& z);
+
+  const ZuptStats& zupt_stats() const { return zupt_stats_; }
 
  private:
   using PMap = typename linalg::Buffer<kDim, kDim>::MapT;
@@ -293,6 +302,8 @@ class Filter {
   linalg::GemmWorkspace ws_;
   Update update_;
   FilterStats stats_;
+  ZuptUpdate<kDim> zupt_{cfg_.chi2_probability};  // after cfg_ (declaration order)
+  ZuptStats zupt_stats_;
 };
 
 // ---- Out-of-class members: the frame-processing path (and through it the MSCKF update) is
@@ -534,6 +545,18 @@ void Filter<N, MaxTracks, MaxLineTracks>::augment(TimeNs t) {
   ++num_clones_;
   newest_clone_t_ = t;
   new_slot_ = s;
+}
+
+template <int N, int MaxTracks, int MaxLineTracks>
+ZuptResult Filter<N, MaxTracks, MaxLineTracks>::zero_velocity_update(const ZuptMeasurement& z) {
+  ZuptResult res;
+  if (initialized_) {
+    flush_cross_covariance();
+    res = zupt_.update(cfg_.error_form, x_, P(), ws_, z, dx_);
+    if (res.status == ZuptStatus::kApplied) retract(dx_);
+  }
+  zupt_stats_.count(res.status);
+  return res;
 }
 
 extern template class Filter<20>;
