@@ -227,7 +227,8 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   // front end's frame in progress and the recorder's backlog take longer.
   EXPECT_LT(run_s, kSlowBuild ? 15.0 : 3.5);
 
-  // At rest: the standstill estimate (held, the filter waits for motion), at the origin, gravity-aligned.
+  // At rest: the initializer's window frames at the standstill estimate (the origin), then the
+  // filter at rest with zero-velocity updates: within millimetres of the origin.
   const plv::eval::Trajectory& live = sys->engine().trajectory();
   const plv::replay::EngineCounters c = sys->engine().counters();
   if (kSlowBuild && live.empty()) {  // the frames processed by the stop cover less than the 1 s window
@@ -235,9 +236,19 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
     return;
   }
   ASSERT_GT(live.size(), 0u) << "static initialization did not succeed: " << c.init_reason;
-  EXPECT_EQ(c.frames_static_hold, live.size());
+  ASSERT_LE(c.frames_static_hold, live.size());
+  EXPECT_GT(c.frames_static_hold, 0u);
   expect_finite(live, "trajectory");
-  for (const auto& p : live) EXPECT_EQ(p.p_I_in_W.norm(), 0.0);
+  for (std::size_t k = 0; k < live.size(); ++k) {
+    if (k < c.frames_static_hold) {
+      EXPECT_EQ(live[k].p_I_in_W.norm(), 0.0) << k;
+    } else {
+      EXPECT_LT(live[k].p_I_in_W.norm(), 0.01) << k;  // measured: <= 1.1 mm over 2.5 s
+    }
+  }
+  if (live.size() > c.frames_static_hold + 5) {
+    EXPECT_GT(c.zupt_applied, 0u);
+  }
   EXPECT_GT(sys->poses_streamed(), 0u);
 
   if (!recording_complete(sys->record())) return;
