@@ -4,6 +4,7 @@
 // with a mismatched endpoint or a wrong vanishing point, and accepts the clean track.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <random>
 #include <tuple>
@@ -65,20 +66,17 @@ struct LineSetup {
   }
 };
 
-class LineUpdateForms : public ::testing::TestWithParam<std::tuple<ErrorForm, LineErrorForm>> {};
+/// The projected rows H_o, r_o of a reference.
+struct ProjectedRows {
+  Eigen::MatrixXd Ho;
+  Eigen::VectorXd ro;
+  bool ok = false;
+};
 
-TEST_P(LineUpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
-  const auto [form, line_form] = GetParam();
-  LineSetup su(form, line_form);
-  auto up = std::make_unique<Update>(su.cfg);
-  up->begin();
-  const auto res = up->add_line_track(form, line_form, su.track, su.clones, su.P.m(), true);
-  ASSERT_EQ(res.status, Update::TrackStatus::kUsed) << to_string(res.geometry);
-  EXPECT_EQ(res.vp_rows, 2 * 4);
-  EXPECT_EQ(res.rows, 2 * 7 + 2 * 4 - 4);
-
-  // Reference: triangulate as the update does (VPs weighted by their own sigma), stack the whitened
-  // rows, and project onto the left null space of the line block with a full Householder QR.
+/// Reference for the update's projected rows: triangulate as the update does (VPs weighted by
+/// their own sigma), stack the whitened rows, and project onto the left null space of the line
+/// block with a full Householder QR. (A failed ASSERT returns early with ok == false.)
+void reference_rows(const LineSetup& su, ErrorForm form, LineErrorForm line_form, ProjectedRows& ref) {
   const std::vector<int> slots = su.slots();
   std::vector<LineView> views;
   for (const int s : slots) {
@@ -92,7 +90,8 @@ TEST_P(LineUpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
   opt.max_distance_m = su.cfg.max_depth_m;
   OrthonormalLine o;
   ASSERT_EQ(triangulate_line(views.data(), static_cast<int>(views.size()), opt, o), LineTriangulationStatus::kOk);
-  const int m = 2 * 7 + 2 * 4;
+  int m = 0;
+  for (const LineView& v : views) m += v.has_vp ? 4 : 2;
   Eigen::MatrixXd Hl(m, 4), Hx = Eigen::MatrixXd::Zero(m, 6 * N);
   Eigen::VectorXd r(m);
   int row = 0;
@@ -117,8 +116,28 @@ TEST_P(LineUpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
   const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(m, m);
   const Eigen::MatrixXd A = Q.rightCols(m - 4);  // orthonormal, A^T Hl = 0
   ASSERT_LT((A.transpose() * Hl).norm(), 1e-9 * Hl.norm());
-  const Eigen::MatrixXd Ho = A.transpose() * Hx;
-  const Eigen::VectorXd ro = A.transpose() * r;
+  ref.Ho = A.transpose() * Hx;
+  ref.ro = A.transpose() * r;
+  ref.ok = true;
+}
+
+class LineUpdateForms : public ::testing::TestWithParam<std::tuple<ErrorForm, LineErrorForm>> {};
+
+TEST_P(LineUpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
+  const auto [form, line_form] = GetParam();
+  LineSetup su(form, line_form);
+  auto up = std::make_unique<Update>(su.cfg);
+  up->begin();
+  const auto res = up->add_line_track(form, line_form, su.track, su.clones, su.P.m(), true);
+  ASSERT_EQ(res.status, Update::TrackStatus::kUsed) << to_string(res.geometry);
+  EXPECT_EQ(res.vp_rows, 2 * 4);
+  EXPECT_EQ(res.rows, 2 * 7 + 2 * 4 - 4);
+
+  ProjectedRows ref;
+  reference_rows(su, form, line_form, ref);
+  ASSERT_TRUE(ref.ok);
+  const Eigen::MatrixXd& Ho = ref.Ho;
+  const Eigen::VectorXd& ro = ref.ro;
   const Eigen::MatrixXd lam_ref = Ho.transpose() * Ho;
   const Eigen::VectorXd eta_ref = Ho.transpose() * ro;
   EXPECT_LT((Eigen::MatrixXd(up->normal_matrix()) - lam_ref).norm(), 1e-9 * lam_ref.norm());
@@ -144,6 +163,23 @@ TEST_P(LineUpdateForms, GateRejectsAMismatchedEndpointAndAWrongVanishingPoint) {
     } else {
       EXPECT_EQ(res.status, Update::TrackStatus::kChi2) << "case " << which;
       EXPECT_EQ(Eigen::MatrixXd(up->normal_matrix()).norm(), 0.0) << "nothing accumulated";
+    }
+    // The gate statistic against r_o^T (H_o P H_o^T + I)^-1 r_o formed explicitly.
+    ProjectedRows ref;
+    reference_rows(su, form, line_form, ref);
+    ASSERT_TRUE(ref.ok);
+    const Eigen::MatrixXd Pc = su.P.m().block(idx::clone(0), idx::clone(0), 6 * N, 6 * N);
+    const Eigen::MatrixXd S =
+        ref.Ho * Pc * ref.Ho.transpose() + Eigen::MatrixXd::Identity(ref.Ho.rows(), ref.Ho.rows());
+    const double gamma_ref = ref.ro.dot(S.llt().solve(ref.ro));
+    if (res.gate_full) {
+      EXPECT_NEAR(res.gamma, gamma_ref, 1e-9 * gamma_ref) << "case " << which;
+    } else {
+      EXPECT_NEAR(res.gamma, ref.ro.squaredNorm(), 1e-9 * gamma_ref) << "case " << which;
+      EXPECT_LE(gamma_ref, res.gamma * (1.0 + 1e-12)) << "case " << which;
+    }
+    if (which != 0) {
+      EXPECT_TRUE(res.gate_full) << "case " << which;
     }
   }
 }

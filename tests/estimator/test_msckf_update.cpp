@@ -2,6 +2,7 @@
 // of the stacked rows, in both error forms; the gate rejects an outlier track.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <random>
 
 #include "plv/estimator/msckf_update.hpp"
@@ -38,19 +39,16 @@ struct TrackSetup {
   }
 };
 
-class UpdateForms : public ::testing::TestWithParam<ErrorForm> {};
+/// The projected rows H_o, r_o of a reference.
+struct ProjectedRows {
+  Eigen::MatrixXd Ho;
+  Eigen::VectorXd ro;
+  bool ok = false;
+};
 
-TEST_P(UpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
-  const ErrorForm form = GetParam();
-  TrackSetup su(form);
-  auto up = std::make_unique<MsckfUpdate<N, kDim>>(su.cfg);
-  linalg::GemmWorkspace ws;
-  up->begin();
-  const auto res = up->add_track(form, su.track, su.clones, su.P.m(), ws);
-  ASSERT_EQ(res.status, (MsckfUpdate<N, kDim>::TrackStatus::kUsed));
-  EXPECT_EQ(res.rows, 2 * 7 - 3);
-
-  // Reference: triangulate the same way, stack the rows, project with Householder reflections.
+/// Reference: triangulate the same way, stack the rows, project with Householder reflections. (A
+/// failed ASSERT returns early with ok == false.)
+void reference_rows(const TrackSetup& su, ErrorForm form, ProjectedRows& ref) {
   std::vector<TriangulationView> views;
   std::vector<int> slots;
   for (int s = 0; s < N; ++s)
@@ -59,7 +57,7 @@ TEST_P(UpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
       slots.push_back(s);
     }
   TriangulationOptions opt;
-  opt.max_rms_residual = 8.0 * su.cfg.pixel_sigma_norm;
+  opt.max_rms_residual = su.cfg.max_reprojection_norm * su.cfg.pixel_sigma_norm;
   Vec3 p;
   ASSERT_EQ(triangulate_point(views.data(), static_cast<int>(views.size()), opt, p), TriangulationStatus::kOk);
   const int n = static_cast<int>(views.size()), m = 2 * n;
@@ -76,8 +74,28 @@ TEST_P(UpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
     Hf.block<2, 3>(2 * i, 0) = w * Hfi;
   }
   ASSERT_TRUE(nullspace_project(Hf.data(), Hx.data(), 6 * N, r.data(), m, m));
-  const Eigen::MatrixXd Ho = Hx.bottomRows(m - 3);
-  const Eigen::VectorXd ro = r.tail(m - 3);
+  ref.Ho = Hx.bottomRows(m - 3);
+  ref.ro = r.tail(m - 3);
+  ref.ok = true;
+}
+
+class UpdateForms : public ::testing::TestWithParam<ErrorForm> {};
+
+TEST_P(UpdateForms, AccumulationEqualsExplicitHouseholderProjection) {
+  const ErrorForm form = GetParam();
+  TrackSetup su(form);
+  auto up = std::make_unique<MsckfUpdate<N, kDim>>(su.cfg);
+  linalg::GemmWorkspace ws;
+  up->begin();
+  const auto res = up->add_track(form, su.track, su.clones, su.P.m(), ws);
+  ASSERT_EQ(res.status, (MsckfUpdate<N, kDim>::TrackStatus::kUsed));
+  EXPECT_EQ(res.rows, 2 * 7 - 3);
+
+  ProjectedRows ref;
+  reference_rows(su, form, ref);
+  ASSERT_TRUE(ref.ok);
+  const Eigen::MatrixXd& Ho = ref.Ho;
+  const Eigen::VectorXd& ro = ref.ro;
   const Eigen::MatrixXd lam_ref = Ho.transpose() * Ho;
   const Eigen::VectorXd eta_ref = Ho.transpose() * ro;
   EXPECT_LT((Eigen::MatrixXd(up->normal_matrix()) - lam_ref).norm(), 1e-9 * lam_ref.norm());
@@ -96,6 +114,15 @@ TEST_P(UpdateForms, GateRejectsAnOutlierTrack) {
   const auto res = up->add_track(form, su.track, su.clones, su.P.m(), ws);
   EXPECT_EQ(res.status, (MsckfUpdate<N, kDim>::TrackStatus::kChi2));
   EXPECT_EQ(Eigen::MatrixXd(up->normal_matrix()).norm(), 0.0);  // nothing accumulated
+  // The gate statistic against r_o^T (H_o P H_o^T + I)^-1 r_o formed explicitly.
+  ProjectedRows ref;
+  reference_rows(su, form, ref);
+  ASSERT_TRUE(ref.ok);
+  const Eigen::MatrixXd S = ref.Ho * su.P.m().block<6 * N, 6 * N>(idx::clone(0), idx::clone(0)) * ref.Ho.transpose() +
+                            Eigen::MatrixXd::Identity(ref.Ho.rows(), ref.Ho.rows());
+  const double gamma_ref = ref.ro.dot(S.llt().solve(ref.ro));
+  ASSERT_TRUE(res.gate_full);
+  EXPECT_NEAR(res.gamma, gamma_ref, 1e-9 * gamma_ref);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothForms, UpdateForms, ::testing::Values(ErrorForm::kRightInvariant, ErrorForm::kStandard));

@@ -24,35 +24,85 @@ inline void sub1(double* __restrict y, const double* __restrict x, double f, int
   for (int i = 0; i < len; ++i) y[i] -= f * x[i];
 }
 
+/// Two target columns at once: ya[i] -= sum_k fa[k ld] x_k[i], yb[i] -= sum_k fb[k ld] x_k[i] over
+/// C source columns x_k = x0 + k ld (each source value is loaded once for both targets).
+template <int C>
+inline void subcx2(double* __restrict ya, double* __restrict yb, const double* __restrict x0, std::ptrdiff_t ld,
+                   const double* fa, const double* fb, int len) {
+  double a[C], b[C];
+  for (int k = 0; k < C; ++k) {
+    a[k] = fa[k * ld];
+    b[k] = fb[k * ld];
+  }
+  for (int i = 0; i < len; ++i) {
+    double sa = a[0] * x0[i], sb = b[0] * x0[i];
+    for (int k = 1; k < C; ++k) {
+      const double v = x0[k * ld + i];
+      sa += a[k] * v;
+      sb += b[k] * v;
+    }
+    ya[i] -= sa;
+    yb[i] -= sb;
+  }
+}
+
+/// Scales column j below its pivot after the pivot check; false if the pivot is not positive.
+inline bool finish_column(double* cj, int j, int rows) {
+  const double d = cj[j];
+  if (!(d > 0.0) || !std::isfinite(d)) return false;
+  const double l = std::sqrt(d);
+  cj[j] = l;
+  const double inv = 1.0 / l;
+  for (int i = j + 1; i < rows; ++i) cj[i] *= inv;
+  return true;
+}
+
+/// Column j of the left-looking factorisation alone: all earlier columns' contributions to its
+/// rows j..rows-1, four at a time, then the pivot.
+inline bool single_column(double* a, std::ptrdiff_t ld, int j, int rows) {
+  double* cj = a + j * ld;
+  const int len = rows - j;
+  int k = 0;
+  for (; k + 4 <= j; k += 4) {
+    const double* c0 = a + k * ld;
+    const double* c1 = c0 + ld;
+    const double* c2 = c1 + ld;
+    const double* c3 = c2 + ld;
+    sub4(cj + j, c0 + j, c1 + j, c2 + j, c3 + j, c0[j], c1[j], c2[j], c3[j], len);
+  }
+  for (; k < j; ++k) {
+    const double* ck = a + k * ld;
+    sub1(cj + j, ck + j, ck[j], len);
+  }
+  return finish_column(cj, j, rows);
+}
+
 }  // namespace
 
 bool cholesky_lower_bordered(double* a, std::ptrdiff_t ld, int n, int rows) {
-  // Left-looking (column j gets all earlier columns' contributions at once, four at a time, then
-  // is scaled): each pass over column j's tail is one load and one store per four multiply-adds,
-  // and the rows below n ride along, which applies L^-1 to the border.
-  for (int j = 0; j < n; ++j) {
-    double* cj = a + j * ld;
-    const int len = rows - j;
+  // Left-looking (a column gets all earlier columns' contributions at once, then is scaled), two
+  // columns j, j+1 at a time: each pass over the earlier columns' tails (rows j+1.., eight columns
+  // per pass) updates both, so a source value is loaded once per two targets and a target once
+  // per eight sources. Row j of column j (the pivot) is a separate dot product; column j+1 then
+  // takes column j's contribution. The rows below n ride along, which applies L^-1 to the border.
+  int j = 0;
+  for (; j + 2 <= n; j += 2) {
+    double* ca = a + j * ld;
+    double* cb = ca + ld;
+    const int r0 = j + 1;
+    const int len = rows - r0;
+    // The pivot row j of column j; then rows j+1.. of both columns. Row j of the earlier
+    // columns holds column j's multipliers, row j+1 column j+1's.
+    for (int k = 0; k < j; ++k) ca[j] -= a[k * ld + j] * a[k * ld + j];
     int k = 0;
-    for (; k + 4 <= j; k += 4) {
-      const double* c0 = a + k * ld;
-      const double* c1 = c0 + ld;
-      const double* c2 = c1 + ld;
-      const double* c3 = c2 + ld;
-      sub4(cj + j, c0 + j, c1 + j, c2 + j, c3 + j, c0[j], c1[j], c2[j], c3[j], len);
-    }
-    for (; k < j; ++k) {
-      const double* ck = a + k * ld;
-      sub1(cj + j, ck + j, ck[j], len);
-    }
-    const double d = cj[j];
-    if (!(d > 0.0) || !std::isfinite(d)) return false;
-    const double l = std::sqrt(d);
-    cj[j] = l;
-    const double inv = 1.0 / l;
-    for (int i = j + 1; i < rows; ++i) cj[i] *= inv;
+    for (; k + 8 <= j; k += 8) subcx2<8>(ca + r0, cb + r0, a + k * ld + r0, ld, a + k * ld + j, a + k * ld + r0, len);
+    for (; k + 4 <= j; k += 4) subcx2<4>(ca + r0, cb + r0, a + k * ld + r0, ld, a + k * ld + j, a + k * ld + r0, len);
+    for (; k < j; ++k) subcx2<1>(ca + r0, cb + r0, a + k * ld + r0, ld, a + k * ld + j, a + k * ld + r0, len);
+    if (!finish_column(ca, j, rows)) return false;
+    sub1(cb + r0, ca + r0, ca[r0], len);
+    if (!finish_column(cb, r0, rows)) return false;
   }
-  return true;
+  return j == n || single_column(a, ld, j, rows);
 }
 
 bool cholesky_lower(MatMap A) {

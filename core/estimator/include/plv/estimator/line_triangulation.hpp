@@ -149,21 +149,38 @@ inline double refine_line(const LineView* views, int n, const LineTriangulationO
     if (rot > 0.1) delta *= 0.1 / rot;
     OrthonormalLine cand = retract_line(LineErrorForm::kGlobal, o, delta);
     cand.phi = std::clamp(cand.phi, 1e-9, M_PI / 2.0);
-    // The candidate's normal equations come with its cost: an accepted step (the usual case) then
-    // needs one evaluation of the views, not two.
+    // A rejected or a converged step needs only the candidate's cost. When the Gauss-Newton model
+    // predicts that this step converges (decrease 2 delta^T J^T r - delta^T J^T J delta below the
+    // stopping test's 1e-10 cost, with a margin of 10, or a negligible step), evaluate the cost
+    // alone first and the normal equations only if the step is accepted without converging; otherwise
+    // the candidate's normal equations come with its cost (an accepted step, the usual case, then
+    // needs one evaluation of the views, not two). Either order takes the same steps.
+    const double predicted = delta.dot(2.0 * Jtr - JtJ * delta);
+    const bool tiny = delta.squaredNorm() < 1e-16;
     Mat4 cand_JtJ;
     Vec4 cand_Jtr;
     double cand_lsq = 0.0;
-    const double cand_cost = line_normal_equations(views, n, opt, cand, &cand_JtJ, &cand_Jtr, &cand_lsq);
+    double cand_cost = 0.0;
+    const bool cost_first = tiny || predicted < 1e-9 * cost;
+    if (cost_first) {
+      cand_cost = line_normal_equations(views, n, opt, cand, nullptr, nullptr, &cand_lsq);
+    } else {
+      cand_cost = line_normal_equations(views, n, opt, cand, &cand_JtJ, &cand_Jtr, &cand_lsq);
+    }
     if (cand_cost < cost) {
-      const bool converged = cost - cand_cost < 1e-10 * cost || delta.squaredNorm() < 1e-16;
+      const bool converged = cost - cand_cost < 1e-10 * cost || tiny;
       o = cand;
+      lambda = std::max(lambda / 3.0, 1e-12);
+      if (converged) {
+        cost = cand_cost;
+        lsq = cand_lsq;
+        break;
+      }
+      if (cost_first) cand_cost = line_normal_equations(views, n, opt, cand, &cand_JtJ, &cand_Jtr, &cand_lsq);
       cost = cand_cost;
       lsq = cand_lsq;
       JtJ = cand_JtJ;
       Jtr = cand_Jtr;
-      lambda = std::max(lambda / 3.0, 1e-12);
-      if (converged) break;
     } else {
       lambda *= 4.0;
     }

@@ -45,12 +45,18 @@ class MsckfUpdate {
     TrackStatus status = TrackStatus::kGeometry;
     TriangulationStatus geometry = TriangulationStatus::kOk;
     int rows = 0;
+    /// Gate statistic: gamma = r_o^T (H_o P H_o^T + I)^-1 r_o when the full gate ran (gate_full),
+    /// otherwise its upper bound |r_o|^2, which passed the threshold; 0 before the gate.
+    double gamma = 0.0;
+    bool gate_full = false;
   };
   struct LineTrackResult {
     TrackStatus status = TrackStatus::kGeometry;
     LineTriangulationStatus geometry = LineTriangulationStatus::kOk;
-    int rows = 0;     ///< projected rows (line and VP)
-    int vp_rows = 0;  ///< VP rows before projection
+    int rows = 0;        ///< projected rows (line and VP)
+    int vp_rows = 0;     ///< VP rows before projection
+    double gamma = 0.0;  ///< gate statistic, as TrackResult::gamma
+    bool gate_full = false;
   };
 
   explicit MsckfUpdate(const FilterConfig& cfg)
@@ -154,6 +160,8 @@ class MsckfUpdate {
     res.status = tr_res.status;
     if (res.status == TrackStatus::kGeometry) res.geometry = LineTriangulationStatus::kRankDeficient;
     res.rows = tr_res.rows;
+    res.gamma = tr_res.gamma;
+    res.gate_full = tr_res.gate_full;
     return res;
   }
 
@@ -186,9 +194,14 @@ class MsckfUpdate {
     // passes without forming the innovation covariance. Otherwise, with M = H_x P H_x^T + I,
     // gamma = r^T M^-1 r - (Q^T M^-1 r)^T (Q^T M^-1 Q)^-1 (Q^T M^-1 r) (gate_gamma).
     const double thresh = chi2_[mo];
-    if (ro2 > thresh && !(gate_gamma<K>(m, ng, P) <= thresh)) {
-      res.status = TrackStatus::kChi2;
-      return res;
+    res.gamma = ro2;
+    if (ro2 > thresh) {
+      res.gate_full = true;
+      res.gamma = gate_gamma<K>(m, ng, P);
+      if (!(res.gamma <= thresh)) {
+        res.status = TrackStatus::kChi2;
+        return res;
+      }
     }
 
     // Normal equations of the projected rows: H_o^T H_o = H_x^T H_x - B B^T, H_o^T r_o = H_x^T r - B Q^T r,
@@ -216,12 +229,9 @@ class MsckfUpdate {
         int b1 = b0 + 1;
         while (b1 < ng && grp_slot_[b1] == grp_slot_[b1 - 1] + 1) ++b1;
         const int len = 6 * (b1 - b0);
-        for (int j = 0; j < 6; ++j) {
-          double f[K];
-          for (int k = 0; k < K; ++k) f[k] = b_stk_(6 * a + j, k);
-          linalg::sub_outer<K>(lam + static_cast<std::ptrdiff_t>(ca + j) * kC + 6 * grp_slot_[b0],
-                               b_stk_.data() + 6 * b0, kC, f, len);
-        }
+        // Columns ca..ca+5 of Lambda take B_a's rows as multipliers (b_stk_ is column-major, kC rows).
+        linalg::sub_outer6<K>(lam + static_cast<std::ptrdiff_t>(ca) * kC + 6 * grp_slot_[b0], kC,
+                              b_stk_.data() + 6 * b0, kC, b_stk_.data() + 6 * a, kC, len);
         b0 = b1;
       }
     }
@@ -362,12 +372,22 @@ class MsckfUpdate {
     return ng;
   }
 
-  /// M(g, h) = H_g P(g, h) H_h^T into the gate matrix at the groups' rows.
+  /// M(g, h) = H_g P(g, h) H_h^T into the gate matrix at the groups' rows. A 4-row group is a line's
+  /// 2 rows and its VP's 2 rows (add_line_track), and the VP rows' position columns are zero
+  /// (vp_residual): they take only the rotation columns.
   template <int RG, int RH, typename Block>
   void gate_block(int g, int h, const Block& Pgh) {
-    const Mat<6, RH> T = Pgh * gh_[h].template topRows<RH>().transpose();
-    Eigen::Map<Mat<RG, RH>, Eigen::Unaligned, Eigen::OuterStride<kLd>>(st_.data() + grp_row_[h] * kLd + grp_row_[g]) =
-        gh_[g].template topRows<RG>() * T;
+    Mat<6, RH> T;
+    T.template leftCols<2>().noalias() = Pgh * gh_[h].template topRows<2>().transpose();
+    if constexpr (RH == 4) {
+      T.template rightCols<2>().noalias() = Pgh.template leftCols<3>() * gh_[h].template block<2, 3>(2, 0).transpose();
+    }
+    Eigen::Map<Mat<RG, RH>, Eigen::Unaligned, Eigen::OuterStride<kLd>> out(st_.data() + grp_row_[h] * kLd +
+                                                                           grp_row_[g]);
+    out.template topRows<2>().noalias() = gh_[g].template topRows<2>() * T;
+    if constexpr (RG == 4) {
+      out.template bottomRows<2>().noalias() = gh_[g].template block<2, 3>(2, 0) * T.template topRows<3>();
+    }
   }
 
   /// gamma = r^T M^-1 r - (Q^T M^-1 r)^T (Q^T M^-1 Q)^-1 (Q^T M^-1 r), M = H_x P H_x^T + I (m x m, from

@@ -24,20 +24,30 @@ inline Mat<2, 3> projection_jacobian(const Vec3& p_in_C) {
 /// error. Returns false when the point is not in front of the camera (depth <= 0).
 inline bool point_residual(ErrorForm form, const CameraClone& C, const Vec3& p_f_in_G, const Vec2& uv, Vec2& r,
                            Mat<2, 6>* H_clone = nullptr, Mat<2, 3>* H_f = nullptr) {
-  const Mat3 R_C_G = C.R_G_C.transpose();
-  const Vec3 p_f_in_C = R_C_G * (p_f_in_G - C.p_C_in_G);
-  if (!(p_f_in_C.z() > 0.0)) return false;
-  r = uv - p_f_in_C.head<2>() / p_f_in_C.z();
+  // p_f_in_C = R_G_C^T (p_f - p_C): component k is R_G_C's column k dotted with the offset.
+  const Mat3& R = C.R_G_C;
+  const Vec3 dp = p_f_in_G - C.p_C_in_G;
+  const double z = R.col(2).dot(dp);
+  if (!(z > 0.0)) return false;
+  const double iz = 1.0 / z;
+  const double u = R.col(0).dot(dp) * iz, v = R.col(1).dot(dp) * iz;
+  r = Vec2(uv.x() - u, uv.y() - v);
   if (H_clone != nullptr || H_f != nullptr) {
-    const Mat<2, 3> JR = projection_jacobian(p_f_in_C) * R_C_G;
+    // JR = projection_jacobian(p_f_in_C) R_G_C^T: its rows are (R col 0 - u R col 2) / z and
+    // (R col 1 - v R col 2) / z.
+    const Vec3 j0 = iz * (R.col(0) - u * R.col(2));
+    const Vec3 j1 = iz * (R.col(1) - v * R.col(2));
     if (H_clone != nullptr) {
       // Invariant: th enters through p_f x th (the clone position moves with the rotation error);
-      // standard: only the camera-to-point vector rotates.
-      const Vec3 lever = form == ErrorForm::kRightInvariant ? p_f_in_G : Vec3(p_f_in_G - C.p_C_in_G);
-      H_clone->leftCols<3>() = JR * so3::hat(lever);
-      H_clone->rightCols<3>() = -JR;
+      // standard: only the camera-to-point vector rotates. JR [lever]x has rows (JR_i x lever)^T.
+      const Vec3 lever = form == ErrorForm::kRightInvariant ? p_f_in_G : dp;
+      H_clone->row(0) << j0.cross(lever).transpose(), -j0.transpose();
+      H_clone->row(1) << j1.cross(lever).transpose(), -j1.transpose();
     }
-    if (H_f != nullptr) *H_f = JR;
+    if (H_f != nullptr) {
+      H_f->row(0) = j0.transpose();
+      H_f->row(1) = j1.transpose();
+    }
   }
   return true;
 }

@@ -27,6 +27,26 @@ inline void sub_outer(double* __restrict y, const double* __restrict b, int ldb,
   }
 }
 
+/// The same for six consecutive columns y_j = y + j ldy at once: y_j -= B f_j with f_j[k] =
+/// f[j + k ldf] (row j of a column-major K-column matrix); each row of B is loaded once for the six.
+template <int K>
+inline void sub_outer6(double* __restrict y, int ldy, const double* __restrict b, int ldb, const double* f, int ldf,
+                       int len) {
+  double w[6][K];
+  for (int j = 0; j < 6; ++j) {
+    for (int k = 0; k < K; ++k) w[j][k] = f[j + k * ldf];
+  }
+  for (int i = 0; i < len; ++i) {
+    double x[K];
+    for (int k = 0; k < K; ++k) x[k] = b[k * ldb + i];
+    for (int j = 0; j < 6; ++j) {
+      double s = w[j][0] * x[0];
+      for (int k = 1; k < K; ++k) s += w[j][k] * x[k];
+      y[j * ldy + i] -= s;
+    }
+  }
+}
+
 /// Solve L y = b in place (b overwritten by y), L lower triangular n x n.
 void solve_lower(const ConstMatMap& L, double* b);
 
