@@ -377,10 +377,17 @@ class MsckfUpdate {
   /// (vp_residual): they take only the rotation columns.
   template <int RG, int RH, typename Block>
   void gate_block(int g, int h, const Block& Pgh) {
+    // T = P(g, h) H_h^T, written out (fixed trip counts: inlined and unrolled); VP rows use P's
+    // first 3 columns only.
     Mat<6, RH> T;
-    T.template leftCols<2>().noalias() = Pgh * gh_[h].template topRows<2>().transpose();
-    if constexpr (RH == 4) {
-      T.template rightCols<2>().noalias() = Pgh.template leftCols<3>() * gh_[h].template block<2, 3>(2, 0).transpose();
+    const Mat<4, 6>& Hh = gh_[h];
+    for (int c = 0; c < RH; ++c) {
+      const int kc = c < 2 ? 6 : 3;
+      for (int i = 0; i < 6; ++i) {
+        double acc = Pgh(i, 0) * Hh(c, 0);
+        for (int k = 1; k < kc; ++k) acc += Pgh(i, k) * Hh(c, k);
+        T(i, c) = acc;
+      }
     }
     Eigen::Map<Mat<RG, RH>, Eigen::Unaligned, Eigen::OuterStride<kLd>> out(st_.data() + grp_row_[h] * kLd +
                                                                            grp_row_[g]);
