@@ -1,7 +1,7 @@
 plv_add_test(test_estimator_math SOURCES test_so3.cpp test_chi2.cpp test_dense_kernels.cpp LIBS plv::estimator)
 plv_add_test(test_estimator_models SOURCES test_point_model.cpp test_propagator.cpp test_triangulation.cpp test_msckf_update.cpp
              LIBS plv::estimator)
-plv_add_test(test_estimator_filter SOURCES test_filter.cpp LIBS plv::estimator)
+plv_add_test(test_estimator_filter SOURCES test_filter.cpp LIBS plv::filter)
 plv_add_test(test_estimator_no_alloc SOURCES test_no_alloc.cpp LIBS plv::filter plv::alloc_counter)
 plv_add_test(test_estimator_lines SOURCES test_line_model.cpp test_line_triangulation.cpp test_line_update.cpp
              LIBS plv::estimator)
