@@ -87,14 +87,7 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
           cam_pool_drops.fetch_add(1);  // read into scratch to keep the driver draining: no pool buffer free
           continue;
         }
-        platform::FrameInfo info;
-        info.index = idx;
-        info.width = m.width;
-        info.height = m.height;
-        info.stride = m.stride;
-        info.bytes = m.stride * m.height;
-        info.sequence = m.sequence;
-        info.stamp_ns = m.stamp_ns;
+        const platform::FrameInfo info = platform::frame_info(idx, m);
         if (pool->publish(info)) idx = -1;
       } else if (st == SourceStatus::kEnd || st == SourceStatus::kError) {
         cam_state.store(st == SourceStatus::kEnd ? 1 : 2);

@@ -199,14 +199,7 @@ class Pipeline {
         ++stats_.frames_dropped_pool;
         continue;
       }
-      FrameInfo info;
-      info.index = idx;
-      info.width = meta.width;
-      info.height = meta.height;
-      info.stride = meta.stride;
-      info.bytes = meta.stride * meta.height;
-      info.sequence = meta.sequence;
-      info.stamp_ns = meta.stamp_ns;
+      const FrameInfo info = frame_info(idx, meta);
       camera_ns_at(idx) = Clock::now();  // before publish: the pool's ring orders it
       pool_.publish(info);
       idx = -1;

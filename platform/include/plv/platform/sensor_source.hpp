@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "plv/platform/buffer_pool.hpp"
 #include "plv/platform/clock.hpp"
 
 namespace plv::platform {
@@ -63,6 +64,19 @@ struct ImageMeta {
   std::uint32_t stride = 0;    ///< bytes per row (>= width)
   std::uint64_t sequence = 0;  ///< source's frame counter (gaps reveal drops)
 };
+
+/// The pool's description of a frame a camera source wrote into pool buffer `index`.
+inline FrameInfo frame_info(std::int32_t index, const ImageMeta& m) {
+  FrameInfo info;
+  info.index = index;
+  info.width = m.width;
+  info.height = m.height;
+  info.stride = m.stride;
+  info.bytes = m.stride * m.height;
+  info.sequence = m.sequence;
+  info.stamp_ns = m.stamp_ns;
+  return info;
+}
 
 class CameraSource {
  public:
