@@ -1,8 +1,8 @@
 # Each program group lives in its own folder with its own CMakeLists.txt (apps/<name>/CMakeLists.txt).
 # common/ (code shared by the programs) comes first; any other folder with a CMakeLists.txt is added
 # after it, alphabetically.
-# replay comes before the others: latency links its library.
-set(PLV_APP_DIRS common sim bench replay)
+# No program links another program's folder: shared code is in common/ (plv_app_rt, plv_app_replay).
+set(PLV_APP_DIRS common)
 
 file(GLOB _plv_app_lists RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)

@@ -1,5 +1,6 @@
-# core/: the estimator (Eigen only) and, later, the vision front end (OpenCV), which the estimator
-# never includes.
+# core/: the estimator (Eigen only), the vision front end (OpenCV), which the estimator never includes,
+# and vio/, the VIO system that composes them (the engine; its OpenCV-free part, the variants, is what
+# sim/ links).
 add_subdirectory(estimator)
 add_subdirectory(eval)
 add_subdirectory(init)
@@ -12,3 +13,4 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/frontend/CMakeLists.txt)
   add_subdirectory(frontend)
 endif()
+add_subdirectory(vio)

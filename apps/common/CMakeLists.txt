@@ -1,4 +1,5 @@
-# Code shared by the programs.
+# Code shared by the programs (docs/replay.md, "Engine"; docs/platform.md). No program includes another
+# program's header: what two of them use lives here, or in the library where it belongs (core/vio).
 
 # plv_plot: PNG line/scatter plots (OpenCV core, imgproc, imgcodecs). Skipped when OpenCV is not
 # available (e.g. the aarch64 cross build); programs then build without their figures.
@@ -13,3 +14,37 @@ if(OpenCV_FOUND)
 else()
   message(STATUS "apps/common: OpenCV not found, plv_plot (PNG figures) disabled")
 endif()
+
+find_package(nlohmann_json REQUIRED)
+
+# plv_app_rt (plv::app_rt): what the threaded programs (plv_latency, plv_live) share: the real-time
+# process and thread setup (rt_policy), the latency report (table, latency.csv, summary.json,
+# latency.png), the JSON writer. Platform only, so it builds wherever plv_live does.
+add_library(plv_app_rt STATIC src/rt_policy.cpp src/latency_report.cpp src/json_output.cpp)
+add_library(plv::app_rt ALIAS plv_app_rt)
+target_include_directories(plv_app_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(plv_app_rt PUBLIC plv::platform nlohmann_json::nlohmann_json)
+if(TARGET plv_plot)
+  target_link_libraries(plv_app_rt PRIVATE plv_plot)
+  target_compile_definitions(plv_app_rt PRIVATE PLV_HAVE_PLOT=1)
+endif()
+plv_set_warnings(plv_app_rt)
+
+# plv_app_replay (plv::app_replay): the replay of an ASL folder through the VIO engine (core/vio):
+# EurocSequence -> Calibration / ground truth (euroc_vio), the replay-source wiring (euroc_replay,
+# replay_sources), run_replay / collect_result (replay_runner), loading and option checks
+# (load_sequence), trajectory metrics and plv_replay's outputs (replay_report). Host only: it needs the
+# replay sources (PNG decoding) and the engine (front end).
+if(NOT TARGET plv_vio OR NOT PLV_HAVE_EUROC_REPLAY)
+  message(STATUS "apps/common: plv::vio or the EuRoC replay sources not built, plv_app_replay skipped")
+  return()
+endif()
+add_library(plv_app_replay STATIC src/euroc_vio.cpp src/euroc_replay.cpp src/replay_runner.cpp src/load_sequence.cpp
+                                  src/trajectory_metrics.cpp src/replay_report.cpp)
+add_library(plv::app_replay ALIAS plv_app_replay)
+target_link_libraries(plv_app_replay PUBLIC plv_app_rt plv::vio plv::drivers_euroc plv::eval plv::platform)
+if(TARGET plv_plot)
+  target_link_libraries(plv_app_replay PRIVATE plv_plot)
+  target_compile_definitions(plv_app_replay PRIVATE PLV_HAVE_PLOT=1)
+endif()
+plv_set_warnings(plv_app_replay)

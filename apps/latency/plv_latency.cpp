@@ -5,7 +5,7 @@
 //
 // Replays the sequence paced in real time (or --fast: as fast as possible with backpressure) through
 // platform::Pipeline (IMU, camera, front-end and estimator threads over rings, fixed-rate estimator loop)
-// with the VIO engine (apps/replay/vio_engine.hpp), optionally next to N busy-looping stress threads.
+// with the VIO engine (core/vio, plv/vio/engine.hpp), optionally next to N busy-looping stress threads.
 // In the same run a cyclictest-style thread measures the machine's own timer wake-up jitter, so VM
 // jitter can be told from the system's own cost. Heap allocations of the estimator thread after start-up
 // are counted (plv::alloc_counter, per thread). --rt asks for SCHED_FIFO priorities (IMU 80, estimator
@@ -19,37 +19,30 @@
 //
 // Writes latency.csv (per frame), summary.json, latency.png to --out (default plv_latency_out) and
 // prints the latency table.
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "alloc_counting_engine.hpp"
-#include "latency_report.hpp"
-#include "load_sequence.hpp"
-#include "plv/drivers/euroc/replay_source.hpp"
+#include "plv/app/alloc_counting_engine.hpp"
+#include "plv/app/euroc_replay.hpp"
+#include "plv/app/euroc_vio.hpp"
+#include "plv/app/latency_report.hpp"
+#include "plv/app/cli.hpp"
+#include "plv/app/load_sequence.hpp"
+#include "plv/app/replay_runner.hpp"
+#include "plv/app/rt_policy.hpp"
+#include "plv/app/trajectory_metrics.hpp"
 #include "plv/platform/alloc_counter.hpp"
 #include "plv/platform/jitter.hpp"
 #include "plv/platform/pipeline.hpp"
-#include "plv/platform/rt_setup.hpp"
-#include "replay_metrics.hpp"
-#include "replay_pipeline.hpp"
-#include "replay_sources.hpp"
 
 namespace {
-
-int usage(const char* argv0) {
-  std::fprintf(stderr,
-               "usage: %s --dataset DIR [--variant plv-iekf|pl-iekf|iekf|plv-msckf|pl-msckf|msckf] "
-               "[--init static|gt] [--max-frames N] [--fast] [--stress N] [--rt] [--pin] [--rate-hz R] "
-               "[--jitter-interval-us U] [--decode-at-release] [--out DIR]\n",
-               argv0);
-  return 2;
-}
 
 void print_thread_report(const char* name, const plv::platform::ThreadReport& r) {
   std::printf("  thread %-10s", name);
@@ -61,57 +54,50 @@ void print_thread_report(const char* name, const plv::platform::ThreadReport& r)
 
 int main(int argc, char** argv) {
   std::string dataset, variant = "plv-iekf", init = "gt", out = "plv_latency_out";
-  bool init_given = false, fast = false, rt = false, pin = false, decode_at_release = false;
+  bool fast = false, rt = false, pin = false, decode_at_release = false, predecode = false;
   int max_frames = 0, stress = 0;
   double rate_hz = 200.0, jitter_interval_us = 1000.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (a == "--dataset" && (v = value())) {
-      dataset = v;
-    } else if (a == "--variant" && (v = value())) {
-      variant = v;
-    } else if (a == "--init" && (v = value())) {
-      init = v;
-      init_given = true;
-    } else if (a == "--max-frames" && (v = value())) {
-      max_frames = std::atoi(v);
-    } else if (a == "--stress" && (v = value())) {
-      stress = std::max(0, std::atoi(v));
-    } else if (a == "--rate-hz" && (v = value())) {
-      rate_hz = std::atof(v);
-    } else if (a == "--jitter-interval-us" && (v = value())) {
-      jitter_interval_us = std::atof(v);
-    } else if (a == "--out" && (v = value())) {
-      out = v;
-    } else if (a == "--fast") {
-      fast = true;
-    } else if (a == "--rt") {
-      rt = true;
-    } else if (a == "--pin") {
-      pin = true;
-    } else if (a == "--decode-at-release") {
-      decode_at_release = true;
-    } else if (a == "--predecode") {
-      std::fprintf(stderr,
-                   "--predecode was removed: the paced replay camera now decodes ahead of the release time by "
-                   "default (--decode-at-release gives the old in-path decode)\n");
-      return usage(argv[0]);
-    } else if (a == "-h" || a == "--help") {
-      usage(argv[0]);
-      return 0;
-    } else {
-      std::fprintf(stderr, "unknown or incomplete argument '%s'\n", a.c_str());
-      return usage(argv[0]);
-    }
+  CLI::App app{
+      "plv_latency: worst-case latency of the whole threaded system (platform::Pipeline with the VIO engine) on "
+      "an ASL / EuRoC sequence, paced in real time; writes latency.csv, summary.json, latency.png to --out and "
+      "prints the latency table (docs/platform.md)."};
+  app.add_option("--dataset", dataset, "ASL sequence folder (holding mav0/, or mav0 itself)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--variant", variant, "filter variant (as plv_replay)")->check(CLI::IsMember(plv::app::variant_choices()))->capture_default_str();
+  CLI::Option* init_opt = app.add_option("--init", init,
+                                         "initialization: gt or static (default gt; static when the folder has no "
+                                         "ground truth)")
+                              ->check(CLI::IsMember({"gt", "static"}));
+  app.add_option("--max-frames", max_frames, "process only the first N frames (0: all)")
+      ->check(plv::app::count_range())
+      ->capture_default_str();
+  app.add_flag("--fast", fast, "as fast as possible with backpressure instead of paced in real time");
+  app.add_option("--stress", stress, "busy-looping stress threads next to the system")
+      ->check(plv::app::count_range())
+      ->capture_default_str();
+  app.add_flag("--rt", rt,
+               "SCHED_FIFO priorities (IMU 80, estimator 75, camera 70, front end 60, jitter thread 75), mlockall "
+               "and a heap prefault; refusals are printed and the run goes on");
+  app.add_flag("--pin", pin, "pin IMU + estimator + jitter thread to CPU 1, camera + front end to CPU 0");
+  app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--jitter-interval-us", jitter_interval_us, "period of the concurrent timer-jitter thread [us] (>= 1)")
+      ->check(CLI::Range(1.0, std::numeric_limits<double>::max()))
+      ->capture_default_str();
+  app.add_flag("--decode-at-release", decode_at_release,
+               "paced: decode each PNG after its release time (in the camera stage) instead of ahead of it");
+  app.add_flag("--predecode", predecode, "removed (refused): the paced camera now decodes ahead by default");
+  app.add_option("--out", out, "output folder, created if missing")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (predecode) {
+    std::fprintf(stderr,
+                 "--predecode was removed: the paced replay camera now decodes ahead of the release time by "
+                 "default (--decode-at-release gives the old in-path decode)\n");
+    return 2;
   }
-  if (dataset.empty()) return usage(argv[0]);
-  if (!plv::replay::check_run_options("plv_latency", variant, init)) return usage(argv[0]);
-  if (!(rate_hz > 0.0) || !(jitter_interval_us >= 1.0)) {
-    std::fprintf(stderr, "plv_latency: --rate-hz must be > 0 and --jitter-interval-us >= 1\n");
-    return usage(argv[0]);
-  }
+  const bool init_given = init_opt->count() > 0;
   plv::drivers::euroc::EurocSequence seq;
   if (!plv::replay::load_sequence("plv_latency", dataset, init_given, &init, &seq)) return 1;
   if (seq.images.empty() || seq.imu.empty()) {
@@ -137,23 +123,20 @@ int main(int argc, char** argv) {
   plv::latency::load_average(run.load_before);
 
   // Process-wide real-time setup (memory) first, so everything touched later is locked.
-  if (rt) {
-    plv::platform::RtConfig pc;
-    pc.lock_memory = true;
-    pc.prefault_heap_bytes = 64u << 20;
-    std::printf("real-time setup (process):\n");
-    plv::platform::apply_rt_setup(pc).print(stdout);
-  }
+  if (rt) plv::app::apply_process_rt_setup(stdout);
 
   const std::size_t total = plv::replay::replay_frames(seq, max_frames);
-  plv::drivers::euroc::ReplayPacer pacer(!fast);
-  plv::drivers::euroc::EurocImuSource imu_src(seq, &pacer, 0);
-  plv::drivers::euroc::EurocCameraSource cam_src(seq, &pacer, 0);
-  cam_src.set_decode_ahead(!decode_at_release);
-  plv::replay::LimitedCamera camera(cam_src, total, 0);
-  plv::replay::ReplayImu imu(imu_src, 0, plv::replay::last_frame_stamp(seq, total));
-  const std::unique_ptr<plv::replay::VioEngine> engine =
-      plv::replay::make_vio_engine(seq, variant, plv::replay::init_mode(init), total);
+  auto src = std::make_unique<plv::replay::EurocReplay>(seq, total, !fast, 0);
+  src->cam_src.set_decode_ahead(!decode_at_release);
+  plv::replay::LimitedCamera& camera = src->camera;
+  plv::replay::ReplayImu& imu = src->imu;
+  const std::unique_ptr<plv::vio::VioEngine> engine = plv::vio::make_vio_engine(
+      plv::replay::calibration_of(seq),
+      plv::replay::engine_options(seq, variant, plv::replay::init_method(init), total));
+  if (!engine) {
+    std::fprintf(stderr, "plv_latency: no VIO engine for variant %s, init %s\n", variant.c_str(), init.c_str());
+    return 1;
+  }
   plv::replay::AllocCountingEngine counting(*engine);
 
   plv::platform::PipelineConfig cfg;
@@ -162,14 +145,10 @@ int main(int argc, char** argv) {
   cfg.rate_hz = rate_hz;
   cfg.max_frames = total + 16;
   plv::platform::JitterConfig jc;
-  plv::latency::apply_thread_policy(rt, pin, &cfg, &jc.rt);
+  plv::app::apply_thread_policy(rt, pin, &cfg, &jc.rt);
   // Anchor the pacer now (before any thread reads), so sensor stamps map to CLOCK_MONOTONIC exactly:
   // a sample stamped t is released at t + stamp_to_mono.
-  const plv::TimeNs t_first = std::min(seq.imu.front().t_ns, seq.images.front().t_ns);
-  const plv::TimeNs before = plv::platform::now_ns();
-  pacer.wait_until_due(t_first, 0);
-  const plv::TimeNs after = plv::platform::now_ns();
-  cfg.stamp_to_mono_ns = fast ? 0 : before + (after - before) / 2 - t_first;
+  cfg.stamp_to_mono_ns = src->anchor_pacer();
   auto pipeline = std::make_unique<plv::platform::Pipeline<plv::frontend::FramePacket>>(cfg, imu, camera, counting);
 
   // Stress load and the concurrent timer-jitter measurement.

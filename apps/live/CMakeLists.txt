@@ -6,18 +6,20 @@ add_library(plv_live_lib STATIC live_config.cpp live_sources.cpp record_only.cpp
 target_include_directories(plv_live_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(plv_live_lib PUBLIC plv::v4l2_camera plv::can_imu plv::spi_imu)
 plv_set_warnings(plv_live_lib)
+find_package(CLI11 REQUIRED)
 add_executable(plv_live plv_live.cpp)
-target_link_libraries(plv_live PRIVATE plv_live_lib)
+target_link_libraries(plv_live PRIVATE plv_live_lib CLI11::CLI11)
 plv_set_warnings(plv_live)
 set_target_properties(plv_live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/apps)
-# The estimator mode: the live sources through platform::Pipeline with the VIO engine of apps/replay
-# (host only, like plv_latency). Without it plv_live is record-only.
-if(TARGET plv_replay_lib AND TARGET plv_latency_report)
+# The estimator mode: the live sources through platform::Pipeline with the VIO engine of core/vio (host
+# only, like plv_latency; apps/common gives the calibration conversion, the RT setup and the latency
+# report). Without it plv_live is record-only.
+if(TARGET plv_app_replay)
   add_library(plv_live_vio STATIC live_vio.cpp)
-  target_link_libraries(plv_live_vio PUBLIC plv_live_lib plv_replay_lib plv_latency_report)
+  target_link_libraries(plv_live_vio PUBLIC plv_live_lib plv_app_replay plv_app_rt plv::vio)
   plv_set_warnings(plv_live_vio)
   target_link_libraries(plv_live PRIVATE plv_live_vio)
   target_compile_definitions(plv_live PRIVATE PLV_LIVE_HAVE_ESTIMATOR=1)
 else()
-  message(STATUS "apps/live: plv_replay_lib not built, plv_live is record-only")
+  message(STATUS "apps/live: plv_app_replay (the VIO engine) not built, plv_live is record-only")
 endif()

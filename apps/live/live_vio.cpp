@@ -10,13 +10,15 @@
 #include <thread>
 
 #include "asl_recorder.hpp"
-#include "latency_report.hpp"
+#include "plv/app/euroc_vio.hpp"
+#include "plv/app/latency_report.hpp"
+#include "plv/app/rt_policy.hpp"
 #include "plv/eval/tum_io.hpp"
 #include "plv/frontend/camera_yaml.hpp"
 #include "plv/platform/buffer_pool.hpp"
 #include "plv/platform/jitter.hpp"
 #include "plv/platform/spsc_ring.hpp"
-#include "plv/sim/monte_carlo.hpp"
+#include "plv/vio/variant.hpp"
 #include "png_writer.hpp"
 
 namespace plv::live {
@@ -41,7 +43,7 @@ void sleep_ns(TimeNs ns) {
 /// (producer of imu_). Neither waits: a full pool or ring is a counted recording drop.
 class RecordingTee final : public plv::platform::Engine<FramePacket> {
  public:
-  RecordingTee(replay::VioEngine& inner, std::size_t image_bytes, bool enabled)
+  RecordingTee(vio::VioEngine& inner, std::size_t image_bytes, bool enabled)
       : inner_(inner),
         enabled_(enabled),
         pool_(std::make_unique<plv::platform::ImagePool<kRecordFrames>>(enabled ? image_bytes : 1)),
@@ -91,7 +93,7 @@ class RecordingTee final : public plv::platform::Engine<FramePacket> {
     pool_->publish(info);
   }
 
-  replay::VioEngine& inner_;
+  vio::VioEngine& inner_;
   bool enabled_;
   std::unique_ptr<plv::platform::ImagePool<kRecordFrames>> pool_;
   std::unique_ptr<plv::platform::SpscRing<plv::platform::ImuSample, kRecordImu>> imu_;
@@ -158,7 +160,7 @@ void print_source(std::FILE* out, const char* name, const plv::platform::SourceS
 
 }  // namespace
 
-bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_yaml, drivers::euroc::EurocSequence* seq,
+bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_yaml, vio::Calibration* calib,
                            std::string* error) {
   if (cam_yaml.empty() || imu_yaml.empty()) {
     *error =
@@ -182,8 +184,7 @@ bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_y
     *error = imu_yaml + ": the estimator needs positive gyroscope/accelerometer noise densities and random walks";
     return false;
   }
-  seq->cam = cam;
-  seq->imu_calib = imu;
+  *calib = replay::calibration_of(cam, imu);
   return true;
 }
 
@@ -196,10 +197,10 @@ bool check_image_size(const frontend::CameraModel& cam, std::uint32_t width, std
 
 struct LiveSystem::Impl {
   LiveOptions opt;
-  const drivers::euroc::EurocSequence& calib;
+  const vio::Calibration calib;
   plv::platform::ImuSource& imu;
   plv::platform::CameraSource& camera;
-  std::unique_ptr<replay::VioEngine> engine;
+  std::unique_ptr<vio::VioEngine> engine;
   std::unique_ptr<RecordingTee> tee;
   WatchedImu watched_imu;
   WatchedCamera watched_camera;
@@ -216,7 +217,7 @@ struct LiveSystem::Impl {
   double run_s = 0;
   bool ran = false;
 
-  Impl(const LiveOptions& o, const drivers::euroc::EurocSequence& c, plv::platform::ImuSource& i,
+  Impl(const LiveOptions& o, const vio::Calibration& c, plv::platform::ImuSource& i,
        plv::platform::CameraSource& cam)
       : opt(o), calib(c), imu(i), camera(cam), watched_imu(i), watched_camera(cam) {}
   ~Impl() {
@@ -301,12 +302,11 @@ LiveSystem::LiveSystem(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 LiveSystem::~LiveSystem() = default;
 
-std::unique_ptr<LiveSystem> LiveSystem::create(const drivers::euroc::EurocSequence& calib, platform::ImuSource& imu,
+std::unique_ptr<LiveSystem> LiveSystem::create(const vio::Calibration& calib, platform::ImuSource& imu,
                                                platform::CameraSource& camera, const LiveOptions& opt,
                                                std::string* error) {
-  plv::sim::Variant v;
-  if (!plv::sim::variant_from_name(opt.variant, v)) {
-    *error = "unknown variant '" + opt.variant + "' (known: " + plv::sim::known_variant_names() + ")";
+  if (!vio::known_variant(opt.variant)) {
+    *error = "unknown variant '" + opt.variant + "' (known: " + vio::known_variant_names() + ")";
     return nullptr;
   }
   if (opt.out_dir.empty()) {
@@ -331,7 +331,16 @@ std::unique_ptr<LiveSystem> LiveSystem::create(const drivers::euroc::EurocSequen
     impl->recorder = AslRecorder::create(opt.record_path, write_grey_png, opt.cam_yaml, opt.imu_yaml, error);
     if (!impl->recorder) return nullptr;
   }
-  impl->engine = replay::make_vio_engine(calib, opt.variant, opt.init, opt.max_frames);
+  vio::EngineOptions eo;
+  eo.variant = opt.variant;
+  eo.init = opt.init;
+  eo.max_frames = opt.max_frames;
+  eo.ground_truth = opt.ground_truth;
+  impl->engine = vio::make_vio_engine(calib, eo);
+  if (!impl->engine) {
+    *error = "a ground-truth start (init gt) needs LiveOptions::ground_truth";
+    return nullptr;
+  }
   impl->tee = std::make_unique<RecordingTee>(*impl->engine, camera.max_image_bytes(), impl->recorder != nullptr);
   plv::platform::PipelineConfig cfg;
   cfg.backpressure = false;  // live: a full ring or pool drops the newest data, counted
@@ -339,7 +348,7 @@ std::unique_ptr<LiveSystem> LiveSystem::create(const drivers::euroc::EurocSequen
   cfg.rate_hz = opt.rate_hz;
   cfg.stamp_to_mono_ns = opt.stamp_to_mono_ns;
   cfg.max_frames = opt.max_frames;
-  plv::latency::apply_thread_policy(opt.rt, opt.pin, &cfg, &impl->jitter_rt);
+  plv::app::apply_thread_policy(opt.rt, opt.pin, &cfg, &impl->jitter_rt);
   impl->pipeline =
       std::make_unique<plv::platform::Pipeline<FramePacket>>(cfg, impl->watched_imu, impl->watched_camera, *impl->tee);
   return std::unique_ptr<LiveSystem>(new LiveSystem(std::move(impl)));
@@ -436,7 +445,7 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
   run.program = "plv_live";
   run.dataset = m.opt.label;
   run.variant = m.opt.variant;
-  run.init = m.opt.init == replay::InitMode::kStatic ? "static" : "gt";
+  run.init = vio::to_string(m.opt.init);
   run.paced = true;
   run.rt = m.opt.rt;
   run.rate_hz = m.opt.rate_hz;
@@ -462,7 +471,7 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
   }
 
   const plv::platform::PipelineStats& st = m.pipeline->stats();
-  const replay::EngineCounters c = m.engine->counters();
+  const vio::EngineCounters c = m.engine->counters();
   std::fprintf(out, "plv_live summary (%.1f s):\n", m.run_s);
   print_source(out, "imu", m.imu.stats(), m.imu.last_error());
   print_source(out, "camera", m.camera.stats(), m.camera.last_error());
@@ -510,7 +519,7 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
 }
 
 const platform::PipelineStats& LiveSystem::stats() const { return impl_->pipeline->stats(); }
-const replay::VioEngine& LiveSystem::engine() const { return *impl_->engine; }
+const vio::VioEngine& LiveSystem::engine() const { return *impl_->engine; }
 const RecordCounters& LiveSystem::record() const { return impl_->rec; }
 std::uint64_t LiveSystem::poses_streamed() const { return impl_->poses_streamed; }
 

@@ -1,7 +1,7 @@
 #pragma once
 // plv_live's estimator mode (docs/drivers.md, "plv_live"): the live sources drive platform::Pipeline
 // (IMU, camera, front-end and estimator threads over rings, fixed-rate estimator loop) with the VIO
-// engine of apps/replay (front end -> static initialization -> plv::Filter<20>), the same path
+// engine of core/vio (front end -> static initialization -> plv::Filter<kRobotWindow>), the same path
 // plv_latency runs with the replay sources. Sources are interfaces, so tests feed this exact wiring with
 // the EuRoC replay sources (tests/live/test_live_vio.cpp).
 //
@@ -24,18 +24,19 @@
 #include <memory>
 #include <string>
 
-#include "plv/drivers/euroc/dataset.hpp"
+#include "plv/frontend/camera_model.hpp"
 #include "plv/platform/pipeline.hpp"
 #include "plv/platform/sensor_source.hpp"
-#include "vio_engine.hpp"
+#include "plv/vio/calibration.hpp"
+#include "plv/vio/engine.hpp"
 
 namespace plv::live {
 
-/// The estimator's calibration from Kalibr/EuRoC sensor.yaml files: seq->cam from the camera's
-/// (intrinsics, distortion, T_BS = T_I_C), seq->imu_calib from the IMU's (noise densities, random walks,
-/// rate). The IMU's T_BS must be the identity (the body frame is the IMU frame, as in the replay).
-/// Nothing else in *seq is touched. False with *error naming the file and the problem.
-bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_yaml, drivers::euroc::EurocSequence* seq,
+/// The estimator's calibration from Kalibr/EuRoC sensor.yaml files: calib->cam from the camera's
+/// (intrinsics, distortion, T_BS = T_I_C), calib->imu_noise and imu_rate_hz from the IMU's (noise densities,
+/// random walks, rate). The IMU's T_BS must be the identity (the body frame is the IMU frame, as in the
+/// replay). False with *error naming the file and the problem (*calib then unchanged).
+bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_yaml, vio::Calibration* calib,
                            std::string* error);
 
 /// The camera calibration must be for the image size the camera delivers.
@@ -43,9 +44,10 @@ bool check_image_size(const frontend::CameraModel& cam, std::uint32_t width, std
 
 struct LiveOptions {
   std::string variant = "plv-iekf";
-  /// plv_live: static (the robot starts at rest). kGroundTruth only where the calibration sequence has a
-  /// ground truth (tests feeding a dataset through this wiring).
-  replay::InitMode init = replay::InitMode::kStatic;
+  /// plv_live: static (the robot starts at rest). kGroundTruth only with ground_truth set (tests feeding
+  /// a dataset through this wiring: plv::replay::ground_truth_of(seq)).
+  vio::InitMethod init = vio::InitMethod::kStatic;
+  vio::GroundTruth ground_truth;  ///< for kGroundTruth only
   double rate_hz = 200.0;                ///< estimator loop
   double duration_s = 0.0;               ///< 0: until stop or the sources end
   std::size_t max_frames = 20'000;       ///< per-frame records preallocated (more frames: counted, not kept)
@@ -74,9 +76,9 @@ struct RecordCounters {
 
 class LiveSystem {
  public:
-  /// calib must outlive the system (the engine reads its calibration; static init never reads
-  /// images or ground truth). False (nullptr) with *error: unknown variant, output folder, recording.
-  static std::unique_ptr<LiveSystem> create(const drivers::euroc::EurocSequence& calib, platform::ImuSource& imu,
+  /// calib is copied. False (nullptr) with *error: unknown variant, output folder, recording, a
+  /// kGroundTruth start without opt.ground_truth.
+  static std::unique_ptr<LiveSystem> create(const vio::Calibration& calib, platform::ImuSource& imu,
                                             platform::CameraSource& camera, const LiveOptions& opt, std::string* error);
   ~LiveSystem();
   LiveSystem(const LiveSystem&) = delete;
@@ -92,7 +94,7 @@ class LiveSystem {
   bool finish(std::FILE* out, std::string* error);
 
   const platform::PipelineStats& stats() const;
-  const replay::VioEngine& engine() const;
+  const vio::VioEngine& engine() const;
   const RecordCounters& record() const;
   std::uint64_t poses_streamed() const;
 

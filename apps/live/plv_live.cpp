@@ -4,17 +4,19 @@
 //   plv_live CONFIG.yaml [--record DIR] [--record-only] [--duration S] [--out DIR] [--variant V]
 //            [--rate-hz R] [--rt] [--pin] [--no-jitter]
 //
-// Default: platform::Pipeline with the VIO engine (live_vio.hpp), static initialization (keep the robot
+// Default: platform::Pipeline with the VIO engine (core/vio, wired in live_vio.hpp), static initialization (keep the robot
 // at rest at start), pose stream and per-frame trajectory (TUM) and plv_latency's latency report in
 // --out; --record DIR also writes an ASL folder of what the estimator processed, which plv_replay
 // replays to the same trajectory. --record-only: the sensors to the ASL folder without the estimator
 // (record_only.hpp; the only mode of the static QEMU guest build and of builds without apps/replay).
 // Ctrl-C / SIGTERM stop cleanly with the summary (frames, drops, overflows per source).
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include "live_config.hpp"
@@ -22,9 +24,9 @@
 #include "record_only.hpp"
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
 #include "live_vio.hpp"
-#include "plv/platform/rt_setup.hpp"
-#include "plv/sim/monte_carlo.hpp"
-#include "replay_pipeline.hpp"
+#include "plv/app/cli.hpp"
+#include "plv/app/rt_policy.hpp"
+#include "plv/vio/variant.hpp"
 #endif
 
 namespace {
@@ -32,15 +34,8 @@ namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int /*sig*/) { g_stop.store(true); }
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: plv_live CONFIG.yaml [--record DIR] [--record-only] [--duration S] [--out DIR] "
-               "[--variant V] [--rate-hz R] [--rt] [--pin] [--no-jitter]\n");
-  return 2;
-}
-
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
-int run_estimator(const plv::live::LiveConfig& cfg, const plv::drivers::euroc::EurocSequence& calib,
+int run_estimator(const plv::live::LiveConfig& cfg, const plv::vio::Calibration& calib,
                   plv::live::LiveSources& src, bool rt, bool pin, bool jitter) {
   std::string err;
   if (!plv::live::check_image_size(calib.cam, src.camera->width(), src.camera->height(), &err)) {
@@ -49,7 +44,7 @@ int run_estimator(const plv::live::LiveConfig& cfg, const plv::drivers::euroc::E
   }
   plv::live::LiveOptions opt;
   opt.variant = cfg.variant;
-  opt.init = plv::replay::InitMode::kStatic;
+  opt.init = plv::vio::InitMethod::kStatic;
   opt.rate_hz = cfg.rate_hz;
   opt.duration_s = cfg.duration_s;
   // Per-frame records for the whole run (at the granted frame rate, 25 % margin), at most 200 000 frames
@@ -66,13 +61,7 @@ int run_estimator(const plv::live::LiveConfig& cfg, const plv::drivers::euroc::E
   opt.status = stdout;
   opt.label = "live " + cfg.camera.device +
               (cfg.imu == plv::live::ImuKind::kCan ? " + CAN " + cfg.can.interface : " + ADIS16448 " + cfg.spi.path);
-  if (rt) {  // process-wide first, so everything touched later is locked
-    plv::platform::RtConfig pc;
-    pc.lock_memory = true;
-    pc.prefault_heap_bytes = 64u << 20;
-    std::printf("real-time setup (process):\n");
-    plv::platform::apply_rt_setup(pc).print(stdout);
-  }
+  if (rt) plv::app::apply_process_rt_setup(stdout);  // process-wide first, so everything touched later is locked
   auto sys = plv::live::LiveSystem::create(calib, *src.imu, *src.camera, opt, &err);
   if (!sys) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
@@ -93,43 +82,50 @@ int run_estimator(const plv::live::LiveConfig& cfg, const plv::drivers::euroc::E
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) return usage();
+  std::string config_path, record, out, variant;
+  double duration_s = 0, rate_hz = 0;
+  bool record_only = false, rt = false, pin = false, no_jitter = false;
+  CLI::App app{
+      "plv_live: the whole system on the live sensors, a V4L2 camera and an IMU over CAN or SPI (ADIS16448), "
+      "configured by a YAML file (docs/drivers.md, \"plv_live\"). The options override the YAML's values."};
+  app.add_option("config", config_path, "the YAML configuration (apps/live/config/live_example.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--record", record,
+                 "also write an ASL folder of what the estimator processed to DIR (DIR/mav0 must not exist; "
+                 "default: the YAML's record.path, none if empty)");
+  app.add_flag("--record-only", record_only, "record the sensors to the ASL folder without the estimator");
+  app.add_option("--duration", duration_s, "run for S seconds, then stop (default: the YAML's run.duration_s)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--out", out, "output folder (default: the YAML's run.out)");
+  CLI::Option* variant_opt = app.add_option("--variant", variant, "filter variant (default: the YAML's run.variant)");
+#ifdef PLV_LIVE_HAVE_ESTIMATOR
+  variant_opt->check(CLI::IsMember(plv::app::variant_choices()));
+#else
+  (void)variant_opt;
+#endif
+  app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz] (>= 1; default: the YAML's run.rate_hz)")
+      ->check(CLI::Range(1.0, std::numeric_limits<double>::max()));
+  app.add_flag("--rt", rt, "SCHED_FIFO priorities, mlockall and a heap prefault as plv_latency --rt");
+  app.add_flag("--pin", pin, "CPU pinning as plv_latency --pin");
+  app.add_flag("--no-jitter", no_jitter, "no concurrent timer-jitter measurement (default: measured, 1 ms)");
+  CLI11_PARSE(app, argc, argv);
+  const bool jitter = !no_jitter;
+
   std::string err;
   plv::live::LiveConfig cfg;
-  if (!plv::live::load_live_config(argv[1], &cfg, &err)) {
+  if (!plv::live::load_live_config(config_path, &cfg, &err)) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
-  bool record_only = false, rt = false, pin = false, jitter = true;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--record" && has_value) {
-      cfg.record_path = argv[++i];
-    } else if (a == "--duration" && has_value) {
-      cfg.duration_s = std::atof(argv[++i]);
-    } else if (a == "--out" && has_value) {
-      cfg.out_dir = argv[++i];
-    } else if (a == "--variant" && has_value) {
-      cfg.variant = argv[++i];
-    } else if (a == "--rate-hz" && has_value) {
-      cfg.rate_hz = std::atof(argv[++i]);
-    } else if (a == "--record-only") {
-      record_only = true;
-    } else if (a == "--rt") {
-      rt = true;
-    } else if (a == "--pin") {
-      pin = true;
-    } else if (a == "--no-jitter") {
-      jitter = false;
-    } else {
-      std::fprintf(stderr, "error: unknown or incomplete option %s\n", a.c_str());
-      return usage();
-    }
-  }
+  if (app.count("--record") > 0) cfg.record_path = record;
+  if (app.count("--duration") > 0) cfg.duration_s = duration_s;
+  if (app.count("--out") > 0) cfg.out_dir = out;
+  if (app.count("--variant") > 0) cfg.variant = variant;
+  if (app.count("--rate-hz") > 0) cfg.rate_hz = rate_hz;
   if (!(cfg.duration_s > 0) || !(cfg.rate_hz >= 1)) {
-    std::fprintf(stderr, "error: --duration must be > 0 s and --rate-hz >= 1\n");
-    return usage();
+    std::fprintf(stderr, "error: the duration must be > 0 s and the rate >= 1 Hz (%s)\n", config_path.c_str());
+    return 2;
   }
 #ifndef PLV_LIVE_HAVE_ESTIMATOR
   if (!record_only) {
@@ -142,10 +138,10 @@ int main(int argc, char** argv) {
 
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
   // The estimator's calibration before any device is opened.
-  plv::drivers::euroc::EurocSequence calib;
-  if (!record_only && !plv::replay::known_variant(cfg.variant)) {
+  plv::vio::Calibration calib;
+  if (!record_only && !plv::vio::known_variant(cfg.variant)) {
     std::fprintf(stderr, "error: unknown variant '%s' (known: %s)\n", cfg.variant.c_str(),
-                 plv::sim::known_variant_names());
+                 plv::vio::known_variant_names());
     return 2;
   }
   if (!record_only && !plv::live::load_live_calibration(cfg.camera_calibration, cfg.imu_calibration, &calib, &err)) {

@@ -8,65 +8,49 @@
 // prints the summary table. Progress (frames, rate, running drift) goes to stderr on a terminal only.
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
-#include "load_sequence.hpp"
+#include "plv/app/cli.hpp"
+#include "plv/app/load_sequence.hpp"
+#include "plv/app/replay_report.hpp"
+#include "plv/app/replay_runner.hpp"
+#include "plv/app/trajectory_metrics.hpp"
 #include "plv/eval/tum_io.hpp"
-#include "replay_metrics.hpp"
-#include "replay_pipeline.hpp"
-#include "replay_report.hpp"
-
-namespace {
-
-int usage(const char* argv0) {
-  std::fprintf(stderr,
-               "usage: %s --dataset DIR [--variant plv-iekf|pl-iekf|iekf|plv-msckf|pl-msckf|msckf] "
-               "[--init static|gt] [--realtime] [--out DIR] [--max-frames N]\n",
-               argv0);
-  return 2;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   plv::replay::ReplayOptions opt;
   std::string dataset, out = "plv_replay_out", init = "gt";
-  bool init_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (a == "--dataset" && (v = value())) {
-      dataset = v;
-    } else if (a == "--variant" && (v = value())) {
-      opt.variant = v;
-    } else if (a == "--init" && (v = value())) {
-      init = v;
-      init_given = true;
-    } else if (a == "--out" && (v = value())) {
-      out = v;
-    } else if (a == "--max-frames" && (v = value())) {
-      opt.max_frames = std::atoi(v);
-    } else if (a == "--realtime") {
-      opt.realtime = true;
-    } else if (a == "-h" || a == "--help") {
-      usage(argv[0]);
-      return 0;
-    } else {
-      std::fprintf(stderr, "unknown or incomplete argument '%s'\n", a.c_str());
-      return usage(argv[0]);
-    }
-  }
-  if (dataset.empty()) return usage(argv[0]);
-  if (!plv::replay::check_run_options("plv_replay", opt.variant, init)) return usage(argv[0]);
+  CLI::App app{
+      "plv_replay: replay an ASL / EuRoC sequence through the drivers -> front end -> filter path and score it "
+      "against the ground truth. Writes trajectory.tum, timing.csv, summary.json and trajectory.png to --out and "
+      "prints the summary table (docs/replay.md)."};
+  app.add_option("--dataset", dataset, "ASL sequence folder (holding mav0/, or mav0 itself)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--variant", opt.variant, "filter variant: error form (msckf / iekf) and measurements (pl-: lines, plv-: lines and VPs)")
+      ->check(CLI::IsMember(plv::app::variant_choices()))
+      ->capture_default_str();
+  CLI::Option* init_opt =
+      app.add_option("--init", init,
+                     "initialization: gt = ground-truth state at the first frame inside the ground truth, static = "
+                     "standstill detection (default gt; static when the folder has no ground truth)")
+          ->check(CLI::IsMember({"gt", "static"}));
+  app.add_flag("--realtime", opt.realtime, "pace the replay at the sensors' stamps in real time (default: as fast as possible)");
+  app.add_option("--out", out, "output folder, created if missing")->capture_default_str();
+  app.add_option("--max-frames", opt.max_frames, "process only the first N frames (0: all)")
+      ->check(plv::app::count_range())
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  const bool init_given = init_opt->count() > 0;
+
   plv::drivers::euroc::EurocSequence seq;
   if (!plv::replay::load_sequence("plv_replay", dataset, init_given, &init, &seq)) return 1;
-  opt.init = plv::replay::init_mode(init);
+  opt.init = plv::replay::init_method(init);
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto t_start = std::chrono::steady_clock::now();

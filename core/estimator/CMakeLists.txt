@@ -15,8 +15,9 @@ target_link_libraries(plv_estimator PUBLIC Eigen3::Eigen)
 target_compile_definitions(plv_estimator PUBLIC EIGEN_MPL2_ONLY)
 plv_set_warnings(plv_estimator)
 
-# plv::filter: the robot's window, Filter<20>, instantiated once (filter.hpp declares it extern). Link
-# it wherever Filter<20> is used; other window sizes are instantiated where they are used.
+# plv::filter: the robot's window, Filter<kRobotWindow> (robot_window.hpp, 20 clones), instantiated once
+# (filter.hpp declares it extern). Link it wherever that filter is used; other window sizes are
+# instantiated where they are used.
 add_library(plv_filter STATIC src/filter_20.cpp)
 add_library(plv::filter ALIAS plv_filter)
 target_link_libraries(plv_filter PUBLIC plv_estimator)

@@ -12,12 +12,12 @@ add_library(plv_sim_core STATIC
   src/imu_sim.cpp
   src/initial_state.cpp
   src/scenario.cpp
-  src/metrics.cpp
+  src/pose_metrics.cpp
   src/monte_carlo.cpp
 )
 add_library(plv::sim_core ALIAS plv_sim_core)
 target_include_directories(plv_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(plv_sim_core PUBLIC plv::estimator Eigen3::Eigen)
+target_link_libraries(plv_sim_core PUBLIC plv::estimator plv::vio_config Eigen3::Eigen)
 find_package(Threads REQUIRED)
 target_link_libraries(plv_sim_core PUBLIC Threads::Threads)
 # No fused multiply-add contraction: the random streams (and as much of the simulation as libm allows)

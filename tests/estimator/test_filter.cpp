@@ -13,18 +13,18 @@
 namespace plv {
 namespace {
 
-// The robot's window, Filter<20>: its one instantiation (plv::filter) is shared, not compiled again here.
-using F20 = Filter<20>;
+// The robot's window, Filter<kRobotWindow>: its one instantiation (plv::filter) is shared, not compiled again here.
+using RobotFilter = Filter<kRobotWindow>;
 
 class FilterForms : public ::testing::TestWithParam<ErrorForm> {};
 
 TEST_P(FilterForms, TracksTheCircleWithAHealthyCovariance) {
   const test::CircleScenario sc;
-  auto f = std::make_unique<F20>(sc.config(GetParam()));
+  auto f = std::make_unique<RobotFilter>(sc.config(GetParam()));
   double max_pos_err = 0.0;
   double final_err = 0.0, final_sigma = 0.0;
   int frames = 0;
-  test::run_circle(sc, *f, 20.0, 7, [&](F20& filt, double t) {
+  test::run_circle(sc, *f, 20.0, 7, [&](RobotFilter& filt, double t) {
     ++frames;
     const ImuState truth = sc.truth(t);
     final_err = (filt.imu().p_I_in_G - truth.p_I_in_G).norm();
@@ -45,12 +45,12 @@ TEST_P(FilterForms, TracksTheCircleWithAHealthyCovariance) {
   EXPECT_GT(f->stats().tracks_used, 1000u);
   EXPECT_EQ(f->stats().update_failures, 0u);
   EXPECT_EQ(f->stats().imu_rejected_total(), 0u);
-  EXPECT_EQ(f->num_clones(), F20::kWindow);
+  EXPECT_EQ(f->num_clones(), RobotFilter::kWindow);
 }
 
 TEST_P(FilterForms, RejectsBadImuSamplesAndKeepsAValidState) {
   const test::CircleScenario sc;
-  auto f = std::make_unique<F20>(sc.config(GetParam()));
+  auto f = std::make_unique<RobotFilter>(sc.config(GetParam()));
   f->initialize(sc.truth(0.0), test::CircleScenario::initial_covariance());
   ImuSample s = sc.imu(0.0, nullptr);
   EXPECT_TRUE(f->add_imu(s));
@@ -80,7 +80,7 @@ TEST_P(FilterForms, RejectsBadImuSamplesAndKeepsAValidState) {
 
 TEST_P(FilterForms, RejectsBadFramesAndObservations) {
   const test::CircleScenario sc;
-  auto f = std::make_unique<F20>(sc.config(GetParam()));
+  auto f = std::make_unique<RobotFilter>(sc.config(GetParam()));
   std::vector<PointObservation> obs;
   EXPECT_FALSE(f->add_frame(0, obs.data(), 0).accepted);  // not initialised
   f->initialize(sc.truth(0.0), test::CircleScenario::initial_covariance());
@@ -104,7 +104,7 @@ TEST_P(FilterForms, DegenerateTracksAreRejectedWithAReason) {
   test::CircleScenario sc;
   sc.speed = 0.0;
   sc.yaw_rate = 1e-9;
-  auto f = std::make_unique<F20>(sc.config(GetParam()));
+  auto f = std::make_unique<RobotFilter>(sc.config(GetParam()));
   f->initialize(sc.truth(0.0), test::CircleScenario::initial_covariance());
   std::vector<PointObservation> obs;
   for (int k = 0; k <= 400; ++k) {
@@ -130,9 +130,9 @@ TEST_P(FilterForms, LinesAndVanishingPointsAreUsed) {
     FilterConfig cfg = sc.config(GetParam());
     cfg.use_lines = true;
     cfg.use_vps = vps;
-    auto f = std::make_unique<F20>(cfg);
+    auto f = std::make_unique<RobotFilter>(cfg);
     double final_err = 0.0, final_sigma = 0.0;
-    test::run_circle(sc, *f, 20.0, 7, [&](F20& filt, double t) {
+    test::run_circle(sc, *f, 20.0, 7, [&](RobotFilter& filt, double t) {
       final_err = (filt.imu().p_I_in_G - sc.truth(t).p_I_in_G).norm();
       final_sigma = std::sqrt(filt.pose_covariance().template bottomRightCorner<3, 3>().trace());
     });
@@ -158,7 +158,7 @@ TEST_P(FilterForms, LineWithAWrongVanishingPointIsUsedWithoutIt) {
   FilterConfig cfg = sc.config(GetParam());
   cfg.use_lines = true;
   cfg.use_vps = true;
-  auto f = std::make_unique<F20>(cfg);
+  auto f = std::make_unique<RobotFilter>(cfg);
   std::mt19937_64 rng(11);
   f->initialize(sc.truth(0.0), test::CircleScenario::initial_covariance());
   const int imu_per_cam = static_cast<int>(std::lround(sc.imu_rate / sc.cam_rate));

@@ -15,7 +15,7 @@ namespace plv {
 namespace {
 
 namespace alloc_counter = platform::alloc_counter;
-using F20 = Filter<20, 512>;
+using RobotFilter = Filter<kRobotWindow, 512>;
 
 /// Points, lines and VPs: every update path the filter has.
 FilterConfig full_config(const test::CircleScenario& sc, ErrorForm form) {
@@ -36,10 +36,10 @@ struct RunResult {
 
 RunResult run_counted(ErrorForm form, double seconds) {
   const test::CircleScenario sc;
-  auto f = std::make_unique<F20>(full_config(sc, form));  // construction may allocate ...
+  auto f = std::make_unique<RobotFilter>(full_config(sc, form));  // construction may allocate ...
   RunResult out;
   test::run_circle(
-      sc, *f, seconds, 3, [](F20&, double) {}, [] { alloc_counter::start(); });  // nothing after it may
+      sc, *f, seconds, 3, [](RobotFilter&, double) {}, [] { alloc_counter::start(); });  // nothing after it may
   out.allocations = alloc_counter::stop();
   out.frames = f->stats().frames;
   out.tracks_used = f->stats().tracks_used;
@@ -88,8 +88,8 @@ struct ThreadJob {
 void* thread_main(void* arg) {
   auto* job = static_cast<ThreadJob*>(arg);
   const test::CircleScenario sc;
-  auto f = std::make_unique<F20>(full_config(sc, job->form));
-  test::run_circle(sc, *f, 10.0, 3, [](F20&, double) {});
+  auto f = std::make_unique<RobotFilter>(full_config(sc, job->form));
+  test::run_circle(sc, *f, 10.0, 3, [](RobotFilter&, double) {});
   job->result.frames = f->stats().frames;
   job->result.p_final = f->imu().p_I_in_G;
   return nullptr;

@@ -27,11 +27,11 @@
 #include <vector>
 
 #include "live_vio.hpp"
-#include "plv/drivers/euroc/replay_source.hpp"
+#include "plv/app/euroc_replay.hpp"
+#include "plv/app/euroc_vio.hpp"
 #include "plv/eval/tum_io.hpp"
-#include "replay_metrics.hpp"
-#include "replay_pipeline.hpp"
-#include "replay_sources.hpp"
+#include "plv/app/trajectory_metrics.hpp"
+#include "plv/app/replay_runner.hpp"
 #if defined(PLV_HAVE_RENDER)
 #include "plv/render/sequence.hpp"
 #endif
@@ -74,26 +74,14 @@ struct Cleanup {
   }
 };
 
-/// The replay sources as plv_latency wires them: paced in real time, the first `frames` frames.
+/// The replay sources as plv_latency wires them (plv::replay::EurocReplay): paced in real time, the first
+/// `frames` frames, the pacer anchored so a sample stamped t is released at t + stamp_to_mono.
 struct ReplayFeed {
   ReplayFeed(const EurocSequence& seq, std::size_t frames)
-      : pacer(true),
-        imu_src(seq, &pacer, 0),
-        cam_src(seq, &pacer, 0),
-        camera(cam_src, frames, 0),
-        imu(imu_src, 0, plv::replay::last_frame_stamp(seq, frames)) {
-    // Anchor the pacer now, so a sample stamped t is released at t + stamp_to_mono on CLOCK_MONOTONIC.
-    const plv::TimeNs t_first = std::min(seq.imu.front().t_ns, seq.images.front().t_ns);
-    const plv::TimeNs before = plv::platform::now_ns();
-    pacer.wait_until_due(t_first, 0);
-    const plv::TimeNs after = plv::platform::now_ns();
-    stamp_to_mono_ns = before + (after - before) / 2 - t_first;
-  }
-  plv::drivers::euroc::ReplayPacer pacer;
-  plv::drivers::euroc::EurocImuSource imu_src;
-  plv::drivers::euroc::EurocCameraSource cam_src;
-  plv::replay::LimitedCamera camera;
-  plv::replay::ReplayImu imu;
+      : src(seq, frames, true, 0), camera(src.camera), imu(src.imu), stamp_to_mono_ns(src.anchor_pacer()) {}
+  plv::replay::EurocReplay src;
+  plv::replay::LimitedCamera& camera;
+  plv::replay::ReplayImu& imu;
   plv::TimeNs stamp_to_mono_ns = 0;
 };
 
@@ -109,6 +97,7 @@ plv::live::LiveOptions options(const EurocSequence& seq, const std::string& out,
   o.end_grace_s = 0;  // the replay camera lags its stamps when decoding is slow: wait for both sources
   o.camera_decodes_png = true;
   o.label = seq.mav0_dir;
+  o.ground_truth = plv::replay::ground_truth_of(seq);  // used by the tests that start with init gt
   return o;
 }
 
@@ -153,11 +142,11 @@ TEST(LiveVio, RunsThePipelineAndTheRecordingReplaysToTheSameTrajectory) {
   constexpr std::size_t kFrames = 60;  // 3 s
   ReplayFeed feed(seq, kFrames);
   plv::live::LiveOptions opt = options(seq, out, rec);
-  opt.init = plv::replay::InitMode::kGroundTruth;  // the clip is in flight: no standstill to start from
+  opt.init = plv::vio::InitMethod::kGroundTruth;  // the clip is in flight: no standstill to start from
   opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
   opt.measure_jitter = true;
   std::string err;
-  auto sys = plv::live::LiveSystem::create(seq, feed.imu, feed.camera, opt, &err);
+  auto sys = plv::live::LiveSystem::create(plv::replay::calibration_of(seq), feed.imu, feed.camera, opt, &err);
   ASSERT_TRUE(sys) << err;
   const std::atomic<bool> stop{false};
   sys->run(stop);                                 // ends with the sources
@@ -194,7 +183,7 @@ TEST(LiveVio, RunsThePipelineAndTheRecordingReplaysToTheSameTrajectory) {
   recorded.gt_poses = seq.gt_poses;
   plv::replay::ReplayOptions ro;
   ro.variant = opt.variant;
-  ro.init = plv::replay::InitMode::kGroundTruth;
+  ro.init = plv::vio::InitMethod::kGroundTruth;
   const plv::replay::ReplayResult r = plv::replay::run_replay(recorded, ro);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.est.size(), live.size());
@@ -210,7 +199,7 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   plv::live::LiveOptions opt = options(seq, out, rec);
   opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
   std::string err;
-  auto sys = plv::live::LiveSystem::create(seq, feed.imu, feed.camera, opt, &err);
+  auto sys = plv::live::LiveSystem::create(plv::replay::calibration_of(seq), feed.imu, feed.camera, opt, &err);
   ASSERT_TRUE(sys) << err;
   std::atomic<bool> stop{false};
   std::thread ctrl_c([&] {
@@ -230,7 +219,7 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   // At rest: the initializer's window frames at the standstill estimate (the origin), then the
   // filter at rest with zero-velocity updates: within millimetres of the origin.
   const plv::eval::Trajectory& live = sys->engine().trajectory();
-  const plv::replay::EngineCounters c = sys->engine().counters();
+  const plv::vio::EngineCounters c = sys->engine().counters();
   if (kSlowBuild && live.empty()) {  // the frames processed by the stop cover less than the 1 s window
     std::printf("slow build: static initialization not reached before the stop (%s)\n", c.init_reason.c_str());
     return;
@@ -257,7 +246,7 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   EXPECT_TRUE(recorded.gt.empty());
   plv::replay::ReplayOptions ro;
   ro.variant = opt.variant;
-  ro.init = plv::replay::InitMode::kStatic;
+  ro.init = plv::vio::InitMethod::kStatic;
   const plv::replay::ReplayResult r = plv::replay::run_replay(recorded, ro);
   ASSERT_TRUE(r.ok) << r.message;
   expect_prefix_bit_identical(live, r.est);  // frames taken before the stop but not yet applied follow
@@ -281,13 +270,13 @@ TEST(LiveVio, StaticStartThenMotionOnARenderedSequence) {
   ReplayFeed feed(seq, seq.images.size());
   plv::live::LiveOptions opt = options(seq, out, rec);
   opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
-  auto sys = plv::live::LiveSystem::create(seq, feed.imu, feed.camera, opt, &err);
+  auto sys = plv::live::LiveSystem::create(plv::replay::calibration_of(seq), feed.imu, feed.camera, opt, &err);
   ASSERT_TRUE(sys) << err;
   const std::atomic<bool> stop{false};
   sys->run(stop);
   ASSERT_TRUE(sys->finish(stdout, &err)) << err;
 
-  const plv::replay::EngineCounters c = sys->engine().counters();
+  const plv::vio::EngineCounters c = sys->engine().counters();
   const plv::eval::Trajectory& live = sys->engine().trajectory();
   EXPECT_GT(c.frames_static_hold, 0u) << "held at rest first";
   ASSERT_TRUE(c.filter_started) << "the filter starts when the robot moves: " << c.init_reason;
@@ -305,7 +294,7 @@ TEST(LiveVio, StaticStartThenMotionOnARenderedSequence) {
   ASSERT_TRUE(recorded.load(rec, &err)) << err;
   plv::replay::ReplayOptions ro;
   ro.variant = opt.variant;
-  ro.init = plv::replay::InitMode::kStatic;
+  ro.init = plv::vio::InitMethod::kStatic;
   const plv::replay::ReplayResult r = plv::replay::run_replay(recorded, ro);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.est.size(), live.size());
@@ -349,7 +338,7 @@ TEST(LiveVio, AFailedSensorStopsTheRunWithItsMessage) {
   plv::live::LiveOptions opt = options(seq, out, "");
   opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
   std::string err;
-  auto sys = plv::live::LiveSystem::create(seq, imu, feed.camera, opt, &err);
+  auto sys = plv::live::LiveSystem::create(plv::replay::calibration_of(seq), imu, feed.camera, opt, &err);
   ASSERT_TRUE(sys) << err;
   const std::atomic<bool> stop{false};
   const auto t0 = std::chrono::steady_clock::now();
@@ -372,7 +361,7 @@ TEST(LiveVio, AnEndedSensorStopsTheRunAfterTheGrace) {
   opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
   opt.end_grace_s = 0.5;
   std::string err;
-  auto sys = plv::live::LiveSystem::create(seq, imu, feed.camera, opt, &err);
+  auto sys = plv::live::LiveSystem::create(plv::replay::calibration_of(seq), imu, feed.camera, opt, &err);
   ASSERT_TRUE(sys) << err;
   const std::atomic<bool> stop{false};
   sys->run(stop);
@@ -394,14 +383,18 @@ TEST(LiveVio, CalibrationErrorsNameTheProblem) {
   EurocSequence seq;
   if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
   const std::string cam = seq.mav0_dir + "/cam0/sensor.yaml", imu = seq.mav0_dir + "/imu0/sensor.yaml";
-  EurocSequence calib;
+  plv::vio::Calibration calib;
   std::string err;
   ASSERT_TRUE(plv::live::load_live_calibration(cam, imu, &calib, &err)) << err;
   EXPECT_EQ(calib.cam.width, seq.cam.width);
   EXPECT_EQ(calib.cam.fx, seq.cam.fx);
   EXPECT_EQ(calib.cam.R_I_C, seq.cam.R_I_C);
-  EXPECT_EQ(calib.imu_calib.gyro_noise_density, seq.imu_calib.gyro_noise_density);
-  EXPECT_TRUE(calib.images.empty() && calib.gt.empty());
+  EXPECT_EQ(calib.cam.p_C_in_I, seq.cam.p_C_in_I);
+  EXPECT_EQ(calib.imu_noise.gyro_noise_density, seq.imu_calib.gyro_noise_density);
+  EXPECT_EQ(calib.imu_noise.gyro_random_walk, seq.imu_calib.gyro_random_walk);
+  EXPECT_EQ(calib.imu_noise.accel_noise_density, seq.imu_calib.accel_noise_density);
+  EXPECT_EQ(calib.imu_noise.accel_random_walk, seq.imu_calib.accel_random_walk);
+  EXPECT_EQ(calib.imu_rate_hz, seq.imu_calib.rate_hz);
   EXPECT_TRUE(plv::live::check_image_size(calib.cam, 752, 480, &err)) << err;
   EXPECT_FALSE(plv::live::check_image_size(calib.cam, 640, 480, &err));
   EXPECT_NE(err.find("752x480"), std::string::npos) << err;

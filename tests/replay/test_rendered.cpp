@@ -11,8 +11,8 @@
 #include <string>
 
 #include "plv/render/sequence.hpp"
-#include "replay_metrics.hpp"
-#include "replay_pipeline.hpp"
+#include "plv/app/trajectory_metrics.hpp"
+#include "plv/app/replay_runner.hpp"
 
 namespace {
 
@@ -49,7 +49,7 @@ class Rendered : public ::testing::Test {
   static plv::replay::TrajectoryMetrics replay(const plv::drivers::euroc::EurocSequence& seq) {
     plv::replay::ReplayOptions opt;
     opt.variant = "plv-iekf";
-    opt.init = plv::replay::InitMode::kStatic;
+    opt.init = plv::vio::InitMethod::kStatic;
     const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt);
     EXPECT_TRUE(r.ok) << r.message;
     EXPECT_EQ(r.frames_dropped, 0u);

@@ -14,8 +14,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "replay_metrics.hpp"
-#include "replay_pipeline.hpp"
+#include "plv/app/trajectory_metrics.hpp"
+#include "plv/app/replay_runner.hpp"
 
 namespace {
 
@@ -39,7 +39,7 @@ TEST(Replay, Mh05PlvIekfAccuracy) {
   if (!load("MH_05_difficult_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
   plv::replay::ReplayOptions opt;
   opt.variant = "plv-iekf";
-  opt.init = plv::replay::InitMode::kGroundTruth;
+  opt.init = plv::vio::InitMethod::kGroundTruth;
   const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.est.size(), seq.images.size());
@@ -60,7 +60,7 @@ TEST(Replay, V101StaticInitDrift) {
   if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
   plv::replay::ReplayOptions opt;
   opt.variant = "plv-iekf";
-  opt.init = plv::replay::InitMode::kStatic;
+  opt.init = plv::vio::InitMethod::kStatic;
   const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_GT(r.est.size(), 70u);  // the 1 s window is found in the first second
@@ -77,7 +77,7 @@ TEST(Replay, V101ZeroVelocityUpdatesFromGroundTruthStart) {
   if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
   plv::replay::ReplayOptions opt;
   opt.variant = "plv-iekf";
-  opt.init = plv::replay::InitMode::kGroundTruth;  // the filter from the first frame, at rest throughout
+  opt.init = plv::vio::InitMethod::kGroundTruth;  // the filter from the first frame, at rest throughout
   const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.est.size(), seq.images.size());

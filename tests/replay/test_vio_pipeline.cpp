@@ -11,11 +11,11 @@
 #include <fstream>
 #include <memory>
 
-#include "alloc_counting_engine.hpp"
-#include "plv/drivers/euroc/replay_source.hpp"
+#include "plv/app/alloc_counting_engine.hpp"
+#include "plv/app/euroc_replay.hpp"
+#include "plv/app/euroc_vio.hpp"
 #include "plv/platform/pipeline.hpp"
-#include "replay_pipeline.hpp"
-#include "replay_sources.hpp"
+#include "plv/app/replay_runner.hpp"
 
 namespace {
 
@@ -34,14 +34,13 @@ struct Threaded {
 };
 
 Threaded run_threaded(const plv::drivers::euroc::EurocSequence& seq, int frames, bool fixed_rate,
-                      plv::replay::InitMode init = plv::replay::InitMode::kGroundTruth) {
-  plv::drivers::euroc::ReplayPacer pacer(false);
-  plv::drivers::euroc::EurocImuSource imu_src(seq, &pacer, 0);
-  plv::drivers::euroc::EurocCameraSource cam_src(seq, &pacer, 0);
+                      plv::vio::InitMethod init = plv::vio::InitMethod::kGroundTruth) {
   const std::size_t total = plv::replay::replay_frames(seq, frames);
-  plv::replay::LimitedCamera camera(cam_src, total, 0);
-  plv::replay::ReplayImu imu(imu_src, 0, plv::replay::last_frame_stamp(seq, total));
-  auto engine = plv::replay::make_vio_engine(seq, "plv-iekf", init, total);
+  auto src = std::make_unique<plv::replay::EurocReplay>(seq, total, false, 0);
+  plv::replay::LimitedCamera& camera = src->camera;
+  plv::replay::ReplayImu& imu = src->imu;
+  auto engine = plv::vio::make_vio_engine(plv::replay::calibration_of(seq),
+                                          plv::replay::engine_options(seq, "plv-iekf", init, total));
   plv::replay::AllocCountingEngine counting(*engine);
   plv::platform::PipelineConfig cfg;
   cfg.backpressure = true;
@@ -64,7 +63,7 @@ TEST(VioPipeline, ThreadedEqualsSequentialToTheBitAndEstimatorDoesNotAllocate) {
 
   plv::replay::ReplayOptions opt;
   opt.variant = "plv-iekf";
-  opt.init = plv::replay::InitMode::kGroundTruth;
+  opt.init = plv::vio::InitMethod::kGroundTruth;
   opt.max_frames = kFrames;
   const plv::replay::ReplayResult seq_r = plv::replay::run_replay(seq, opt);
   ASSERT_TRUE(seq_r.ok) << seq_r.message;
@@ -107,12 +106,12 @@ TEST(VioPipeline, StaticStartWithZeroVelocityUpdatesThreadedEqualsSequential) {
   const int frames = kFrames >= 40 ? 0 : 26;
   plv::replay::ReplayOptions opt;
   opt.variant = "plv-iekf";
-  opt.init = plv::replay::InitMode::kStatic;
+  opt.init = plv::vio::InitMethod::kStatic;
   opt.max_frames = frames;
   const plv::replay::ReplayResult seq_r = plv::replay::run_replay(seq, opt);
   ASSERT_TRUE(seq_r.ok) << seq_r.message;
   ASSERT_GT(seq_r.zupt_applied, 3u);
-  const Threaded thr = run_threaded(seq, frames, true, plv::replay::InitMode::kStatic);
+  const Threaded thr = run_threaded(seq, frames, true, plv::vio::InitMethod::kStatic);
   ASSERT_TRUE(thr.result.ok) << thr.result.message;
   ASSERT_EQ(thr.result.est.size(), seq_r.est.size());
   for (std::size_t i = 0; i < seq_r.est.size(); ++i) {

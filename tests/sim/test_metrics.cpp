@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "plv/sim/metrics.hpp"
+#include "plv/sim/pose_metrics.hpp"
 #include "plv/sim/monte_carlo.hpp"
 #include "plv/sim/rng.hpp"
 

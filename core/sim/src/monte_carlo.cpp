@@ -10,23 +10,6 @@
 
 namespace plv::sim {
 
-bool variant_from_name(const std::string& name, Variant& out) {
-  std::string base = name;
-  bool lines = false, vps = false;
-  if (base.rfind("plv-", 0) == 0) {
-    lines = vps = true;
-    base = base.substr(4);
-  } else if (base.rfind("pl-", 0) == 0) {
-    lines = true;
-    base = base.substr(3);
-  }
-  if (base != "msckf" && base != "iekf") return false;
-  out = Variant{name, base == "msckf" ? ErrorForm::kStandard : ErrorForm::kRightInvariant, lines, vps};
-  return true;
-}
-
-const char* known_variant_names() { return "msckf, iekf, pl-msckf, pl-iekf, plv-msckf, plv-iekf"; }
-
 FilterConfig matched_filter_config(const SimConfig& sim) {
   FilterConfig f;
   f.imu_noise = sim.imu.noise;

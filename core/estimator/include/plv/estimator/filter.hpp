@@ -24,6 +24,7 @@
 #include "plv/estimator/line_tracks.hpp"
 #include "plv/estimator/msckf_update.hpp"
 #include "plv/estimator/point_tracks.hpp"
+#include "plv/estimator/robot_window.hpp"
 #include "plv/estimator/stats.hpp"
 #include "plv/estimator/zupt_update.hpp"
 
@@ -307,7 +308,7 @@ class Filter {
 };
 
 // ---- Out-of-class members: the frame-processing path (and through it the MSCKF update) is
-// instantiated only where it is needed. Filter<20>, the robot's window, is compiled once, in
+// instantiated only where it is needed. Filter<kRobotWindow> (robot_window.hpp) is compiled once, in
 // core/estimator/src/filter_20.cpp; other translation units use that instantiation (extern below).
 
 template <int N, int MaxTracks, int MaxLineTracks>
@@ -559,6 +560,6 @@ ZuptResult Filter<N, MaxTracks, MaxLineTracks>::zero_velocity_update(const ZuptM
   return res;
 }
 
-extern template class Filter<20>;
+extern template class Filter<kRobotWindow>;
 
 }  // namespace plv

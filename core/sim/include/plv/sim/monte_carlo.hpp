@@ -17,25 +17,17 @@
 
 #include "plv/estimator/config.hpp"
 #include "plv/estimator/state.hpp"
-#include "plv/sim/metrics.hpp"
+#include "plv/sim/pose_metrics.hpp"
 #include "plv/sim/scenario.hpp"
+#include "plv/vio/variant.hpp"
 
 namespace plv::sim {
 
-/// A filter variant of the paper's study: error form and which measurements it fuses.
-struct Variant {
-  std::string name;  ///< e.g. "msckf", "plv-iekf" (used in file names)
-  ErrorForm form = ErrorForm::kRightInvariant;
-  bool use_lines = false;
-  bool use_vps = false;
-};
-
-/// Known names: msckf / iekf (points), pl-msckf / pl-iekf (points and lines), plv-msckf / plv-iekf
-/// (points, lines and VPs); "msckf" = standard error form, "iekf" = right-invariant. False if unknown.
-bool variant_from_name(const std::string& name, Variant& out);
-
-/// The names variant_from_name() knows, comma-separated.
-const char* known_variant_names();
+// The filter variants live with the VIO system (plv/vio/variant.hpp, OpenCV-free); the study uses them
+// under its own namespace.
+using plv::vio::known_variant_names;
+using plv::vio::Variant;
+using plv::vio::variant_from_name;
 
 struct MonteCarloConfig {
   SimConfig sim;

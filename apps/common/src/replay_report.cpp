@@ -1,9 +1,11 @@
-#include "replay_report.hpp"
+#include "plv/app/replay_report.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+
+#include "plv/app/json_output.hpp"
 
 #ifdef PLV_HAVE_PLOT
 #include "plv/plot/plot.hpp"
@@ -12,31 +14,16 @@
 namespace plv::replay {
 namespace {
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+using plv::app::Json;
+using plv::app::json_number;
 
-std::string stat_json(const Stat& s) {
-  return "{\"mean\": " + num(s.mean) + ", \"p50\": " + num(s.p50) + ", \"p99\": " + num(s.p99) +
-         ", \"max\": " + num(s.max) + "}";
-}
-
-std::string quoted(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      o += ' ';
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
+Json stat_json(const Stat& s) {
+  Json j;
+  j["mean"] = json_number(s.mean);
+  j["p50"] = json_number(s.p50);
+  j["p99"] = json_number(s.p99);
+  j["max"] = json_number(s.max);
+  return j;
 }
 
 template <typename F>
@@ -80,56 +67,52 @@ bool write_timing_csv(const std::string& path, const std::vector<FrameTiming>& t
 
 bool write_summary_json(const std::string& path, const RunInfo& info, const ReplayResult& r, const TrajectoryMetrics* m,
                         std::string* error) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) {
-    if (error) *error = "cannot write " + path;
-    return false;
-  }
+  // The keys are documented in docs/replay.md, "summary.json".
   const bool have = m && m->ok;
-  std::string rpe = "[";
+  Json rpe = Json::array();
   if (have) {
-    for (std::size_t i = 0; i < m->rpe.size(); ++i) {
-      const plv::eval::RpeResult& e = m->rpe[i];
-      rpe += std::string(i ? ", " : "") + "{\"distance_m\": " + num(e.distance_m) +
-             ", \"pairs\": " + std::to_string(e.pairs) +
-             ", \"translation_rmse_m\": " + (e.pairs ? num(e.translation_rmse_m) : "null") +
-             ", \"rotation_rmse_deg\": " + (e.pairs ? num(e.rotation_rmse_deg) : "null") + "}";
+    for (const plv::eval::RpeResult& e : m->rpe) {
+      Json x;
+      x["distance_m"] = json_number(e.distance_m);
+      x["pairs"] = e.pairs;
+      x["translation_rmse_m"] = e.pairs ? json_number(e.translation_rmse_m) : Json(nullptr);
+      x["rotation_rmse_deg"] = e.pairs ? json_number(e.rotation_rmse_deg) : Json(nullptr);
+      rpe.push_back(x);
     }
   }
-  rpe += "]";
-  std::fprintf(f, "{\n");
-  std::fprintf(f, "  \"dataset\": %s,\n  \"variant\": %s,\n  \"init\": %s,\n  \"realtime\": %s,\n",
-               quoted(info.dataset).c_str(), quoted(info.variant).c_str(), quoted(info.init).c_str(),
-               info.realtime ? "true" : "false");
-  std::fprintf(f, "  \"ok\": %s,\n  \"message\": %s,\n", r.ok ? "true" : "false", quoted(r.message).c_str());
-  std::fprintf(f, "  \"frames\": %zu,\n  \"frames_dropped\": %llu,\n  \"frames_before_init\": %llu,\n", r.est.size(),
-               static_cast<unsigned long long>(r.frames_dropped),
-               static_cast<unsigned long long>(r.frames_before_init));
-  std::fprintf(f, "  \"frames_static_hold\": %llu,\n", static_cast<unsigned long long>(r.frames_static_hold));
-  std::fprintf(f, "  \"imu_dropped\": %llu,\n  \"t_init_ns\": %lld,\n", static_cast<unsigned long long>(r.imu_dropped),
-               static_cast<long long>(r.t_init_ns));
-  std::fprintf(f, "  \"ate_se3_m\": %s,\n  \"ate_posyaw_m\": %s,\n  \"rotation_rmse_deg\": %s,\n",
-               have ? num(m->ate_se3.position_rmse_m).c_str() : "null",
-               have ? num(m->ate_posyaw.position_rmse_m).c_str() : "null",
-               have ? num(m->ate_se3.rotation_rmse_deg).c_str() : "null");
-  std::fprintf(f, "  \"drift_max_m\": %s,\n  \"path_length_m\": %s,\n  \"rpe\": %s,\n",
-               have ? num(m->drift_max_m).c_str() : "null", have ? num(m->path_length_m).c_str() : "null", rpe.c_str());
-  std::fprintf(f, "  \"frame_ms\": %s,\n",
-               stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.total_ms; }))).c_str());
-  std::fprintf(f, "  \"frontend_ms\": %s,\n",
-               stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.frontend_ms; }))).c_str());
-  std::fprintf(f, "  \"backend_ms\": %s,\n",
-               stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.backend_ms; }))).c_str());
-  std::fprintf(f, "  \"tracks_used\": %llu,\n  \"lines_used\": %llu,\n  \"lines_vp_dropped\": %llu,\n",
-               static_cast<unsigned long long>(r.tracks_used), static_cast<unsigned long long>(r.lines_used),
-               static_cast<unsigned long long>(r.lines_vp_dropped));
-  std::fprintf(f, "  \"vp_rows\": %llu,\n  \"updates\": %llu,\n", static_cast<unsigned long long>(r.vp_rows),
-               static_cast<unsigned long long>(r.updates));
-  std::fprintf(f, "  \"zupt_still_frames\": %llu,\n  \"zupt_applied\": %llu,\n  \"zupt_chi2\": %llu,\n",
-               static_cast<unsigned long long>(r.zupt_still_frames), static_cast<unsigned long long>(r.zupt_applied),
-               static_cast<unsigned long long>(r.zupt_chi2));
-  std::fprintf(f, "  \"zupt_failures\": %llu\n}\n", static_cast<unsigned long long>(r.zupt_failures));
-  return std::fclose(f) == 0;
+  auto metric = [&](double v) { return have ? json_number(v) : Json(nullptr); };
+  Json j;
+  j["dataset"] = info.dataset;
+  j["variant"] = info.variant;
+  j["init"] = info.init;
+  j["realtime"] = info.realtime;
+  j["ok"] = r.ok;
+  j["message"] = r.message;
+  j["frames"] = r.est.size();
+  j["frames_dropped"] = r.frames_dropped;
+  j["frames_before_init"] = r.frames_before_init;
+  j["frames_static_hold"] = r.frames_static_hold;
+  j["imu_dropped"] = r.imu_dropped;
+  j["t_init_ns"] = r.t_init_ns;
+  j["ate_se3_m"] = metric(have ? m->ate_se3.position_rmse_m : 0.0);
+  j["ate_posyaw_m"] = metric(have ? m->ate_posyaw.position_rmse_m : 0.0);
+  j["rotation_rmse_deg"] = metric(have ? m->ate_se3.rotation_rmse_deg : 0.0);
+  j["drift_max_m"] = metric(have ? m->drift_max_m : 0.0);
+  j["path_length_m"] = metric(have ? m->path_length_m : 0.0);
+  j["rpe"] = rpe;
+  j["frame_ms"] = stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.total_ms; })));
+  j["frontend_ms"] = stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.frontend_ms; })));
+  j["backend_ms"] = stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.backend_ms; })));
+  j["tracks_used"] = r.tracks_used;
+  j["lines_used"] = r.lines_used;
+  j["lines_vp_dropped"] = r.lines_vp_dropped;
+  j["vp_rows"] = r.vp_rows;
+  j["updates"] = r.updates;
+  j["zupt_still_frames"] = r.zupt_still_frames;
+  j["zupt_applied"] = r.zupt_applied;
+  j["zupt_chi2"] = r.zupt_chi2;
+  j["zupt_failures"] = r.zupt_failures;
+  return plv::app::write_json_file(path, j, error);
 }
 
 bool write_trajectory_png(const std::string& path, const plv::eval::Trajectory& est, const plv::eval::Trajectory& gt,

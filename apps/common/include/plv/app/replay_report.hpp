@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "replay_metrics.hpp"
-#include "replay_pipeline.hpp"
+#include "plv/app/trajectory_metrics.hpp"
+#include "plv/app/replay_runner.hpp"
 
 namespace plv::replay {
 

@@ -1,4 +1,4 @@
-#include "plv/sim/metrics.hpp"
+#include "plv/sim/pose_metrics.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,8 +1,12 @@
 #pragma once
 // One replay of an ASL sequence through the robot's path: the EuRoC replay sources (drivers/euroc) ->
-// platform::run_sequential -> the VIO engine (vio_engine.hpp: front end -> estimator adapter ->
-// initialization -> plv::Filter<20>). The threaded runtime (platform::Pipeline, plv_latency) drives the
-// same engine and gives the same trajectory to the bit.
+// platform::run_sequential -> the VIO engine (core/vio, plv/vio/engine.hpp: front end -> estimator adapter
+// -> initialization -> plv::Filter<kRobotWindow>). The threaded runtime (platform::Pipeline, plv_latency,
+// plv_live's wiring in tests/live) drives the same engine and gives the same trajectory to the bit.
+//
+// It lives in apps/common, not core/vio: it reads an EurocSequence and the drivers' replay sources, and
+// core never includes drivers. What it adds to the engine (source wiring, joining the timing records,
+// the dataset's drop counters) is about the dataset, not the VIO system.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -11,13 +15,15 @@
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/eval/trajectory.hpp"
 #include "plv/platform/sensor_source.hpp"
-#include "vio_engine.hpp"
+#include "plv/app/euroc_replay.hpp"
+#include "plv/app/replay_sources.hpp"
+#include "plv/vio/engine.hpp"
 
 namespace plv::replay {
 
 struct ReplayOptions {
   std::string variant = "plv-iekf";  ///< plv-iekf | pl-iekf | iekf | plv-msckf | pl-msckf | msckf
-  InitMode init = InitMode::kGroundTruth;
+  plv::vio::InitMethod init = plv::vio::InitMethod::kGroundTruth;
   bool realtime = false;
   int max_frames = 0;  ///< 0: all
 };
@@ -55,21 +61,9 @@ ReplayResult run_replay(
     const plv::drivers::euroc::EurocSequence& seq, const ReplayOptions& opt,
     const std::function<void(std::size_t, std::size_t, const plv::eval::Trajectory&)>& progress = {});
 
-class LimitedCamera;
-
-/// Frames a replay processes: all, or the --max-frames limit.
-std::size_t replay_frames(const plv::drivers::euroc::EurocSequence& seq, int max_frames);
-
-/// Stamp of the last frame a replay of `frames` frames uses (max() for the whole sequence): the IMU
-/// source can end after the first sample past it.
-plv::TimeNs last_frame_stamp(const plv::drivers::euroc::EurocSequence& seq, std::size_t frames);
-
 /// The result of a finished run of `engine` fed by `camera` and `imu` (any driver: run_sequential or
 /// the threaded pipeline). ok is false when the filter never started and nothing was held.
-ReplayResult collect_result(const plv::drivers::euroc::EurocSequence& seq, const VioEngine& engine,
+ReplayResult collect_result(const plv::drivers::euroc::EurocSequence& seq, const plv::vio::VioEngine& engine,
                             const LimitedCamera& camera, const plv::platform::ImuSource& imu);
-
-/// True if name is a variant run_replay knows.
-bool known_variant(const std::string& name);
 
 }  // namespace plv::replay

@@ -43,11 +43,6 @@ struct LatencyRun {
 /// the estimator's wake-up for the packet, and the pose publication).
 const char* dominant_stage(const plv::platform::FrameTiming& t);
 
-/// The threads' real-time policy of plv_latency and plv_live (docs/platform.md): rt: SCHED_FIFO IMU 80,
-/// estimator 75, camera 70, front end 60 (the jitter thread 75); pin: IMU + estimator (+ jitter) on CPU 1,
-/// camera + front end on CPU 0.
-void apply_thread_policy(bool rt, bool pin, plv::platform::PipelineConfig* cfg, plv::platform::RtConfig* jitter);
-
 /// /proc/loadavg (1, 5, 15 min) into out; -1 each where it cannot be read.
 void load_average(double out[3]);
 

@@ -1,6 +1,4 @@
-#include "vio_engine.hpp"
-
-#include "vio_config.hpp"
+#include "plv/vio/engine.hpp"
 
 #include <algorithm>
 #include <array>
@@ -16,15 +14,15 @@
 #include "plv/frontend/frontend.hpp"
 #include "plv/init/standstill.hpp"
 #include "plv/init/static_init.hpp"
-#include "plv/sim/monte_carlo.hpp"
+#include "plv/vio/variant.hpp"
+#include "plv/vio/vio_config.hpp"
 
-namespace plv::replay {
+namespace plv::vio {
 namespace {
 
-using plv::drivers::euroc::EurocSequence;
 using plv::frontend::FramePacket;
 using SteadyClock = std::chrono::steady_clock;
-using FilterT = plv::Filter<kReplayWindow>;
+using FilterT = plv::Filter<kRobotWindow>;
 
 double ms_since(SteadyClock::time_point t0) {
   return std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
@@ -90,33 +88,25 @@ struct PendingFrame {
   std::array<LineObservation, plv::frontend::kMaxLines> lines;
 };
 
-/// The gyro bias the front end's rotation prior uses, fixed at construction (see vio_engine.hpp).
-Vec3 frontend_gyro_bias(const EurocSequence& seq, InitMode init) {
-  if (init != InitMode::kGroundTruth) return Vec3::Zero();
-  for (const auto& im : seq.images) {
-    plv::drivers::euroc::GroundTruthState g;
-    if (interpolate_state(seq.gt, im.t_ns, plv::drivers::euroc::kMaxGroundTruthGapNs, &g)) return g.b_g;
-  }
-  return Vec3::Zero();
-}
-
 class Engine final : public VioEngine {
  public:
-  Engine(const EurocSequence& seq, const plv::sim::Variant& v, InitMode init, std::size_t max_frames)
-      : seq_(seq),
-        init_mode_(init),
-        fe_bias_(frontend_gyro_bias(seq, init)),
-        fe_(std::make_unique<plv::frontend::Frontend>(seq.cam, frontend_config(seq, v))),
+  Engine(const Calibration& calib, const Variant& v, const EngineOptions& opt)
+      : calib_(calib),
+        init_mode_(opt.init),
+        ground_truth_(opt.ground_truth.state_at),
+        // The gyro bias the front end's rotation prior uses, fixed at construction (see engine.hpp).
+        fe_bias_(opt.init == InitMethod::kGroundTruth ? opt.ground_truth.frontend_gyro_bias : Vec3::Zero()),
+        fe_(std::make_unique<plv::frontend::Frontend>(calib.cam, frontend_config(v))),
         fe_imu_(std::make_unique<SampleFifo<kFifo>>()),
-        filter_(std::make_unique<FilterT>(filter_config(seq, v))),
+        filter_(std::make_unique<FilterT>(filter_config(calib, v))),
         since_(std::make_unique<SampleFifo<kFifo>>()),
         cur_(std::make_unique<PendingFrame>()),
         prev_points_(std::make_unique<std::array<plv::frontend::PointFeature, plv::frontend::kMaxPoints>>()),
         init_(std::make_unique<plv::init::StaticInitializer>()),
         still_(std::make_unique<plv::init::StandstillDetector>(zupt_standstill_config())) {
-    traj_.reserve(max_frames);
-    fe_times_.reserve(max_frames);
-    be_times_.reserve(max_frames);
+    traj_.reserve(opt.max_frames);
+    fe_times_.reserve(opt.max_frames);
+    be_times_.reserve(opt.max_frames);
   }
 
   // ---- front-end half ----
@@ -270,7 +260,7 @@ class Engine final : public VioEngine {
     }
     while (fe_imu_->size() > 0 && fe_imu_->at(0).t_ns <= t) fe_imu_->pop_front();
     if (!any) return false;
-    *R_cur_prev = seq_.cam.R_I_C.transpose() * R.transpose() * seq_.cam.R_I_C;
+    *R_cur_prev = calib_.cam.R_I_C.transpose() * R.transpose() * calib_.cam.R_I_C;
     return true;
   }
 
@@ -342,20 +332,14 @@ class Engine final : public VioEngine {
   /// Starts the filter when possible (ground truth at this frame, or the platform moving after a
   /// detected standstill); otherwise buffers the frame (start-up: may allocate).
   void try_initialize(const PendingFrame& frame, double disparity) {
-    if (init_mode_ == InitMode::kGroundTruth) {
-      plv::drivers::euroc::GroundTruthState g;
-      if (!interpolate_state(seq_.gt, frame.t_ns, plv::drivers::euroc::kMaxGroundTruthGapNs, &g)) {
+    if (init_mode_ == InitMethod::kGroundTruth) {
+      ImuState x0;
+      if (!ground_truth_(frame.t_ns, &x0)) {
         ++counters_.frames_before_init;
         init_reason_ = "frame outside the ground truth";
         return;
       }
-      ImuState x0;
       x0.t_ns = frame.t_ns;
-      x0.R_G_I = g.q_G_I.toRotationMatrix();
-      x0.p_I_in_G = g.p_I_in_G;
-      x0.v_I_in_G = g.v_I_in_G;
-      x0.b_g = g.b_g;
-      x0.b_a = g.b_a;
       // Ground truth is good but not perfect: the estimated biases and the Vicon-camera time alignment.
       start_filter(x0, plv::init::groundtruth_prior(0.01, 0.05, 1e-3, 0.005, 0.05));
       add_frame(frame);
@@ -401,8 +385,9 @@ class Engine final : public VioEngine {
     init_reason_.clear();
   }
 
-  const EurocSequence& seq_;
-  InitMode init_mode_;
+  const Calibration calib_;
+  InitMethod init_mode_;
+  std::function<bool(std::int64_t, ImuState*)> ground_truth_;  ///< kGroundTruth: the state at a frame
   // Front-end half (front-end thread only).
   Vec3 fe_bias_;
   std::unique_ptr<plv::frontend::Frontend> fe_;
@@ -430,11 +415,11 @@ class Engine final : public VioEngine {
 
 }  // namespace
 
-std::unique_ptr<VioEngine> make_vio_engine(const EurocSequence& seq, const std::string& variant, InitMode init,
-                                           std::size_t max_frames) {
-  plv::sim::Variant v;
-  if (!plv::sim::variant_from_name(variant, v)) return nullptr;
-  return std::make_unique<Engine>(seq, v, init, max_frames);
+std::unique_ptr<VioEngine> make_vio_engine(const Calibration& calib, const EngineOptions& opt) {
+  Variant v;
+  if (!variant_from_name(opt.variant, v)) return nullptr;
+  if (opt.init == InitMethod::kGroundTruth && !opt.ground_truth.state_at) return nullptr;
+  return std::make_unique<Engine>(calib, v, opt);
 }
 
-}  // namespace plv::replay
+}  // namespace plv::vio

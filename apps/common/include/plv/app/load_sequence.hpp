@@ -5,16 +5,18 @@
 #include <string>
 
 #include "plv/drivers/euroc/dataset.hpp"
-#include "vio_engine.hpp"
+#include "plv/vio/engine.hpp"
 
 namespace plv::replay {
 
-/// The --variant and --init checks: false (message printed) for a variant run_replay does not know or an
-/// --init other than static or gt.
+/// The --variant and --init checks (for callers without a validating command line): false (message
+/// printed) for a variant run_replay does not know or an --init other than static or gt.
 bool check_run_options(const char* program, const std::string& variant, const std::string& init);
 
 /// The engine's mode for a checked --init value ("gt" or "static").
-inline InitMode init_mode(const std::string& init) { return init == "gt" ? InitMode::kGroundTruth : InitMode::kStatic; }
+inline plv::vio::InitMethod init_method(const std::string& init) {
+  return init == "gt" ? plv::vio::InitMethod::kGroundTruth : plv::vio::InitMethod::kStatic;
+}
 
 /// Loads `dataset` into *seq. *init is "gt" or "static"; without an explicit --init (init_given false)
 /// a folder without ground truth falls back to "static". False (message printed) on a load failure or

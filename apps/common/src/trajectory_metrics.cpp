@@ -1,4 +1,4 @@
-#include "replay_metrics.hpp"
+#include "plv/app/trajectory_metrics.hpp"
 
 #include <algorithm>
 #include <cstdio>

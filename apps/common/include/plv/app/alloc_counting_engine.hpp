@@ -7,13 +7,13 @@
 // Meaningful only under the threaded pipeline, where the estimator half has a thread of its own.
 // The program must link plv::alloc_counter.
 #include "plv/platform/alloc_counter.hpp"
-#include "vio_engine.hpp"
+#include "plv/vio/engine.hpp"
 
 namespace plv::replay {
 
 class AllocCountingEngine final : public plv::platform::Engine<plv::frontend::FramePacket> {
  public:
-  explicit AllocCountingEngine(VioEngine& inner) : inner_(inner) {}
+  explicit AllocCountingEngine(plv::vio::VioEngine& inner) : inner_(inner) {}
 
   void frontend_imu(const plv::platform::ImuSample& s) override { inner_.frontend_imu(s); }
   void frontend_frame(const plv::platform::ImageMeta& meta, const std::uint8_t* pixels,
@@ -48,7 +48,7 @@ class AllocCountingEngine final : public plv::platform::Engine<plv::frontend::Fr
     last_ = now;
   }
 
-  VioEngine& inner_;
+  plv::vio::VioEngine& inner_;
   bool have_baseline_ = false;
   long baseline_ = 0, last_ = 0;
 };

@@ -1,16 +1,16 @@
-#include "load_sequence.hpp"
+#include "plv/app/load_sequence.hpp"
 
 #include <cstdio>
 
-#include "plv/sim/monte_carlo.hpp"
-#include "replay_pipeline.hpp"
+#include "plv/vio/variant.hpp"
+
 
 namespace plv::replay {
 
 bool check_run_options(const char* program, const std::string& variant, const std::string& init) {
-  if (!known_variant(variant)) {
+  if (!plv::vio::known_variant(variant)) {
     std::fprintf(stderr, "%s: unknown variant '%s' (known: %s)\n", program, variant.c_str(),
-                 plv::sim::known_variant_names());
+                 plv::vio::known_variant_names());
     return false;
   }
   if (init != "gt" && init != "static") {

@@ -1,21 +1,16 @@
-#include "replay_pipeline.hpp"
+#include "plv/app/replay_runner.hpp"
 
-#include <algorithm>
-#include <limits>
 #include <memory>
 
-#include "plv/drivers/euroc/replay_source.hpp"
+#include "plv/app/euroc_replay.hpp"
+#include "plv/app/euroc_vio.hpp"
 #include "plv/platform/sequential.hpp"
-#include "plv/sim/monte_carlo.hpp"
-#include "replay_sources.hpp"
+#include "plv/vio/variant.hpp"
 
 namespace plv::replay {
 namespace {
 
-using plv::drivers::euroc::EurocCameraSource;
-using plv::drivers::euroc::EurocImuSource;
 using plv::drivers::euroc::EurocSequence;
-using plv::drivers::euroc::ReplayPacer;
 using plv::platform::SourceStatus;
 
 /// A paced replay's reads sleep in the pacer for up to this long instead of polling.
@@ -23,14 +18,10 @@ constexpr plv::TimeNs kMinReadTimeoutNs = 100'000'000;
 
 }  // namespace
 
-std::size_t replay_frames(const EurocSequence& seq, int max_frames) {
-  return max_frames > 0 ? std::min(seq.images.size(), static_cast<std::size_t>(max_frames)) : seq.images.size();
-}
-
-ReplayResult collect_result(const EurocSequence& seq, const VioEngine& engine, const LimitedCamera& camera,
+ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine& engine, const LimitedCamera& camera,
                             const plv::platform::ImuSource& imu) {
   ReplayResult r;
-  const EngineCounters c = engine.counters();
+  const plv::vio::EngineCounters c = engine.counters();
   r.est = engine.trajectory();
   r.frames_read = camera.delivered();
   r.frames_dropped = camera.stats().dropped + seq.log.missing_frames;
@@ -84,36 +75,30 @@ ReplayResult collect_result(const EurocSequence& seq, const VioEngine& engine, c
   r.ok = true;
   if (!c.filter_started && c.frames_static_hold == 0) {
     r.ok = false;
-    r.message = c.init == InitMode::kStatic ? "static initialization never succeeded: " + c.init_reason
+    r.message = c.init == plv::vio::InitMethod::kStatic ? "static initialization never succeeded: " + c.init_reason
                                             : "no frame inside the ground truth to initialize from";
   }
   return r;
 }
 
-plv::TimeNs last_frame_stamp(const EurocSequence& seq, std::size_t frames) {
-  if (frames == 0 || frames >= seq.images.size()) return std::numeric_limits<plv::TimeNs>::max();
-  return seq.images[frames - 1].t_ns;
-}
-
-bool known_variant(const std::string& name) {
-  plv::sim::Variant v;
-  return plv::sim::variant_from_name(name, v);
-}
-
 ReplayResult run_replay(const EurocSequence& seq, const ReplayOptions& opt,
                         const std::function<void(std::size_t, std::size_t, const plv::eval::Trajectory&)>& progress) {
-  if (!known_variant(opt.variant)) {
+  if (!plv::vio::known_variant(opt.variant)) {
     ReplayResult r;
-    r.message = "unknown variant '" + opt.variant + "' (known: " + plv::sim::known_variant_names() + ")";
+    r.message = "unknown variant '" + opt.variant + "' (known: " + plv::vio::known_variant_names() + ")";
     return r;
   }
   const std::size_t total = replay_frames(seq, opt.max_frames);
-  ReplayPacer pacer(opt.realtime);
-  EurocImuSource imu_src(seq, &pacer, 0);
-  EurocCameraSource cam_src(seq, &pacer, 0);
-  LimitedCamera camera(cam_src, total, kMinReadTimeoutNs);
-  ReplayImu imu(imu_src, kMinReadTimeoutNs, last_frame_stamp(seq, total));
-  const std::unique_ptr<VioEngine> engine = make_vio_engine(seq, opt.variant, opt.init, total);
+  auto src = std::make_unique<EurocReplay>(seq, total, opt.realtime, kMinReadTimeoutNs);
+  LimitedCamera& camera = src->camera;
+  ReplayImu& imu = src->imu;
+  const std::unique_ptr<plv::vio::VioEngine> engine =
+      plv::vio::make_vio_engine(calibration_of(seq), engine_options(seq, opt.variant, opt.init, total));
+  if (!engine) {
+    ReplayResult r;
+    r.message = "no VIO engine (a ground-truth start without a ground truth)";
+    return r;
+  }
   std::vector<std::uint8_t> image(camera.max_image_bytes());
   auto packet = std::make_unique<plv::frontend::FramePacket>();
   const plv::platform::SequentialStats st = plv::platform::run_sequential(
@@ -124,7 +109,7 @@ ReplayResult run_replay(const EurocSequence& seq, const ReplayOptions& opt,
   ReplayResult r = collect_result(seq, *engine, camera, imu);
   if (st.camera_end == SourceStatus::kError) {
     r.ok = false;
-    r.message = cam_src.last_error();
+    r.message = src->cam_src.last_error();
   }
   if (st.imu_queue_drops > 0) {
     r.warnings.emplace_back(std::to_string(st.imu_queue_drops) + " IMU samples lost in the replay's IMU queue");

@@ -1,8 +1,10 @@
-#include "latency_report.hpp"
+#include "plv/app/latency_report.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+
+#include "plv/app/json_output.hpp"
 
 #ifdef PLV_HAVE_PLOT
 #include "plv/plot/plot.hpp"
@@ -18,18 +20,20 @@ using plv::platform::LatencySummary;
 double ms(std::int64_t ns) { return static_cast<double>(ns) / 1e6; }
 double us(std::int64_t ns) { return static_cast<double>(ns) / 1e3; }
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+using plv::app::Json;
+using plv::app::json_number;
 
 /// {"count", "min", "p50", "p99", "p999", "max", "mean"} in ms or us.
-std::string summary_json(const LatencySummary& s, double (*unit)(std::int64_t)) {
-  return "{\"count\": " + std::to_string(s.count) + ", \"min\": " + num(unit(s.min)) +
-         ", \"p50\": " + num(unit(s.p50)) + ", \"p99\": " + num(unit(s.p99)) + ", \"p999\": " + num(unit(s.p999)) +
-         ", \"max\": " + num(unit(s.max)) + ", \"mean\": " + num(s.mean / (unit == ms ? 1e6 : 1e3)) + "}";
+Json summary_json(const LatencySummary& s, double (*unit)(std::int64_t)) {
+  Json j;
+  j["count"] = s.count;
+  j["min"] = json_number(unit(s.min));
+  j["p50"] = json_number(unit(s.p50));
+  j["p99"] = json_number(unit(s.p99));
+  j["p999"] = json_number(unit(s.p999));
+  j["max"] = json_number(unit(s.max));
+  j["mean"] = json_number(s.mean / (unit == ms ? 1e6 : 1e3));
+  return j;
 }
 
 struct Stage {
@@ -72,21 +76,6 @@ const char* dominant_stage(const FrameTiming& t) {
                                                                {"backend", t.backend_ns},
                                                                {"tick", tick}}};
   return std::max_element(s.begin(), s.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
-}
-
-void apply_thread_policy(bool rt, bool pin, plv::platform::PipelineConfig* cfg, plv::platform::RtConfig* jitter) {
-  if (rt) {
-    cfg->imu_thread.fifo_priority = 80;
-    cfg->estimator_thread.fifo_priority = 75;
-    cfg->camera_thread.fifo_priority = 70;
-    cfg->frontend_thread.fifo_priority = 60;
-    jitter->fifo_priority = 75;
-  }
-  if (pin) {
-    cfg->imu_thread.cpu = cfg->estimator_thread.cpu = 1;
-    cfg->camera_thread.cpu = cfg->frontend_thread.cpu = 0;
-    jitter->cpu = 1;
-  }
 }
 
 void load_average(double out[3]) {
@@ -194,56 +183,49 @@ bool write_latency_csv(const std::string& path, const LatencyRun& r, std::string
 }
 
 bool write_summary_json(const std::string& path, const LatencyRun& r, std::string* error) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) {
-    if (error) *error = "cannot write " + path;
-    return false;
-  }
+  // The keys are documented in docs/platform.md ("plv_latency", summary.json); plv_live writes the same.
   const plv::platform::PipelineStats& st = *r.stats;
-  std::fprintf(f, "{\n  \"dataset\": \"%s\",\n  \"variant\": \"%s\",\n  \"init\": \"%s\",\n", r.dataset.c_str(),
-               r.variant.c_str(), r.init.c_str());
-  std::fprintf(f, "  \"camera_decode\": \"%s\",\n",
-               r.live_camera ? "live"
-               : !r.paced    ? "in read (fast)"
-                             : (r.decode_ahead ? "ahead of release" : "at release"));
-  std::fprintf(f, "  \"paced\": %s,\n  \"stress_threads\": %d,\n  \"rt_requested\": %s,\n  \"rate_hz\": %s,\n",
-               r.paced ? "true" : "false", r.stress_threads, r.rt ? "true" : "false", num(r.rate_hz).c_str());
-  std::fprintf(f, "  \"load_average_before\": [%s, %s, %s],\n  \"load_average_after\": [%s, %s, %s],\n",
-               num(r.load_before[0]).c_str(), num(r.load_before[1]).c_str(), num(r.load_before[2]).c_str(),
-               num(r.load_after[0]).c_str(), num(r.load_after[1]).c_str(), num(r.load_after[2]).c_str());
+  Json j;
+  j["dataset"] = r.dataset;
+  j["variant"] = r.variant;
+  j["init"] = r.init;
+  j["camera_decode"] = r.live_camera ? "live"
+                       : !r.paced    ? "in read (fast)"
+                                     : (r.decode_ahead ? "ahead of release" : "at release");
+  j["paced"] = r.paced;
+  j["stress_threads"] = r.stress_threads;
+  j["rt_requested"] = r.rt;
+  j["rate_hz"] = json_number(r.rate_hz);
+  j["load_average_before"] = {json_number(r.load_before[0]), json_number(r.load_before[1]),
+                              json_number(r.load_before[2])};
+  j["load_average_after"] = {json_number(r.load_after[0]), json_number(r.load_after[1]), json_number(r.load_after[2])};
   for (const Stage& s : stages(r)) {
     const bool defined = r.paced || !stamp_based(s.name);
-    std::fprintf(f, "  \"%s_ms\": %s,\n", s.name, defined ? summary_json(s.h->summary(), ms).c_str() : "null");
+    j[std::string(s.name) + "_ms"] = defined ? summary_json(s.h->summary(), ms) : Json(nullptr);
   }
-  std::fprintf(f, "  \"timer_jitter_us\": %s,\n", summary_json(r.jitter->summary(), us).c_str());
-  std::fprintf(f, "  \"timer_jitter_interval_us\": %s,\n  \"timer_jitter_overruns\": %llu,\n",
-               num(us(r.jitter_interval_ns)).c_str(), static_cast<unsigned long long>(r.jitter_overruns));
-  std::fprintf(
-      f,
-      "  \"ring_overflows\": %llu,\n  \"overflows\": {\"pool\": %llu, \"packets\": %llu, \"imu_rings\": %llu, "
-      "\"imu_queues\": %llu},\n",
-      static_cast<unsigned long long>(st.ring_overflows()), static_cast<unsigned long long>(st.frames_dropped_pool),
-      static_cast<unsigned long long>(st.packets_dropped), static_cast<unsigned long long>(st.imu_ring_overflows),
-      static_cast<unsigned long long>(st.imu_queue_overflows));
-  std::fprintf(f, "  \"loop_overruns\": %llu,\n  \"loop_missed_deadlines\": %llu,\n",
-               static_cast<unsigned long long>(st.loop.overruns),
-               static_cast<unsigned long long>(st.loop.missed_deadlines));
-  std::fprintf(f,
-               "  \"loop_ticks\": %llu,\n  \"loop_early_wakes\": %llu,\n  \"loop_late_starts\": %llu,\n"
-               "  \"frames_updated_between_ticks\": %llu,\n",
-               static_cast<unsigned long long>(st.loop.ticks), static_cast<unsigned long long>(st.loop.early_wakes),
-               static_cast<unsigned long long>(st.loop.late_starts),
-               static_cast<unsigned long long>(st.frames_updated_between_ticks));
-  std::fprintf(f, "  \"frames_read\": %llu,\n  \"frames_updated\": %llu,\n  \"imu_samples\": %llu,\n",
-               static_cast<unsigned long long>(st.frames_read), static_cast<unsigned long long>(st.frames_updated),
-               static_cast<unsigned long long>(st.imu_samples));
-  std::fprintf(f, "  \"poses_published\": %llu,\n", static_cast<unsigned long long>(st.poses_published));
-  std::fprintf(f, "  \"estimator_allocations\": %s,\n  \"allocation_counter\": \"%s\",\n",
-               r.estimator_allocations < 0 ? "null" : std::to_string(r.estimator_allocations).c_str(),
-               r.allocations_hook_malloc ? "operator new + malloc, estimator thread, after start-up"
-                                         : "operator new, estimator thread, after start-up");
-  std::fprintf(f, "  \"ate_se3_m\": %s\n}\n", r.ate_se3_m >= 0 ? num(r.ate_se3_m).c_str() : "null");
-  return std::fclose(f) == 0;
+  j["timer_jitter_us"] = summary_json(r.jitter->summary(), us);
+  j["timer_jitter_interval_us"] = json_number(us(r.jitter_interval_ns));
+  j["timer_jitter_overruns"] = r.jitter_overruns;
+  j["ring_overflows"] = st.ring_overflows();
+  j["overflows"] = {{"pool", st.frames_dropped_pool},
+                    {"packets", st.packets_dropped},
+                    {"imu_rings", st.imu_ring_overflows},
+                    {"imu_queues", st.imu_queue_overflows}};
+  j["loop_overruns"] = st.loop.overruns;
+  j["loop_missed_deadlines"] = st.loop.missed_deadlines;
+  j["loop_ticks"] = st.loop.ticks;
+  j["loop_early_wakes"] = st.loop.early_wakes;
+  j["loop_late_starts"] = st.loop.late_starts;
+  j["frames_updated_between_ticks"] = st.frames_updated_between_ticks;
+  j["frames_read"] = st.frames_read;
+  j["frames_updated"] = st.frames_updated;
+  j["imu_samples"] = st.imu_samples;
+  j["poses_published"] = st.poses_published;
+  j["estimator_allocations"] = r.estimator_allocations < 0 ? Json(nullptr) : Json(r.estimator_allocations);
+  j["allocation_counter"] = r.allocations_hook_malloc ? "operator new + malloc, estimator thread, after start-up"
+                                                      : "operator new, estimator thread, after start-up";
+  j["ate_se3_m"] = r.ate_se3_m >= 0 ? json_number(r.ate_se3_m) : Json(nullptr);
+  return plv::app::write_json_file(path, j, error);
 }
 
 bool write_latency_png(const std::string& path, const LatencyRun& r, std::string* error) {

@@ -1,0 +1,105 @@
+#pragma once
+// The VIO system as a runtime engine (plv/platform/engine.hpp), the composition root of core: front end
+// (core/frontend) with a gyro rotation prior on the front-end side; estimator adapter -> initialization
+// (core/init) -> plv::Filter<kRobotWindow> (core/estimator) with zero-velocity updates on the estimator
+// side. plv_replay (platform::run_sequential), plv_latency and plv_live (platform::Pipeline) run this
+// engine, so they compute the same thing (docs/replay.md, "Engine"). It knows sensors only through a
+// Calibration and ground truth only through EngineOptions::ground_truth: no driver, no dataset.
+//
+// engine.cpp is the only translation unit of the system that uses plv::Filter<kRobotWindow> (compiled
+// once, in core/estimator/src/filter_20.cpp).
+//
+// Determinism: the front-end half never reads estimator state. Its gyro prior uses a bias fixed at
+// construction (EngineOptions::ground_truth.frontend_gyro_bias): the ground-truth b_g at the first frame
+// inside the ground truth for InitMethod::kGroundTruth, zero for kStatic (the prior only seeds KLT / line
+// matching / VP tracking; 0.02 rad/s of bias over a 50 ms frame interval is 1 mrad, about half a pixel).
+//
+// Memory: everything the estimator half touches per frame is preallocated at construction (trajectory
+// and timing records for `max_frames` frames); only the pre-initialization buffering (frames waiting for
+// the ground truth or the standstill window) may allocate, and that is start-up.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "plv/estimator/robot_window.hpp"
+#include "plv/estimator/state.hpp"
+#include "plv/eval/trajectory.hpp"
+#include "plv/frontend/packet.hpp"
+#include "plv/platform/engine.hpp"
+#include "plv/vio/calibration.hpp"
+
+namespace plv::vio {
+
+/// How the filter is started: from a detected standstill (static initialization, core/init), or from a
+/// ground-truth state at the first frame that has one (datasets only).
+enum class InitMethod { kStatic, kGroundTruth };
+
+/// "static" / "gt" (the command lines' --init values).
+inline const char* to_string(InitMethod m) { return m == InitMethod::kGroundTruth ? "gt" : "static"; }
+
+/// The ground truth a kGroundTruth start needs, from the caller (the replay: the dataset's
+/// state_groundtruth_estimate0). state_at(t, &x) fills the IMU state at t (R_G_I, p_I_in_G, v_I_in_G, b_g,
+/// b_a; x->t_ns is set by the engine) and returns false where there is none (the frame is then not
+/// given to the filter, and the next one is tried). Called on the estimator half only, before the start.
+struct GroundTruth {
+  std::function<bool(std::int64_t t_ns, ImuState* x)> state_at;
+  /// The front end's gyro bias (see above): the ground-truth b_g at the first frame inside the ground truth.
+  Vec3 frontend_gyro_bias = Vec3::Zero();
+};
+
+struct EngineOptions {
+  std::string variant = "plv-iekf";  ///< a name variant_from_name() knows (variant.hpp)
+  InitMethod init = InitMethod::kStatic;
+  std::size_t max_frames = 0;  ///< trajectory and timing records preallocated (more: counted, not kept)
+  GroundTruth ground_truth;    ///< needed (state_at set) for kGroundTruth only
+};
+
+/// The front end's cost of one frame [ms] (front-end thread).
+struct FrontendTime {
+  std::int64_t t_ns = 0;
+  double points_ms = 0, lines_ms = 0, vps_ms = 0, total_ms = 0;
+};
+
+/// The estimator's cost of one frame [ms] (estimator thread): the estimator_frame call (adapter,
+/// initialization, filter update, trajectory record).
+struct BackendTime {
+  std::int64_t t_ns = 0;
+  double backend_ms = 0;
+};
+
+/// Filter and initialization counters (valid once the run is over).
+struct EngineCounters {
+  InitMethod init = InitMethod::kGroundTruth;
+  std::uint64_t frames_before_init = 0;  ///< frames never given to the filter (before initialization)
+  std::uint64_t frames_static_hold = 0;  ///< static init: window frames output at the static estimate
+  std::uint64_t imu_rejected = 0;        ///< samples the filter rejected
+  std::uint64_t poses_not_recorded = 0;  ///< frames beyond the preallocated max_frames
+  std::int64_t t_init_ns = 0;
+  bool filter_started = false;
+  std::string init_reason;  ///< why initialization has not happened (yet)
+  std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
+  std::uint64_t tracks_too_short = 0, tracks_chi2 = 0, tracks_geometry = 0, lines_chi2 = 0, lines_geometry = 0;
+  std::uint64_t lines_vp_dropped = 0;   ///< line tracks used without their VP rows (those failed the gate)
+  std::uint64_t zupt_still_frames = 0;  ///< frames the standstill detector found at rest
+  std::uint64_t zupt_applied = 0, zupt_chi2 = 0, zupt_failures = 0;  ///< zero-velocity updates by outcome
+};
+
+class VioEngine : public plv::platform::Engine<plv::frontend::FramePacket> {
+ public:
+  /// The estimate per frame given to the filter (or held at the standstill estimate), in order.
+  virtual const plv::eval::Trajectory& trajectory() const = 0;
+  virtual const std::vector<FrontendTime>& frontend_times() const = 0;
+  virtual const std::vector<BackendTime>& backend_times() const = 0;
+  virtual EngineCounters counters() const = 0;
+  /// True once the estimator half has finished its start-up: the filter has processed its first frame.
+  /// From then on the estimator half does not allocate (tests/replay/test_vio_pipeline.cpp).
+  virtual bool started() const = 0;
+};
+
+/// The engine for calib (copied) and opt; nullptr for an unknown variant or a kGroundTruth start without
+/// ground_truth.state_at.
+std::unique_ptr<VioEngine> make_vio_engine(const Calibration& calib, const EngineOptions& opt);
+
+}  // namespace plv::vio
