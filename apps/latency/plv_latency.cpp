@@ -30,10 +30,10 @@
 #include <vector>
 
 #include "plv/app/alloc_counting_engine.hpp"
+#include "plv/app/cli.hpp"
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
 #include "plv/app/latency_report.hpp"
-#include "plv/app/cli.hpp"
 #include "plv/app/load_sequence.hpp"
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/rt_policy.hpp"
@@ -64,7 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--dataset", dataset, "ASL sequence folder (holding mav0/, or mav0 itself)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  app.add_option("--variant", variant, "filter variant (as plv_replay)")->check(CLI::IsMember(plv::app::variant_choices()))->capture_default_str();
+  app.add_option("--variant", variant, "filter variant (as plv_replay)")
+      ->check(CLI::IsMember(plv::app::variant_choices()))
+      ->capture_default_str();
   CLI::Option* init_opt = app.add_option("--init", init,
                                          "initialization: gt or static (default gt; static when the folder has no "
                                          "ground truth)")
@@ -80,9 +82,7 @@ int main(int argc, char** argv) {
                "SCHED_FIFO priorities (IMU 80, estimator 75, camera 70, front end 60, jitter thread 75), mlockall "
                "and a heap prefault; refusals are printed and the run goes on");
   app.add_flag("--pin", pin, "pin IMU + estimator + jitter thread to CPU 1, camera + front end to CPU 0");
-  app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz]")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--jitter-interval-us", jitter_interval_us, "period of the concurrent timer-jitter thread [us] (>= 1)")
       ->check(CLI::Range(1.0, std::numeric_limits<double>::max()))
       ->capture_default_str();
@@ -130,9 +130,9 @@ int main(int argc, char** argv) {
   src->cam_src.set_decode_ahead(!decode_at_release);
   plv::replay::LimitedCamera& camera = src->camera;
   plv::replay::ReplayImu& imu = src->imu;
-  const std::unique_ptr<plv::vio::VioEngine> engine = plv::vio::make_vio_engine(
-      plv::replay::calibration_of(seq),
-      plv::replay::engine_options(seq, variant, plv::replay::init_method(init), total));
+  const std::unique_ptr<plv::vio::VioEngine> engine =
+      plv::vio::make_vio_engine(plv::replay::calibration_of(seq),
+                                plv::replay::engine_options(seq, variant, plv::replay::init_method(init), total));
   if (!engine) {
     std::fprintf(stderr, "plv_latency: no VIO engine for variant %s, init %s\n", variant.c_str(), init.c_str());
     return 1;

@@ -217,8 +217,7 @@ struct LiveSystem::Impl {
   double run_s = 0;
   bool ran = false;
 
-  Impl(const LiveOptions& o, const vio::Calibration& c, plv::platform::ImuSource& i,
-       plv::platform::CameraSource& cam)
+  Impl(const LiveOptions& o, const vio::Calibration& c, plv::platform::ImuSource& i, plv::platform::CameraSource& cam)
       : opt(o), calib(c), imu(i), camera(cam), watched_imu(i), watched_camera(cam) {}
   ~Impl() {
     if (poses != nullptr) std::fclose(poses);

@@ -47,7 +47,7 @@ struct LiveOptions {
   /// plv_live: static (the robot starts at rest). kGroundTruth only with ground_truth set (tests feeding
   /// a dataset through this wiring: plv::replay::ground_truth_of(seq)).
   vio::InitMethod init = vio::InitMethod::kStatic;
-  vio::GroundTruth ground_truth;  ///< for kGroundTruth only
+  vio::GroundTruth ground_truth;         ///< for kGroundTruth only
   double rate_hz = 200.0;                ///< estimator loop
   double duration_s = 0.0;               ///< 0: until stop or the sources end
   std::size_t max_frames = 20'000;       ///< per-frame records preallocated (more frames: counted, not kept)

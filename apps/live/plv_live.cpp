@@ -4,8 +4,8 @@
 //   plv_live CONFIG.yaml [--record DIR] [--record-only] [--duration S] [--out DIR] [--variant V]
 //            [--rate-hz R] [--rt] [--pin] [--no-jitter]
 //
-// Default: platform::Pipeline with the VIO engine (core/vio, wired in live_vio.hpp), static initialization (keep the robot
-// at rest at start), pose stream and per-frame trajectory (TUM) and plv_latency's latency report in
+// Default: platform::Pipeline with the VIO engine (core/vio, wired in live_vio.hpp), static initialization (keep the
+// robot at rest at start), pose stream and per-frame trajectory (TUM) and plv_latency's latency report in
 // --out; --record DIR also writes an ASL folder of what the estimator processed, which plv_replay
 // replays to the same trajectory. --record-only: the sensors to the ASL folder without the estimator
 // (record_only.hpp; the only mode of the static QEMU guest build and of builds without apps/replay).
@@ -35,8 +35,8 @@ std::atomic<bool> g_stop{false};
 void on_signal(int /*sig*/) { g_stop.store(true); }
 
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
-int run_estimator(const plv::live::LiveConfig& cfg, const plv::vio::Calibration& calib,
-                  plv::live::LiveSources& src, bool rt, bool pin, bool jitter) {
+int run_estimator(const plv::live::LiveConfig& cfg, const plv::vio::Calibration& calib, plv::live::LiveSources& src,
+                  bool rt, bool pin, bool jitter) {
   std::string err;
   if (!plv::live::check_image_size(calib.cam, src.camera->width(), src.camera->height(), &err)) {
     std::fprintf(stderr, "error: %s\n", err.c_str());

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <string>
 
+#include "plv/app/trajectory_metrics.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/eval/tum_io.hpp"
-#include "plv/app/trajectory_metrics.hpp"
 
 int main(int argc, char** argv) {
   std::string est_path, gt_path;

@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--dataset", dataset, "ASL sequence folder (holding mav0/, or mav0 itself)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  app.add_option("--variant", opt.variant, "filter variant: error form (msckf / iekf) and measurements (pl-: lines, plv-: lines and VPs)")
+  app.add_option("--variant", opt.variant,
+                 "filter variant: error form (msckf / iekf) and measurements (pl-: lines, plv-: lines and VPs)")
       ->check(CLI::IsMember(plv::app::variant_choices()))
       ->capture_default_str();
   CLI::Option* init_opt =
@@ -40,7 +41,8 @@ int main(int argc, char** argv) {
                      "initialization: gt = ground-truth state at the first frame inside the ground truth, static = "
                      "standstill detection (default gt; static when the folder has no ground truth)")
           ->check(CLI::IsMember({"gt", "static"}));
-  app.add_flag("--realtime", opt.realtime, "pace the replay at the sensors' stamps in real time (default: as fast as possible)");
+  app.add_flag("--realtime", opt.realtime,
+               "pace the replay at the sensors' stamps in real time (default: as fast as possible)");
   app.add_option("--out", out, "output folder, created if missing")->capture_default_str();
   app.add_option("--max-frames", opt.max_frames, "process only the first N frames (0: all)")
       ->check(plv::app::count_range())

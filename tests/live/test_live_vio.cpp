@@ -29,9 +29,9 @@
 #include "live_vio.hpp"
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
-#include "plv/eval/tum_io.hpp"
-#include "plv/app/trajectory_metrics.hpp"
 #include "plv/app/replay_runner.hpp"
+#include "plv/app/trajectory_metrics.hpp"
+#include "plv/eval/tum_io.hpp"
 #if defined(PLV_HAVE_RENDER)
 #include "plv/render/sequence.hpp"
 #endif

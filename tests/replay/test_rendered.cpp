@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <string>
 
-#include "plv/render/sequence.hpp"
-#include "plv/app/trajectory_metrics.hpp"
 #include "plv/app/replay_runner.hpp"
+#include "plv/app/trajectory_metrics.hpp"
+#include "plv/render/sequence.hpp"
 
 namespace {
 

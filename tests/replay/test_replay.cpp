@@ -14,8 +14,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "plv/app/trajectory_metrics.hpp"
 #include "plv/app/replay_runner.hpp"
+#include "plv/app/trajectory_metrics.hpp"
 
 namespace {
 

@@ -14,8 +14,8 @@
 #include "plv/app/alloc_counting_engine.hpp"
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
-#include "plv/platform/pipeline.hpp"
 #include "plv/app/replay_runner.hpp"
+#include "plv/platform/pipeline.hpp"
 
 namespace {
 

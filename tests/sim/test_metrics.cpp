@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "plv/sim/pose_metrics.hpp"
 #include "plv/sim/monte_carlo.hpp"
+#include "plv/sim/pose_metrics.hpp"
 #include "plv/sim/rng.hpp"
 
 namespace plv::sim {

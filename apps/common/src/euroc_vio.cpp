@@ -43,8 +43,8 @@ plv::vio::GroundTruth ground_truth_of(const EurocSequence& seq) {
   return g;
 }
 
-plv::vio::EngineOptions engine_options(const EurocSequence& seq, const std::string& variant,
-                                       plv::vio::InitMethod init, std::size_t max_frames) {
+plv::vio::EngineOptions engine_options(const EurocSequence& seq, const std::string& variant, plv::vio::InitMethod init,
+                                       std::size_t max_frames) {
   plv::vio::EngineOptions o;
   o.variant = variant;
   o.init = init;

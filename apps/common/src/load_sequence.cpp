@@ -4,7 +4,6 @@
 
 #include "plv/vio/variant.hpp"
 
-
 namespace plv::replay {
 
 bool check_run_options(const char* program, const std::string& variant, const std::string& init) {

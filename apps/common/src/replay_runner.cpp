@@ -76,7 +76,7 @@ ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine&
   if (!c.filter_started && c.frames_static_hold == 0) {
     r.ok = false;
     r.message = c.init == plv::vio::InitMethod::kStatic ? "static initialization never succeeded: " + c.init_reason
-                                            : "no frame inside the ground truth to initialize from";
+                                                        : "no frame inside the ground truth to initialize from";
   }
   return r;
 }

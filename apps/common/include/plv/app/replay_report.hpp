@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "plv/app/trajectory_metrics.hpp"
 #include "plv/app/replay_runner.hpp"
+#include "plv/app/trajectory_metrics.hpp"
 
 namespace plv::replay {
 

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "plv/app/euroc_replay.hpp"
+#include "plv/app/replay_sources.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/eval/trajectory.hpp"
 #include "plv/platform/sensor_source.hpp"
-#include "plv/app/euroc_replay.hpp"
-#include "plv/app/replay_sources.hpp"
 #include "plv/vio/engine.hpp"
 
 namespace plv::replay {
