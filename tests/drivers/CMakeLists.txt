@@ -62,6 +62,16 @@ if(_plv_qemu_arch)
     target_link_libraries(${_t} PRIVATE Threads::Threads)
     target_link_options(${_t} PRIVATE -static)
   endforeach()
+  # plv_live.cpp parses its command line with CLI11 (header-only, architecture independent). A cross
+  # compiler does not search the host's /usr/include, and adding all of it would mix in the host's libc
+  # headers: the guest gets a folder holding only a link to the CLI/ headers.
+  find_path(PLV_CLI11_INCLUDE_DIR CLI/CLI.hpp PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH NO_DEFAULT_PATH)
+  if(NOT PLV_CLI11_INCLUDE_DIR)
+    message(FATAL_ERROR "tests/drivers: CLI11 headers (CLI/CLI.hpp, libcli11-dev) not found for plv_live_guest")
+  endif()
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli11_include)
+  file(CREATE_LINK ${PLV_CLI11_INCLUDE_DIR}/CLI ${CMAKE_CURRENT_BINARY_DIR}/cli11_include/CLI SYMBOLIC)
+  target_include_directories(plv_live_guest SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/cli11_include)
   set_target_properties(plv_live_guest PROPERTIES OUTPUT_NAME plv_live RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
   set_target_properties(plv_can_imu_sender_guest PROPERTIES OUTPUT_NAME plv_can_imu_sender
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)

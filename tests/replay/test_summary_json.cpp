@@ -1,0 +1,137 @@
+// plv_replay's summary.json (apps/common, nlohmann-json): the file parses back, with the documented keys
+// in order, strings escaped (quotes, backslashes, control characters, invalid UTF-8 replaced), numbers at
+// 6 significant digits and null for what is not finite or not evaluated. json_number on its own edges.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "plv/app/json_output.hpp"
+#include "plv/app/replay_report.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A folder of this test's own (name + pid), removed at the end.
+struct Scratch {
+  Scratch() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir =
+        fs::temp_directory_path() / ("plv_summary_json_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  fs::path dir;
+};
+
+nlohmann::ordered_json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::ordered_json::parse(in);  // throws (test fails) on invalid JSON
+}
+
+TEST(JsonNumber, SixSignificantDigitsAndNullWhenNotFinite) {
+  EXPECT_EQ(plv::app::json_number(0.123456789).get<double>(), 0.123457);
+  EXPECT_EQ(plv::app::json_number(1234567.0).get<double>(), 1.23457e6);
+  EXPECT_EQ(plv::app::json_number(-2.5e-9).get<double>(), -2.5e-9);
+  EXPECT_EQ(plv::app::json_number(0.0).get<double>(), 0.0);
+  EXPECT_TRUE(plv::app::json_number(std::numeric_limits<double>::quiet_NaN()).is_null());
+  EXPECT_TRUE(plv::app::json_number(std::numeric_limits<double>::infinity()).is_null());
+  EXPECT_TRUE(plv::app::json_number(-std::numeric_limits<double>::infinity()).is_null());
+}
+
+TEST(ReplaySummaryJson, KeysInOrderStringsEscapedNullsWithoutGroundTruth) {
+  const Scratch s;
+  plv::replay::RunInfo info;
+  info.dataset = std::string("a \"quoted\" \\ path\twith\ncontrol \x01 chars and bad utf-8 \xff");
+  info.variant = "plv-iekf";
+  info.init = "static";
+  plv::replay::ReplayResult r;
+  r.ok = false;
+  r.message = "static initialization never succeeded: \"moving\"";
+  r.frames_dropped = 3;
+  r.imu_dropped = 7;
+  r.t_init_ns = 1403638538577829376;  // beyond double precision: must stay an exact integer
+  r.zupt_failures = 2;
+  plv::replay::FrameTiming t;
+  t.total_ms = 1.0;
+  r.timing = {t};
+  std::string err;
+  const fs::path path = s.dir / "summary.json";
+  ASSERT_TRUE(plv::replay::write_summary_json(path.string(), info, r, nullptr, &err)) << err;
+  const nlohmann::ordered_json j = read_json(path);
+
+  const std::vector<std::string> keys = {"dataset",
+                                         "variant",
+                                         "init",
+                                         "realtime",
+                                         "ok",
+                                         "message",
+                                         "frames",
+                                         "frames_dropped",
+                                         "frames_before_init",
+                                         "frames_static_hold",
+                                         "imu_dropped",
+                                         "t_init_ns",
+                                         "ate_se3_m",
+                                         "ate_posyaw_m",
+                                         "rotation_rmse_deg",
+                                         "drift_max_m",
+                                         "path_length_m",
+                                         "rpe",
+                                         "frame_ms",
+                                         "frontend_ms",
+                                         "backend_ms",
+                                         "tracks_used",
+                                         "lines_used",
+                                         "lines_vp_dropped",
+                                         "vp_rows",
+                                         "updates",
+                                         "zupt_still_frames",
+                                         "zupt_applied",
+                                         "zupt_chi2",
+                                         "zupt_failures"};
+  std::vector<std::string> got;
+  for (const auto& [k, v] : j.items()) got.push_back(k);
+  EXPECT_EQ(got, keys);
+
+  // Quotes, backslashes and control characters survive the round trip; the invalid byte is replaced.
+  const std::string ds = j["dataset"].get<std::string>();
+  EXPECT_EQ(ds.rfind("a \"quoted\" \\ path\twith\ncontrol \x01 chars and bad utf-8 ", 0), 0u) << ds;
+  EXPECT_EQ(ds.find('\xff'), std::string::npos);
+  EXPECT_EQ(j["message"], r.message);
+  EXPECT_EQ(j["ok"], false);
+  EXPECT_EQ(j["frames_dropped"], 3);
+  EXPECT_EQ(j["imu_dropped"], 7);
+  EXPECT_EQ(j["t_init_ns"].get<std::int64_t>(), 1403638538577829376);
+  EXPECT_EQ(j["zupt_failures"], 2);
+  // No ground truth: every accuracy figure is null, RPE empty.
+  for (const char* k : {"ate_se3_m", "ate_posyaw_m", "rotation_rmse_deg", "drift_max_m", "path_length_m"}) {
+    EXPECT_TRUE(j[k].is_null()) << k;
+  }
+  EXPECT_TRUE(j["rpe"].is_array() && j["rpe"].empty());
+  EXPECT_EQ(j["frame_ms"]["max"], 1.0);
+  EXPECT_EQ(j["frontend_ms"]["mean"], 0.0);
+}
+
+TEST(ReplaySummaryJson, UnwritablePathIsANamedError) {
+  const Scratch s;
+  plv::replay::RunInfo info;
+  plv::replay::ReplayResult r;
+  std::string err;
+  const std::string path = (s.dir / "missing_folder" / "summary.json").string();
+  EXPECT_FALSE(plv::replay::write_summary_json(path, info, r, nullptr, &err));
+  EXPECT_NE(err.find(path), std::string::npos) << err;
+}
+
+}  // namespace
