@@ -23,7 +23,6 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -41,6 +40,7 @@
 #include "plv/platform/alloc_counter.hpp"
 #include "plv/platform/jitter.hpp"
 #include "plv/platform/pipeline.hpp"
+#include "plv/vio/variant.hpp"
 
 namespace {
 
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingDirectory);
   app.add_option("--variant", variant, "filter variant (as plv_replay)")
-      ->check(CLI::IsMember(plv::app::variant_choices()))
+      ->check(CLI::IsMember(plv::vio::variant_names()))
       ->capture_default_str();
   CLI::Option* init_opt = app.add_option("--init", init,
                                          "initialization: gt or static (default gt; static when the folder has no "
@@ -82,9 +82,11 @@ int main(int argc, char** argv) {
                "SCHED_FIFO priorities (IMU 80, estimator 75, camera 70, front end 60, jitter thread 75), mlockall "
                "and a heap prefault; refusals are printed and the run goes on");
   app.add_flag("--pin", pin, "pin IMU + estimator + jitter thread to CPU 1, camera + front end to CPU 0");
-  app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz]")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz]")
+      ->check(plv::app::real_bound(0.0, true))
+      ->capture_default_str();
   app.add_option("--jitter-interval-us", jitter_interval_us, "period of the concurrent timer-jitter thread [us] (>= 1)")
-      ->check(CLI::Range(1.0, std::numeric_limits<double>::max()))
+      ->check(plv::app::real_bound(1.0, false))
       ->capture_default_str();
   app.add_flag("--decode-at-release", decode_at_release,
                "paced: decode each PNG after its release time (in the camera stage) instead of ahead of it");

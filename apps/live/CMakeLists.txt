@@ -6,9 +6,8 @@ add_library(plv_live_lib STATIC live_config.cpp live_sources.cpp record_only.cpp
 target_include_directories(plv_live_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(plv_live_lib PUBLIC plv::v4l2_camera plv::can_imu plv::spi_imu)
 plv_set_warnings(plv_live_lib)
-find_package(CLI11 REQUIRED)
 add_executable(plv_live plv_live.cpp)
-target_link_libraries(plv_live PRIVATE plv_live_lib CLI11::CLI11)
+target_link_libraries(plv_live PRIVATE plv_live_lib plv_app_cli)
 plv_set_warnings(plv_live)
 set_target_properties(plv_live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/apps)
 # The estimator mode: the live sources through platform::Pipeline with the VIO engine of core/vio (host

@@ -16,15 +16,14 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
 #include <string>
 
 #include "live_config.hpp"
 #include "live_sources.hpp"
+#include "plv/app/cli.hpp"
 #include "record_only.hpp"
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
 #include "live_vio.hpp"
-#include "plv/app/cli.hpp"
 #include "plv/app/rt_policy.hpp"
 #include "plv/vio/variant.hpp"
 #endif
@@ -96,16 +95,16 @@ int main(int argc, char** argv) {
                  "default: the YAML's record.path, none if empty)");
   app.add_flag("--record-only", record_only, "record the sensors to the ASL folder without the estimator");
   app.add_option("--duration", duration_s, "run for S seconds, then stop (default: the YAML's run.duration_s)")
-      ->check(CLI::PositiveNumber);
+      ->check(plv::app::real_bound(0.0, true));
   app.add_option("--out", out, "output folder (default: the YAML's run.out)");
   CLI::Option* variant_opt = app.add_option("--variant", variant, "filter variant (default: the YAML's run.variant)");
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
-  variant_opt->check(CLI::IsMember(plv::app::variant_choices()));
+  variant_opt->check(CLI::IsMember(plv::vio::variant_names()));
 #else
   (void)variant_opt;
 #endif
   app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz] (>= 1; default: the YAML's run.rate_hz)")
-      ->check(CLI::Range(1.0, std::numeric_limits<double>::max()));
+      ->check(plv::app::real_bound(1.0, false));
   app.add_flag("--rt", rt, "SCHED_FIFO priorities, mlockall and a heap prefault as plv_latency --rt");
   app.add_flag("--pin", pin, "CPU pinning as plv_latency --pin");
   app.add_flag("--no-jitter", no_jitter, "no concurrent timer-jitter measurement (default: measured, 1 ms)");

@@ -21,6 +21,7 @@
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/trajectory_metrics.hpp"
 #include "plv/eval/tum_io.hpp"
+#include "plv/vio/variant.hpp"
 
 int main(int argc, char** argv) {
   plv::replay::ReplayOptions opt;
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   app.add_option("--variant", opt.variant,
                  "filter variant: error form (msckf / iekf) and measurements (pl-: lines, plv-: lines and VPs)")
-      ->check(CLI::IsMember(plv::app::variant_choices()))
+      ->check(CLI::IsMember(plv::vio::variant_names()))
       ->capture_default_str();
   CLI::Option* init_opt =
       app.add_option("--init", init,

@@ -72,6 +72,7 @@ if(_plv_qemu_arch)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli11_include)
   file(CREATE_LINK ${PLV_CLI11_INCLUDE_DIR}/CLI ${CMAKE_CURRENT_BINARY_DIR}/cli11_include/CLI SYMBOLIC)
   target_include_directories(plv_live_guest SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/cli11_include)
+  target_include_directories(plv_live_guest PRIVATE ${_app}/common/include)  # plv/app/cli.hpp (header-only)
   set_target_properties(plv_live_guest PROPERTIES OUTPUT_NAME plv_live RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
   set_target_properties(plv_can_imu_sender_guest PROPERTIES OUTPUT_NAME plv_can_imu_sender
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)

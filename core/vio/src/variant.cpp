@@ -2,10 +2,6 @@
 
 namespace plv::vio {
 
-namespace {
-const char* const kNames[kNumVariants] = {"msckf", "iekf", "pl-msckf", "pl-iekf", "plv-msckf", "plv-iekf"};
-}  // namespace
-
 bool variant_from_name(const std::string& name, Variant& out) {
   std::string base = name;
   bool lines = false, vps = false;
@@ -23,7 +19,10 @@ bool variant_from_name(const std::string& name, Variant& out) {
 
 const char* known_variant_names() { return "msckf, iekf, pl-msckf, pl-iekf, plv-msckf, plv-iekf"; }
 
-const char* const* variant_names() { return kNames; }
+const std::vector<std::string>& variant_names() {
+  static const std::vector<std::string> names = {"msckf", "iekf", "pl-msckf", "pl-iekf", "plv-msckf", "plv-iekf"};
+  return names;
+}
 
 bool known_variant(const std::string& name) {
   Variant v;

@@ -3,6 +3,7 @@
 // fused. OpenCV-free (target plv::vio_config), so the measurement-level simulation (core/sim) uses the same
 // names as the replay and the live system.
 #include <string>
+#include <vector>
 
 #include "plv/estimator/state.hpp"
 
@@ -22,9 +23,8 @@ bool variant_from_name(const std::string& name, Variant& out);
 /// The names variant_from_name() knows, comma-separated.
 const char* known_variant_names();
 
-/// The same names one by one, in that order (kNumVariants of them), e.g. for a command line's choices.
-inline constexpr int kNumVariants = 6;
-const char* const* variant_names();
+/// The same names one by one, in that order (e.g. a command line's choices).
+const std::vector<std::string>& variant_names();
 
 /// True if variant_from_name() knows name.
 bool known_variant(const std::string& name);
