@@ -12,6 +12,8 @@ target_compile_definitions(test_vio_pipeline PRIVATE PLV_EUROC_DIR="${CMAKE_SOUR
 if(TARGET plv_render_core)
   plv_add_test(test_replay_rendered SOURCES test_rendered.cpp LIBS plv_app_replay plv::render)
 endif()
+# core/vio's interface (engine refusals, filter_config, variants) and apps/common's calibration conversion.
+plv_add_test(test_vio_library SOURCES test_vio_library.cpp LIBS plv_app_replay)
 # plv_replay's summary.json writer (nlohmann-json): keys, escaping, nulls.
 plv_add_test(test_summary_json SOURCES test_summary_json.cpp LIBS plv_app_replay)
 # The programs' command lines (CLI11) refuse bad values and unknown options: the parser's own error (which
