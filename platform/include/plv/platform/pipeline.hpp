@@ -8,7 +8,10 @@
 //                   the predicted pose every tick, and applies each packet once the IMU covers its stamp,
 //                   waking between ticks when a packet arrives (not for IMU samples)
 //
-// Order is by timestamp, never by arrival (imu_queue.hpp), so the estimate equals run_sequential's.
+// Order is by timestamp, never by arrival (imu_queue.hpp), so the estimate equals run_sequential's. The
+// threads keep draining their IMU rings while no frame or packet is there, and a full local queue hands
+// its oldest samples to the engine early (the same calls in the same order; imu_queue.hpp), so an IMU
+// that starts long before the camera neither fills a ring nor stalls the pipeline.
 // Overflow policy: `backpressure` (fast, deterministic replay) makes producers wait for room; otherwise
 // (live, paced) a full ring or pool drops the newest data, counted. All memory is allocated in the
 // constructor; the threads allocate nothing (as far as the engine does not).
@@ -16,6 +19,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -68,7 +72,16 @@ struct PipelineStats {
   std::uint64_t frames_dropped_pool = 0;  ///< no free image buffer (front end too slow)
   std::uint64_t packets_dropped = 0;      ///< packet ring full (estimator too slow)
   std::uint64_t imu_ring_overflows = 0;   ///< both IMU rings together
-  std::uint64_t imu_queue_overflows = 0;  ///< threads' local IMU queues
+  /// Threads' local IMU queues: 0 by construction (a full queue delivers early, or with backpressure
+  /// leaves the samples in the ring); kept for the reports that print it.
+  std::uint64_t imu_queue_overflows = 0;
+  /// Samples handed to the front end / estimator ahead of their frame because the thread's queue was full
+  /// (an IMU stream starting long before the camera: "N IMU samples before the first frame").
+  std::uint64_t imu_early_frontend = 0;
+  std::uint64_t imu_early_estimator = 0;
+  /// Frames stamped before samples that a full queue had already released with no frame in sight
+  /// (ImuQueue::misordered, both halves): the engine saw such a frame's IMU out of the rule's order.
+  std::uint64_t imu_early_misordered = 0;
   std::uint64_t frames_updated = 0;
   std::uint64_t frames_updated_between_ticks = 0;  ///< fixed-rate loop: applied on an early wake
   std::uint64_t poses_published = 0;
@@ -77,7 +90,7 @@ struct PipelineStats {
   SourceStatus imu_end = SourceStatus::kOk;
   SourceStatus camera_end = SourceStatus::kOk;
   std::uint64_t ring_overflows() const {
-    return frames_dropped_pool + packets_dropped + imu_ring_overflows + imu_queue_overflows;
+    return frames_dropped_pool + packets_dropped + imu_ring_overflows + imu_queue_overflows + imu_early_misordered;
   }
 };
 
@@ -125,6 +138,9 @@ class Pipeline {
     fe.join();
     est.join();
     stats_.imu_ring_overflows = fe_imu_->stats().overflows + est_imu_->stats().overflows;
+    stats_.imu_early_frontend = fe_q_->delivered_early();
+    stats_.imu_early_estimator = est_q_->delivered_early();
+    stats_.imu_early_misordered = fe_q_->misordered() + est_q_->misordered();
     stats_.producer_waits = producer_waits_.load();
   }
   void request_stop() noexcept { stop_ = true; }
@@ -141,7 +157,8 @@ class Pipeline {
  private:
   using ImuRing = SpscRing<ImuSample, kImuRing>;
   using PacketRing = SpscRing<Packet, kPacketRing>;
-  static constexpr TimeNs kPoll = 20 * kNsPerMs;  // a blocked thread re-checks stop this often
+  static constexpr TimeNs kPoll = 20 * kNsPerMs;                          // a blocked thread re-checks stop this often
+  static constexpr TimeNs kNoBound = std::numeric_limits<TimeNs>::min();  // next frame's stamp unknown
 
   TimeNs mono(TimeNs stamp) const noexcept { return stamp + cfg_.stamp_to_mono_ns; }
 
@@ -162,17 +179,21 @@ class Pipeline {
         break;
       }
       ++stats_.imu_samples;
-      push_imu(*fe_imu_, fe_imu_wake_, s);
-      push_imu(*est_imu_, est_wake_, s);
+      // After the front end's last frame nothing reads its ring (nor would run_sequential deliver these).
+      if (!frontend_done_.load(std::memory_order_acquire)) push_imu(*fe_imu_, fe_imu_wake_, s, &frontend_done_);
+      push_imu(*est_imu_, est_wake_, s, nullptr);
     }
     imu_done_.store(true, std::memory_order_release);
     fe_imu_wake_.notify();
     est_wake_.notify();
     packet_wake_.notify();
   }
-  void push_imu(ImuRing& ring, Wakeup& wake, const ImuSample& s) {
+  void push_imu(ImuRing& ring, Wakeup& wake, const ImuSample& s, const std::atomic<bool>* consumer_done) {
     if (cfg_.backpressure) {
-      while (ring.size_approx() >= ring.capacity() && !stop_) wait_for_room();
+      while (ring.size_approx() >= ring.capacity() && !stop_) {
+        if (consumer_done != nullptr && consumer_done->load(std::memory_order_acquire)) return;
+        wait_for_room();
+      }
     }
     if (ring.try_push(s)) wake.notify();  // a rejected push is counted by the ring
   }
@@ -215,9 +236,11 @@ class Pipeline {
       FrameInfo info;
       if (!take_frame(&info)) break;
       const TimeNs taken = Clock::now();
+      // The estimator's bound on its next packet (est_bound): every earlier packet is pushed by now.
+      fe_frame_stamp_.store(info.stamp_ns, std::memory_order_release);
       // Its IMU: everything up to the first sample at or after the frame, or the end of the stream.
       while (!fe_q_->covers(info.stamp_ns) && !stop_) {
-        if (!pull_imu(*fe_imu_, fe_imu_wake_, *fe_q_)) break;  // IMU ended
+        if (!pull_frontend_imu(info.stamp_ns)) break;  // IMU ended
       }
       fe_q_->deliver_through(info.stamp_ns, [&](const ImuSample& s) { engine_.frontend_imu(s); });
       ImageMeta meta;
@@ -254,34 +277,44 @@ class Pipeline {
     for (;;) {
       const std::uint32_t t = frame_wake_.ticket();
       if (pool_.try_take(*info)) return true;
+      drain_frontend(kNoBound);  // no frame yet (a camera starting late): keep the IMU ring from filling
       if (camera_done_.load(std::memory_order_acquire)) return pool_.try_take(*info);
       if (stop_) return false;
       frame_wake_.wait(t, kPoll);
     }
   }
-  /// Moves samples from ring to queue, sleeping until at least one arrived; false once the IMU ended.
-  template <typename Q>
-  bool pull_imu(ImuRing& ring, Wakeup& wake, Q& q) {
+  /// Moves samples from the front end's ring to its queue for the frame at t, sleeping until at least
+  /// one arrived; false once the IMU ended.
+  bool pull_frontend_imu(TimeNs t) {
     for (;;) {
-      const std::uint32_t t = wake.ticket();
-      if (drain(ring, q) > 0) return true;
-      if (imu_done_.load(std::memory_order_acquire)) return drain(ring, q) > 0;
+      const std::uint32_t ticket = fe_imu_wake_.ticket();
+      if (drain_frontend(t) > 0) return true;
+      if (imu_done_.load(std::memory_order_acquire)) return drain_frontend(t) > 0;
       if (stop_) return false;
-      wake.wait(t, kPoll);
+      fe_imu_wake_.wait(ticket, kPoll);
     }
   }
-  template <typename Q>
-  std::size_t drain(ImuRing& ring, Q& q) {
+  std::size_t drain_frontend(TimeNs bound) {
+    return drain(*fe_imu_, *fe_q_, bound, false, [this](const ImuSample& s) { engine_.frontend_imu(s); });
+  }
+  /// Moves every sample it can from ring to q; returns how many. A full queue makes room by delivering
+  /// early (imu_queue.hpp): the samples older than `bound` (at most the next frame's stamp; kNoBound if
+  /// unknown); with no bound the oldest sample, except under backpressure, where the samples stay in the
+  /// ring and the producer waits (a fast replay's IMU runs ahead of the frames, so the next frame's stamp
+  /// may lie anywhere in the queue); and any sample once `no_more_frames`.
+  template <typename Q, typename Deliver>
+  std::size_t drain(ImuRing& ring, Q& q, TimeNs bound, bool no_more_frames, const Deliver& deliver) {
     std::size_t n = 0;
-    while (!q.full()) {
+    for (;;) {
+      if (q.full()) {
+        if (bound != kNoBound) q.deliver_before(bound, deliver);
+        if (q.full() && (no_more_frames || (bound == kNoBound && !cfg_.backpressure))) q.deliver_oldest(deliver);
+        if (q.full()) break;  // it covers the frame held (or backpressure): the rest waits in the ring
+      }
       ImuSample s;
       if (!ring.try_pop(s)) break;
-      ++n;
       q.push(s);
-    }
-    if (q.full() && ring.size_approx() > 0 && !cfg_.backpressure) {
-      ImuSample s;
-      while (ring.try_pop(s)) ++stats_.imu_queue_overflows;  // never silent
+      ++n;
     }
     return n;
   }
@@ -294,7 +327,7 @@ class Pipeline {
     }
     while (!stop_) {  // wait for data: sleep until an IMU sample or a packet arrives
       const std::uint32_t ticket = est_wake_.ticket();
-      const std::size_t got = drain(*est_imu_, *est_q_);
+      const std::size_t got = drain_estimator();
       bool progressed = got > 0;
       progressed |= apply_ready_packets();
       if (got > 0) publish(est_q_->size() > 0 ? mono(est_q_->back().stamp_ns) : 0);
@@ -323,7 +356,7 @@ class Pipeline {
         due = loop.wait_next_or(wake, ticket, &tick);
       }
       if (!due) break;
-      const std::size_t got = drain(*est_imu_, *est_q_);
+      const std::size_t got = drain_estimator();
       apply_ready_packets();
       if (got > 0) publish(est_q_->size() > 0 ? mono(est_q_->back().stamp_ns) : 0);
       loop.end_tick();
@@ -335,17 +368,31 @@ class Pipeline {
     return frontend_done_.load(std::memory_order_acquire) && imu_done_.load(std::memory_order_acquire) &&
            !have_pending_ && packets_->size_approx() == 0;
   }
+  bool take_packet() {
+    if (have_pending_) return true;
+    if (!packets_->try_pop(*pending_)) return false;
+    have_pending_ = true;
+    pending_ready_ = Clock::now();
+    return true;
+  }
+  /// What the estimator knows of its next frame's stamp: the packet it holds (or takes now); else the
+  /// frame the front end holds, read before the packet ring was found empty, so every earlier packet had
+  /// been pushed and applied (a stale value is an older frame's stamp, still a lower bound); else none.
+  /// no_more_frames: the front end has finished and its last packet is applied.
+  std::size_t drain_estimator() {
+    const bool fe_done = frontend_done_.load(std::memory_order_acquire);
+    const TimeNs fe_frame = fe_frame_stamp_.load(std::memory_order_acquire);
+    const bool held = take_packet();
+    const TimeNs bound = held ? pending_->t_ns : (fe_done ? kNoBound : fe_frame);
+    return drain(*est_imu_, *est_q_, bound, fe_done && !held, [this](const ImuSample& s) { engine_.estimator_imu(s); });
+  }
   bool apply_ready_packets() {
     bool any = false;
     for (;;) {
-      if (!have_pending_) {
-        if (!packets_->try_pop(*pending_)) return any;
-        have_pending_ = true;
-        pending_ready_ = Clock::now();
-      }
+      if (!take_packet()) return any;
       const TimeNs t_k = pending_->t_ns;
       while (!est_q_->covers(t_k)) {  // the IMU past the frame may already be in the ring
-        if (drain(*est_imu_, *est_q_) == 0) break;
+        if (drain_estimator() == 0) break;
       }
       const bool imu_over = imu_done_.load(std::memory_order_acquire) && est_imu_->size_approx() == 0;
       if (!est_q_->covers(t_k) && !imu_over) return any;
@@ -433,6 +480,7 @@ class Pipeline {
   // end of stream only (what may wake the fixed-rate loop between deadlines).
   Wakeup fe_imu_wake_, est_wake_, packet_wake_, frame_wake_;
   std::atomic<bool> imu_done_{false}, camera_done_{false}, frontend_done_{false}, stop_{false};
+  std::atomic<TimeNs> fe_frame_stamp_{kNoBound};  ///< the frame the front end holds (or held last)
   std::atomic<std::uint64_t> producer_waits_{0};
   PipelineStats stats_;
   ThreadReport reports_[4];

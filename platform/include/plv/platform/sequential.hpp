@@ -1,6 +1,9 @@
 #pragma once
 // The single-threaded replay: reads the two sources in timestamp order and calls the engine in the
-// order the threaded pipeline does (imu_queue.hpp), so both give the same estimate to the bit.
+// order the threaded pipeline does (imu_queue.hpp), so both give the same estimate to the bit. The frame
+// is read first, so its stamp is known while its IMU is read: a full queue hands the samples older than
+// the frame to the engine at once (ImuQueue::deliver_before, the same calls in the same order), and an
+// IMU stream that starts long before the camera costs no sample.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -14,7 +17,11 @@ namespace plv::platform {
 struct SequentialStats {
   std::uint64_t imu = 0;
   std::uint64_t frames = 0;
-  std::uint64_t imu_queue_drops = 0;  ///< samples lost because the queue was full (should stay 0)
+  std::uint64_t imu_queue_drops = 0;  ///< samples lost because the queue was full (0 by construction)
+  /// Samples handed to the front end / estimator ahead of their frame because the queue was full (e.g.
+  /// an IMU stream starting long before the first frame); both halves see the same samples, so equal.
+  std::uint64_t imu_early_frontend = 0;
+  std::uint64_t imu_early_estimator = 0;
   SourceStatus imu_end = SourceStatus::kOk;
   SourceStatus camera_end = SourceStatus::kOk;
 };
@@ -51,7 +58,10 @@ SequentialStats run_sequential(ImuSource& imu, CameraSource& camera, Engine<Pack
         break;
       }
       ++st.imu;
-      if (!fe_q.push(s)) ++st.imu_queue_drops;
+      if (fe_q.full()) fe_q.deliver_before(meta.stamp_ns, [&](const ImuSample& e) { engine.frontend_imu(e); });
+      if (est_q.full()) est_q.deliver_before(meta.stamp_ns, [&](const ImuSample& e) { engine.estimator_imu(e); });
+      if (!fe_q.push(s))
+        ++st.imu_queue_drops;  // never: a full queue that does not cover the frame holds only older samples
       if (!est_q.push(s)) ++st.imu_queue_drops;
     }
     fe_q.deliver_through(meta.stamp_ns, [&](const ImuSample& s) { engine.frontend_imu(s); });
@@ -63,6 +73,8 @@ SequentialStats run_sequential(ImuSource& imu, CameraSource& camera, Engine<Pack
     const bool have = engine.predict(nullptr, 0, &pose);
     on_frame(*packet, have ? &pose : nullptr);
   }
+  st.imu_early_frontend = fe_q.delivered_early();
+  st.imu_early_estimator = est_q.delivered_early();
   return st;
 }
 
