@@ -5,135 +5,18 @@
 #include "plv/platform/pipeline.hpp"
 
 #include <gtest/gtest.h>
-#include <time.h>
 
 #include <cstdint>
-#include <cstring>
 #include <memory>
-#include <random>
 #include <vector>
 
+#include "pipeline_fakes.hpp"
 #include "plv/platform/sequential.hpp"
 
 namespace {
-using namespace plv::platform;  // NOLINT(google-build-using-namespace)
+using namespace plv::platform;         // NOLINT(google-build-using-namespace)
+using namespace plv::platform::fakes;  // NOLINT(google-build-using-namespace)
 using plv::TimeNs;
-
-constexpr TimeNs kImuPeriod = 5'000'000;     // 200 Hz
-constexpr TimeNs kFramePeriod = 50'000'000;  // 20 Hz
-constexpr TimeNs kT0 = 1'403'638'538'577'829'376;
-constexpr std::uint32_t kW = 64, kH = 48;
-
-std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
-  h ^= v + 0x9E3779B97F4A7C15ULL + (h << 6) + (h >> 2);
-  return h * 0xFF51AFD7ED558CCDULL;
-}
-std::uint64_t bits(double d) {
-  std::uint64_t u = 0;
-  std::memcpy(&u, &d, sizeof u);
-  return u;
-}
-void jitter(std::mt19937* rng, int max_us) {
-  if (max_us <= 0) return;
-  const int us = static_cast<int>((*rng)() % static_cast<unsigned>(max_us));
-  const timespec ts{0, us * 1000L};
-  nanosleep(&ts, nullptr);
-}
-
-class FakeImu final : public ImuSource {
- public:
-  FakeImu(int n, int jitter_us, unsigned seed) : n_(n), jitter_us_(jitter_us), rng_(seed) {}
-  SourceStatus read(ImuSample* out, TimeNs) override {
-    if (i_ >= n_) return SourceStatus::kEnd;
-    jitter(&rng_, jitter_us_);
-    out->stamp_ns = kT0 - 20'000'000 + i_ * kImuPeriod + (i_ % 3);  // not on the frame grid
-    out->gyro_rad_s = {0.01 * i_, -0.002 * i_, 0.3};
-    out->accel_m_s2 = {0.0, 0.1 * (i_ % 7), 9.81};
-    out->sequence = static_cast<std::uint64_t>(i_);
-    ++i_;
-    ++stats_.delivered;
-    return SourceStatus::kOk;
-  }
-  SourceStats stats() const override { return stats_; }
-  const char* last_error() const override { return ""; }
-
- private:
-  int n_, jitter_us_, i_ = 0;
-  std::mt19937 rng_;
-  SourceStats stats_;
-};
-
-class FakeCamera final : public CameraSource {
- public:
-  FakeCamera(int n, int jitter_us, unsigned seed) : n_(n), jitter_us_(jitter_us), rng_(seed) {}
-  std::size_t max_image_bytes() const override { return kW * kH; }
-  SourceStatus read(ImageBuffer dst, ImageMeta* meta, TimeNs) override {
-    if (k_ >= n_) return SourceStatus::kEnd;
-    if (dst.capacity < kW * kH) return SourceStatus::kError;
-    jitter(&rng_, jitter_us_);
-    for (std::uint32_t i = 0; i < kW * kH; ++i) dst.data[i] = static_cast<std::uint8_t>((i * 31u + k_ * 7u) & 0xFF);
-    meta->stamp_ns = kT0 + k_ * kFramePeriod;
-    meta->width = kW;
-    meta->height = kH;
-    meta->stride = kW;
-    meta->sequence = static_cast<std::uint64_t>(k_);
-    ++k_;
-    return SourceStatus::kOk;
-  }
-  SourceStats stats() const override { return {}; }
-  const char* last_error() const override { return ""; }
-
- private:
-  int n_, jitter_us_, k_ = 0;
-  std::mt19937 rng_;
-};
-
-struct Packet {
-  TimeNs t_ns = 0;
-  std::uint64_t fe_hash = 0;
-};
-
-// Hashes every call with its data; any change of order or content changes the final hashes.
-class FakeEngine final : public Engine<Packet> {
- public:
-  explicit FakeEngine(int fe_sleep_us = 0) : fe_sleep_us_(fe_sleep_us) {}
-  void frontend_imu(const ImuSample& s) override {
-    fe_ = mix(mix(fe_, static_cast<std::uint64_t>(s.stamp_ns)), bits(s.gyro_rad_s[0]));
-  }
-  void frontend_frame(const ImageMeta& meta, const std::uint8_t* px, Packet* out) override {
-    std::uint64_t h = mix(fe_, static_cast<std::uint64_t>(meta.stamp_ns));
-    for (std::uint32_t i = 0; i < meta.width * meta.height; i += 17) h = mix(h, px[i]);
-    fe_ = h;
-    out->t_ns = meta.stamp_ns;
-    out->fe_hash = h;
-    if (fe_sleep_us_ > 0) {
-      const timespec ts{0, fe_sleep_us_ * 1000L};
-      nanosleep(&ts, nullptr);
-    }
-  }
-  void estimator_imu(const ImuSample& s) override {
-    est_ = mix(mix(est_, static_cast<std::uint64_t>(s.stamp_ns)), bits(s.accel_m_s2[1]));
-    last_imu_ = s.stamp_ns;
-  }
-  void estimator_frame(const Packet& p) override {
-    est_ = mix(mix(est_, static_cast<std::uint64_t>(p.t_ns)), p.fe_hash);
-    frames_.push_back(p.t_ns);
-    hashes_.push_back(est_);
-  }
-  bool predict(const ImuSample* newer, std::size_t n, PoseStamped* out) override {
-    if (frames_.empty()) return false;
-    out->t_ns = n > 0 ? newer[n - 1].stamp_ns : last_imu_;
-    out->p_I_in_G = {static_cast<double>(est_ % 1000), static_cast<double>(n), 0.0};
-    return true;
-  }
-  std::uint64_t fe_ = 1, est_ = 2;
-  TimeNs last_imu_ = 0;
-  std::vector<TimeNs> frames_;
-  std::vector<std::uint64_t> hashes_;
-
- private:
-  int fe_sleep_us_;
-};
 
 constexpr int kFrames = 60;
 constexpr int kImu = kFrames * 10 + 10;
