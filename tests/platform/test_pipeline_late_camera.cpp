@@ -36,7 +36,7 @@ struct Event {
 
 // The plain rule with a queue that never fills: before frame k, read samples until one covers t_k.
 std::vector<Event> reference_events(const std::vector<TimeNs>& samples, const std::vector<TimeNs>& frames) {
-  auto q = std::make_unique<ImuQueue<1 << 14>>();
+  auto q = std::make_unique<ImuQueue<512>>();  // < 330 samples before any frame: never full
   std::vector<Event> ev;
   std::size_t i = 0;
   for (const TimeNs t : frames) {
@@ -243,13 +243,16 @@ bool run_bounded(Pipeline<Packet>& pipe, int limit_s) {
 
 constexpr int kLimitS = 60;  // generous for ThreadSanitizer on a loaded 2-core machine; ~0.1-3 s normally
 
-void expect_threaded_equals_sequential(const LateCamera& c, const PipelineConfig& cfg, int imu_jitter_us,
-                                       const Pace* pace, unsigned seed) {
+void expect_threaded_equals_sequential(const LateCamera& c, const PipelineConfig& cfg, int imu_jitter_us, Pace* pace,
+                                       unsigned seed) {
   const FakeEngine ref = sequential_late(c);
   FakeImu imu(c.imu_count(), imu_jitter_us, seed, c.imu_first(), pace);
   FakeCamera cam(kFrames, 0, seed + 1, kT0, pace);
   FakeEngine engine;
   auto pipe = std::make_unique<Pipeline<Packet>>(cfg, imu, cam, engine);
+  // Anchored as plv_latency anchors its pacer: just before the threads start (the sequential reference and
+  // the pipeline's construction take long under sanitizers; a stale anchor would release a burst).
+  if (pace != nullptr) pace->wall0 = Clock::now() + 20 * kNsPerMs;
   ASSERT_TRUE(run_bounded(*pipe, kLimitS)) << "stalled";
   const PipelineStats& st = pipe->stats();
   EXPECT_EQ(st.imu_samples, static_cast<std::uint64_t>(c.imu_count()));
@@ -304,7 +307,6 @@ TEST_P(LateCameraTest, PacedLiveDropNewestEqualsSequential) {
   cfg.rate_hz = 200.0;
   Pace pace;
   pace.data0 = c.imu_first();
-  pace.wall0 = Clock::now() + 20 * kNsPerMs;
   pace.speed = 25;
   expect_threaded_equals_sequential(c, cfg, 0, &pace, 41);
 }

@@ -11,3 +11,7 @@ target_compile_definitions(test_vio_pipeline PRIVATE PLV_EUROC_DIR="${CMAKE_SOUR
 if(TARGET plv_render_core)
   plv_add_test(test_replay_rendered SOURCES test_rendered.cpp LIBS plv_replay_lib plv::render)
 endif()
+# Issue 13: 30 s of IMU before the first frame (sequential and threaded) on the real engine.
+plv_add_test(test_late_camera_replay SOURCES test_late_camera_replay.cpp LIBS plv_replay_lib plv::alloc_counter
+             TIMEOUT 300 LABELS threads)
+target_compile_definitions(test_late_camera_replay PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")

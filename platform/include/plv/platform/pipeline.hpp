@@ -236,7 +236,7 @@ class Pipeline {
       FrameInfo info;
       if (!take_frame(&info)) break;
       const TimeNs taken = Clock::now();
-      // The estimator's bound on its next packet (est_bound): every earlier packet is pushed by now.
+      // The estimator's bound on its next packet (drain_estimator): every earlier packet is pushed by now.
       fe_frame_stamp_.store(info.stamp_ns, std::memory_order_release);
       // Its IMU: everything up to the first sample at or after the frame, or the end of the stream.
       while (!fe_q_->covers(info.stamp_ns) && !stop_) {
