@@ -311,6 +311,40 @@ TEST_P(LateCameraTest, PacedLiveDropNewestEqualsSequential) {
   expect_threaded_equals_sequential(c, cfg, 0, &pace, 41);
 }
 
+// The other end: the IMU goes on for 60 s after the last frame (a camera that dies, a sequence cropped
+// at the end of its images only). Under backpressure nothing may wait for a consumer that has finished:
+// the front end's ring is not fed after its last frame and the estimator, with no frame to follow, hands
+// the rest over. (Before, the IMU thread waited forever for room in the front end's ring.)
+TEST(LateCamera, ImuGoingOnAfterTheLastFrameDoesNotStall) {
+  const int n = kFrames * 10 + 12000;
+  FakeEngine ref;
+  {
+    FakeImu imu(n, 0, 1);
+    FakeCamera cam(kFrames, 0, 2);
+    std::vector<std::uint8_t> img(cam.max_image_bytes());
+    Packet pkt;
+    run_sequential(imu, cam, ref, ImageBuffer{img.data(), img.size()}, &pkt, [](const Packet&, const PoseStamped*) {});
+  }
+  for (const bool fixed_rate : {false, true}) {
+    SCOPED_TRACE(fixed_rate ? "fixed-rate loop" : "wait for data");
+    PipelineConfig cfg;
+    cfg.backpressure = true;
+    cfg.fixed_rate = fixed_rate;
+    FakeImu imu(n, 0, 51);
+    FakeCamera cam(kFrames, 0, 52);
+    FakeEngine engine;
+    auto pipe = std::make_unique<Pipeline<Packet>>(cfg, imu, cam, engine);
+    ASSERT_TRUE(run_bounded(*pipe, kLimitS)) << "stalled";
+    const PipelineStats& st = pipe->stats();
+    EXPECT_EQ(st.imu_samples, static_cast<std::uint64_t>(n));
+    EXPECT_EQ(st.imu_end, SourceStatus::kEnd);
+    EXPECT_EQ(st.frames_updated, static_cast<std::uint64_t>(kFrames));
+    EXPECT_EQ(st.ring_overflows(), 0u);
+    EXPECT_EQ(engine.fe_, ref.fe_);
+    EXPECT_EQ(engine.hashes_, ref.hashes_);  // every update to the bit; only samples after the last frame differ
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(ImuLead, LateCameraTest, ::testing::Values(6000, 12000),
                          [](const ::testing::TestParamInfo<int>& i) { return std::to_string(i.param / 200) + "s"; });
 
