@@ -35,6 +35,6 @@ if(TARGET plv_replay AND TARGET plv_latency)
   set_tests_properties(plv_replay_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "--max-frames.*=0")
 endif()
 # Issue 13: 30 s of IMU before the first frame (sequential and threaded) on the real engine.
-plv_add_test(test_late_camera_replay SOURCES test_late_camera_replay.cpp LIBS plv_replay_lib plv::alloc_counter
+plv_add_test(test_late_camera_replay SOURCES test_late_camera_replay.cpp LIBS plv_app_replay plv::alloc_counter
              TIMEOUT 300 LABELS threads)
 target_compile_definitions(test_late_camera_replay PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")

@@ -14,12 +14,12 @@
 #include <fstream>
 #include <memory>
 
-#include "alloc_counting_engine.hpp"
-#include "plv/drivers/euroc/replay_source.hpp"
+#include "plv/app/alloc_counting_engine.hpp"
+#include "plv/app/euroc_replay.hpp"
+#include "plv/app/euroc_vio.hpp"
+#include "plv/app/replay_runner.hpp"
+#include "plv/app/trajectory_metrics.hpp"
 #include "plv/platform/pipeline.hpp"
-#include "replay_metrics.hpp"
-#include "replay_pipeline.hpp"
-#include "replay_sources.hpp"
 
 namespace {
 
@@ -59,13 +59,13 @@ struct Threaded {
 };
 
 Threaded run_threaded(const plv::drivers::euroc::EurocSequence& seq, int frames) {
-  plv::drivers::euroc::ReplayPacer pacer(false);
-  plv::drivers::euroc::EurocImuSource imu_src(seq, &pacer, 0);
-  plv::drivers::euroc::EurocCameraSource cam_src(seq, &pacer, 0);
   const std::size_t total = plv::replay::replay_frames(seq, frames);
-  plv::replay::LimitedCamera camera(cam_src, total, 0);
-  plv::replay::ReplayImu imu(imu_src, 0, plv::replay::last_frame_stamp(seq, total));
-  auto engine = plv::replay::make_vio_engine(seq, "plv-iekf", plv::replay::InitMode::kGroundTruth, total);
+  auto src = std::make_unique<plv::replay::EurocReplay>(seq, total, false, 0);
+  plv::replay::LimitedCamera& camera = src->camera;
+  plv::replay::ReplayImu& imu = src->imu;
+  auto engine = plv::vio::make_vio_engine(
+      plv::replay::calibration_of(seq),
+      plv::replay::engine_options(seq, "plv-iekf", plv::vio::InitMethod::kGroundTruth, total));
   plv::replay::AllocCountingEngine counting(*engine);
   plv::platform::PipelineConfig cfg;
   cfg.backpressure = true;
@@ -87,7 +87,7 @@ TEST(LateCameraReplay, ThirtySecondsOfImuBeforeTheFirstFrameCostNothing) {
   ASSERT_TRUE(seq.load(dir, &err)) << err;
   plv::replay::ReplayOptions opt;
   opt.variant = "plv-iekf";
-  opt.init = plv::replay::InitMode::kGroundTruth;
+  opt.init = plv::vio::InitMethod::kGroundTruth;
   opt.max_frames = kFrames;
   const plv::replay::ReplayResult plain = plv::replay::run_replay(seq, opt);
   ASSERT_TRUE(plain.ok) << plain.message;
