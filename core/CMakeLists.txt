@@ -3,6 +3,7 @@
 add_subdirectory(estimator)
 add_subdirectory(eval)
 add_subdirectory(init)
+add_subdirectory(health)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)
 endif()

@@ -1,0 +1,43 @@
+#include "plv/health/stream_checks.hpp"
+
+namespace plv::health {
+
+bool check_streams(const StreamInput& in, const StreamCheckConfig& cfg, Registry& reg) {
+  const std::uint64_t refusals_before = reg.refusals();
+  const char* imu_src = in.imu_source != nullptr ? in.imu_source : "imu";
+  const char* cam_src = in.cam_source != nullptr ? in.cam_source : "camera";
+  const std::size_t n_imu = in.imu != nullptr ? in.imu_count : 0;
+  const std::size_t n_cam = in.frames != nullptr ? in.frame_count : 0;
+  if (n_imu == 0) {
+    reg.record(Code::kImuEmpty, Severity::kRefusal, imu_src, kNoTime, "no IMU sample: expected a stream at %.6g Hz",
+               cfg.imu.stamps.rate_hz);
+  }
+  if (n_cam == 0) {
+    reg.record(Code::kCameraEmpty, Severity::kRefusal, cam_src, kNoTime,
+               "no camera frame: expected a stream at %.6g Hz", cfg.camera.rate_hz);
+  }
+
+  CoverageConfig cov = cfg.coverage;
+  if (cfg.imu.stamps.rate_hz > 0.0) cov.tolerance_s = 1.0 / cfg.imu.stamps.rate_hz;
+  CoverageMonitor coverage(CoverageMonitor::Mode::kFile, cov, &reg, imu_src, cam_src);
+
+  ImuMonitor imu(cfg.imu, &reg, imu_src);
+  for (std::size_t i = 0; i < n_imu; ++i) {
+    imu.feed(in.imu[i], static_cast<long>(i));
+    coverage.on_imu(in.imu[i].t_ns);  // the span of the stamps, whatever the values
+  }
+  imu.finish();
+
+  StampMonitor cam(cfg.camera,
+                   StampCodes{Code::kCameraTimeNotIncreasing, Code::kCameraGap, Code::kCameraRateMismatch,
+                              Code::kCameraTimestampUnits},
+                   &reg, cam_src);
+  for (std::size_t i = 0; i < n_cam; ++i) {
+    if (cam.feed(in.frames[i], static_cast<long>(i))) coverage.on_frame(in.frames[i]);
+  }
+  cam.finish();
+  coverage.finish();
+  return reg.refusals() == refusals_before;
+}
+
+}  // namespace plv::health
