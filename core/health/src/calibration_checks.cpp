@@ -38,15 +38,17 @@ void check_focal(const CalibrationInput& c, const CalibrationCheckConfig& cfg, R
   const char* axis[2] = {"fx", "fy"};
   const double f[2] = {c.fx, c.fy};
   const double size[2] = {static_cast<double>(c.width), static_cast<double>(c.height)};
+  bool in_range = true;
   for (int i = 0; i < 2; ++i) {
     const double f_max = size[i] / (2.0 * std::tan(0.5 * min_fov));
     const double f_min = fisheye ? size[i] / max_fov : size[i] / (2.0 * std::tan(0.5 * max_fov));
     if (f[i] >= f_min && f[i] <= f_max) continue;
+    in_range = false;
     reg.record(Code::kCalibFocal, Severity::kRefusal, c.source, kNoTime,
                "%s = %.6g px for %.0f px: expected %.4g .. %.4g px (field of view %.3g .. %.3g deg for a %s lens)",
                axis[i], f[i], size[i], f_min, f_max, cfg.min_fov_deg, max_fov * kDeg, fisheye ? "fisheye" : "pinhole");
   }
-  if (c.fx > 0.0 && c.fy > 0.0 && std::fabs(c.fx / c.fy - 1.0) > cfg.max_aspect_error) {
+  if (in_range && std::fabs(c.fx / c.fy - 1.0) > cfg.max_aspect_error) {
     reg.record(Code::kCalibAspect, Severity::kWarning, c.source, kNoTime,
                "fx / fy = %.4g: expected square pixels within %.0f %% (fx and fy swapped with other values?)",
                c.fx / c.fy, 100.0 * cfg.max_aspect_error);

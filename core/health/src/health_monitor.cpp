@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "plv/estimator/chi2.hpp"
+#include "plv/health/time_math.hpp"
 
 namespace plv::health {
 namespace {
@@ -115,16 +116,16 @@ std::uint32_t HealthMonitor::lost_reasons(const FrameHealthInput& in) const {
   if (in.has_accel) {
     accel = in.a_I_in_G.norm();
   } else if (have_prev_ && in.t_ns > prev_t_) {
-    accel = (in.v_I_in_G - prev_v_).norm() / ns_to_s(in.t_ns - prev_t_);
+    accel = (in.v_I_in_G - prev_v_).norm() / ns_to_s(sat_sub(in.t_ns, prev_t_));
   }
   if (accel > cfg_.max_accel_m_s2) r |= bit(HealthReason::kAccelImplausible);
-  if (have_prev_ && ns_to_s(in.t_ns - last_update_t_) > t_lost_s_) r |= bit(HealthReason::kNoUpdateLong);
+  if (have_prev_ && ns_to_s(sat_sub(in.t_ns, last_update_t_)) > t_lost_s_) r |= bit(HealthReason::kNoUpdateLong);
   return r;
 }
 
 std::uint32_t HealthMonitor::degraded_reasons(const FrameHealthInput& in) {
   std::uint32_t r = 0;
-  if (have_prev_ && ns_to_s(in.t_ns - last_update_t_) > t_degraded_s_) r |= bit(HealthReason::kNoUpdate);
+  if (have_prev_ && ns_to_s(sat_sub(in.t_ns, last_update_t_)) > t_degraded_s_) r |= bit(HealthReason::kNoUpdate);
   if (in.imu_only) r |= bit(HealthReason::kImuOnly);
   if (in.camera_frozen) r |= bit(HealthReason::kCameraFrozen);
   if (in.gap_bridged) r |= bit(HealthReason::kGapBridged);
@@ -197,7 +198,7 @@ HealthStatus HealthMonitor::update(const FrameHealthInput& in) {
   prev_reasons_ = reasons;
 
   if (have_prev_ && in.t_ns > prev_t_) {
-    const double dt = ns_to_s(in.t_ns - prev_t_);
+    const double dt = ns_to_s(sat_sub(in.t_ns, prev_t_));
     if (st.state == HealthState::kDegraded) summary_.degraded_s += dt;
     if (st.state == HealthState::kLost) summary_.lost_s += dt;
   }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "plv/health/time_math.hpp"
+
 namespace plv::health {
 
 ImuMonitor::ImuMonitor(const ImuCheckConfig& cfg, Registry* reg, const char* source)
@@ -32,7 +34,7 @@ bool ImuMonitor::feed(const ImuSample& s, long index) {
   win_gyro_ += s.gyro_rad_s.norm();
   ++win_n_;
   win_last_ = s.t_ns;
-  if (ns_to_s(s.t_ns - win_start_) >= cfg_.window_s) evaluate_window(s.t_ns);
+  if (ns_to_s(sat_sub(s.t_ns, win_start_)) >= cfg_.window_s) evaluate_window(s.t_ns);
   const double g_max = s.gyro_rad_s.cwiseAbs().maxCoeff();
   const double a_max = s.accel_m_s2.cwiseAbs().maxCoeff();
   if (g_max > cfg_.gyro_full_scale_rad_s || a_max > cfg_.accel_full_scale_m_s2) {
@@ -49,7 +51,7 @@ bool ImuMonitor::feed(const ImuSample& s, long index) {
 
 void ImuMonitor::finish() {
   stamps_.finish();
-  if (win_n_ > 1 && ns_to_s(win_last_ - win_start_) >= 0.5 * cfg_.window_s) evaluate_window(win_last_);
+  if (win_n_ > 1 && ns_to_s(sat_sub(win_last_, win_start_)) >= 0.5 * cfg_.window_s) evaluate_window(win_last_);
   win_n_ = 0;
 }
 
@@ -57,7 +59,7 @@ void ImuMonitor::evaluate_window(TimeNs t_end) {
   const double n = static_cast<double>(win_n_);
   const double a = win_accel_ / n;
   const double w = win_gyro_ / n;
-  const double span = ns_to_s(t_end - win_start_);
+  const double span = ns_to_s(sat_sub(t_end, win_start_));
   const double g = cfg_.gravity_m_s2;
   const TimeNs t0 = win_start_;
   const long i0 = win_first_index_;

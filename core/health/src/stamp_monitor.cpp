@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plv/health/time_math.hpp"
+
 namespace plv::health {
 namespace {
 
@@ -34,7 +36,7 @@ bool StampMonitor::feed(TimeNs t_ns, long index) {
   if (stamps_ == 0) {
     first_t_ = t_ns;
   } else {
-    step_[fill_] = t_ns - last_t_;
+    step_[fill_] = sat_sub(t_ns, last_t_);
     step_end_[fill_] = t_ns;
     step_index_[fill_] = index;
     if (++fill_ == kBlock) evaluate_block();
@@ -83,7 +85,7 @@ void StampMonitor::evaluate_block() {
     ++gaps_;
     reg_->record(codes_.gap, Severity::kWarning, source_, step_end_[i],
                  "gap of %.6g s before stamp %ld (t = %.6f s): expected steps up to %.3g periods of %.6g s; about "
-                 "%.0f samples missing",
+                 "%.6g samples missing",
                  static_cast<double>(step_[i]) * 1e-9, step_index_[i], ns_to_s(step_end_[i]), cfg_.gap_periods, med_s,
                  std::round(static_cast<double>(step_[i]) / med) - 1.0);
   }

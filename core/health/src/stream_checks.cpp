@@ -18,7 +18,9 @@ bool check_streams(const StreamInput& in, const StreamCheckConfig& cfg, Registry
   }
 
   CoverageConfig cov = cfg.coverage;
-  if (cfg.imu.stamps.rate_hz > 0.0) cov.tolerance_s = 1.0 / cfg.imu.stamps.rate_hz;
+  // One nominal IMU period, when the declared rate is a plausible IMU rate.
+  const double r = cfg.imu.stamps.rate_hz;
+  if (r * cfg.imu.stamps.max_period_s >= 1.0 && r * cfg.imu.stamps.min_period_s <= 1.0) cov.tolerance_s = 1.0 / r;
   CoverageMonitor coverage(CoverageMonitor::Mode::kFile, cov, &reg, imu_src, cam_src);
 
   ImuMonitor imu(cfg.imu, &reg, imu_src);

@@ -32,6 +32,14 @@ struct ImuCheckConfig {
   double max_sustained_gyro_rad_s = 3.0;
 };
 
+/// IMU configuration with the declared rate (sensor.yaml rate_hz); every other field at its documented
+/// default.
+inline ImuCheckConfig imu_check_config(double rate_hz) {
+  ImuCheckConfig c;
+  c.stamps.rate_hz = rate_hz;
+  return c;
+}
+
 class ImuMonitor {
  public:
   ImuMonitor(const ImuCheckConfig& cfg, Registry* reg, const char* source);

@@ -18,6 +18,10 @@ struct StampCheckConfig {
   double max_period_s = 0.1;
 };
 
+/// Camera stamp bounds: frame rates 0.5 .. 1000 Hz; a step over 1.5 median periods is a missing frame
+/// (the EuRoC reader's rule: one missing frame doubles the step, jitter of good cameras is far below 0.5).
+inline StampCheckConfig camera_stamp_config(double rate_hz) { return StampCheckConfig{rate_hz, 1.5, 0.05, 1e-3, 2.0}; }
+
 /// The codes one stream reports with.
 struct StampCodes {
   Code not_increasing;

@@ -12,18 +12,6 @@
 
 namespace plv::health {
 
-/// Camera stamp bounds: frame rates 0.5 .. 1000 Hz; a step over 1.5 median periods is a missing frame
-/// (the EuRoC reader's rule: one missing frame doubles the step, jitter of good cameras is far below 0.5).
-inline StampCheckConfig camera_stamp_config(double rate_hz) { return StampCheckConfig{rate_hz, 1.5, 0.05, 1e-3, 2.0}; }
-
-/// IMU configuration with the declared rate (sensor.yaml rate_hz); every other field at its documented
-/// default.
-inline ImuCheckConfig imu_check_config(double rate_hz) {
-  ImuCheckConfig c;
-  c.stamps.rate_hz = rate_hz;
-  return c;
-}
-
 struct StreamInput {
   const ImuSample* imu = nullptr;
   std::size_t imu_count = 0;
