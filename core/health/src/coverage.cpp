@@ -102,7 +102,7 @@ void CoverageMonitor::finish() {
   if (before_ > 0 && mode_ == Mode::kFile) {
     reg_->record(Code::kImuStartsAfterCamera, sev, imu_source_, before_first_t_,
                  "IMU starts at t = %.6f s, %.6g s after the first frame of %s (t = %.6f s): %ld of %ld frames "
-                 "(up to t = %.6f s) have no IMU and are dropped",
+                 "(up to t = %.6f s) have no IMU: they cannot be propagated",
                  ns_to_s(imu_first_), ns_to_s(sat_sub(imu_first_, cam_first_)), cam_source_, ns_to_s(cam_first_),
                  before_, frames_, ns_to_s(before_last_t_));
   }
