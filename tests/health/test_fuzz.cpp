@@ -13,6 +13,7 @@
 #include "plv/health/image_monitor.hpp"
 #include "plv/health/report.hpp"
 #include "plv/health/stream_checks.hpp"
+#include "plv/health/time_math.hpp"
 #include "synthetic_streams.hpp"
 
 namespace plv::health {
@@ -42,11 +43,11 @@ TimeNs garbage_time(std::mt19937& rng, TimeNs prev) {
     case 0: return std::numeric_limits<TimeNs>::min();
     case 1: return std::numeric_limits<TimeNs>::max();
     case 2: return prev;
-    case 3: return -prev;
+    case 3: return prev == std::numeric_limits<TimeNs>::min() ? 0 : -prev;
     case 4: return 0;
     default: {
       std::uniform_int_distribution<TimeNs> step(-1'000'000, 20'000'000);
-      return prev + step(rng);
+      return sat_add(prev, step(rng));
     }
   }
 }

@@ -106,6 +106,15 @@ TEST(StreamChecks, DeclaredRateDifferentFromMeasuredIsAWarning) {
   EXPECT_EQ(run(test::synthetic_imu(s), test::synthetic_frames(s)).reg->size(), 0);
 }
 
+TEST(StreamChecks, ImuSlowerThanTheCameraIsAWarning) {
+  SyntheticSpec s;
+  s.imu_rate_hz = 30.0;
+  s.cam_rate_hz = 20.0;
+  const StreamRun r = run(test::synthetic_imu(s), test::synthetic_frames(s), 30.0, 20.0);
+  expect_only(r, Code::kImuRateMismatch, Severity::kWarning);
+  EXPECT_NE(r.text().find("at least 2 IMU samples per frame"), std::string::npos) << r.text();
+}
+
 TEST(StreamChecks, ImuStampsInMicrosecondsAreRefused) {
   const SyntheticSpec s;
   auto imu = test::synthetic_imu(s);

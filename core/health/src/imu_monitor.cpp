@@ -10,9 +10,7 @@ ImuMonitor::ImuMonitor(const ImuCheckConfig& cfg, Registry* reg, const char* sou
     : cfg_(cfg),
       reg_(reg),
       source_(source != nullptr ? source : ""),
-      stamps_(cfg.stamps,
-              StampCodes{Code::kImuTimeNotIncreasing, Code::kImuGap, Code::kImuRateMismatch, Code::kImuTimestampUnits},
-              reg, source_) {}
+      stamps_(cfg.stamps, imu_stamp_codes(), reg, source_) {}
 
 bool ImuMonitor::feed(const ImuSample& s, long index) {
   ++samples_;

@@ -30,15 +30,21 @@ bool check_streams(const StreamInput& in, const StreamCheckConfig& cfg, Registry
   }
   imu.finish();
 
-  StampMonitor cam(cfg.camera,
-                   StampCodes{Code::kCameraTimeNotIncreasing, Code::kCameraGap, Code::kCameraRateMismatch,
-                              Code::kCameraTimestampUnits},
-                   &reg, cam_src);
+  StampMonitor cam(cfg.camera, camera_stamp_codes(), &reg, cam_src);
   for (std::size_t i = 0; i < n_cam; ++i) {
     if (cam.feed(in.frames[i], static_cast<long>(i))) coverage.on_frame(in.frames[i]);
   }
   cam.finish();
   coverage.finish();
+  // The filter propagates between frames with the IMU: it needs several samples per frame interval.
+  const double p_imu = imu.stamps().period_ns();
+  const double p_cam = cam.period_ns();
+  if (p_imu > 0.0 && p_cam > 0.0 && !imu.stamps().units_wrong() && !cam.units_wrong() && 2.0 * p_imu > p_cam) {
+    reg.record(Code::kImuRateMismatch, Severity::kWarning, imu_src, kNoTime,
+               "IMU at %.4g Hz against the camera (%s) at %.4g Hz: expected at least 2 IMU samples per frame "
+               "interval",
+               1e9 / p_imu, cam_src, 1e9 / p_cam);
+  }
   return reg.refusals() == refusals_before;
 }
 

@@ -30,6 +30,16 @@ struct StampCodes {
   Code units;
 };
 
+/// The codes of the IMU's and of the camera's stamps (a live camera loop builds its StampMonitor with
+/// camera_stamp_config(rate_hz) and camera_stamp_codes()).
+inline StampCodes imu_stamp_codes() {
+  return StampCodes{Code::kImuTimeNotIncreasing, Code::kImuGap, Code::kImuRateMismatch, Code::kImuTimestampUnits};
+}
+inline StampCodes camera_stamp_codes() {
+  return StampCodes{Code::kCameraTimeNotIncreasing, Code::kCameraGap, Code::kCameraRateMismatch,
+                    Code::kCameraTimestampUnits};
+}
+
 class StampMonitor {
  public:
   static constexpr int kBlock = 64;
