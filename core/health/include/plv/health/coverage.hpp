@@ -31,6 +31,7 @@ class CoverageMonitor {
  public:
   enum class Mode { kFile, kLive };
 
+  /// The source strings must outlive the monitor.
   CoverageMonitor(Mode mode, const CoverageConfig& cfg, Registry* reg, const char* imu_source, const char* cam_source);
 
   void on_imu(TimeNs t_ns);

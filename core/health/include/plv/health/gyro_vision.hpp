@@ -21,6 +21,7 @@ struct GyroVisionConfig {
 
 class GyroVisionMonitor {
  public:
+  /// reg may be null; source must outlive the monitor.
   GyroVisionMonitor(const GyroVisionConfig& cfg, Registry* reg, const char* source);
 
   /// One frame interval ending at t_ns: |rotation| integrated from the (bias-corrected) gyro and from

@@ -50,6 +50,7 @@ class ImageMonitor {
  public:
   static constexpr int kMaxSamples = 1 << 16;
 
+  /// reg may be null; source must outlive the monitor.
   ImageMonitor(const ImageCheckConfig& cfg, Registry* reg, const char* source);
 
   ImageStatus feed(const ImageView& img, TimeNs t_ns, long index);

@@ -42,6 +42,8 @@ inline ImuCheckConfig imu_check_config(double rate_hz) {
 
 class ImuMonitor {
  public:
+  /// reg may be null; source must outlive the monitor. Streams shorter than window_s / 2 get no
+  /// magnitude verdict.
   ImuMonitor(const ImuCheckConfig& cfg, Registry* reg, const char* source);
 
   /// One sample; index is its position in the stream (for messages). False if the sample is unusable

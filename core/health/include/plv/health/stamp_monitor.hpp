@@ -44,6 +44,9 @@ class StampMonitor {
  public:
   static constexpr int kBlock = 64;
 
+  /// reg may be null (nothing recorded); source is kept as a pointer and must outlive the monitor. Live
+  /// use: rate, units and gap findings come per block, up to kBlock steps after the stamp (0.32 s at
+  /// 200 Hz); the engine's own gap handling (FrameHealthInput::gap_bridged) is immediate.
   StampMonitor(const StampCheckConfig& cfg, const StampCodes& codes, Registry* reg, const char* source);
 
   /// One stamp; index is its position in the stream (for messages). Returns false if the stamp does not
