@@ -1,0 +1,126 @@
+#pragma once
+// The dynamic initializer's solver buffers and its steps (docs/init.md). Internal to core/init.
+// One DynamicInitWorkspace is allocated by the initializer's constructor; the steps only use it.
+#include <array>
+
+#include "plv/estimator/point_tracks.hpp"
+#include "plv/init/dynamic_init.hpp"
+
+namespace plv::init::detail {
+
+using DI = DynamicInitializer;
+inline constexpr int kParams = 12;  ///< refinement parameters [dth (left, G), v, b_g, b_a] at the first frame
+using Mat12 = Mat<kParams, kParams>;
+using Vec12 = Vec<kParams>;
+using CandidateStore = TrackStore<PointTrack<DI::kMaxFrames>, DI::kMaxCandidates>;
+
+/// A track used in the solve: its views are the set bits of store[index].slot_mask (frame indices).
+struct WindowTrack {
+  int index = 0;  ///< into the candidate store
+  int views = 0;  ///< views inside the window
+  int first = 0, last = 0;
+  bool active = true;       ///< false once rejected (behind a camera, outlier)
+  Vec3 p_f = Vec3::Zero();  ///< linear step: in the first IMU frame I0; refinement: in G
+};
+
+}  // namespace plv::init::detail
+
+namespace plv::init {
+
+struct DynamicInitWorkspace {
+  using WindowTrack = detail::WindowTrack;
+  using CandidateStore = detail::CandidateStore;
+  static constexpr int kParams = detail::kParams;
+  using DI = detail::DI;
+  // The window: frame times and a contiguous copy of the IMU samples covering it.
+  int nf = 0;
+  std::array<TimeNs, DI::kMaxFrames> t_ns{};
+  int nimu = 0;
+  std::array<ImuSample, DI::kImuCapacity> imu{};
+  CandidateStore store;
+  int ntr = 0;
+  std::array<WindowTrack, DI::kMaxTracks> tr{};
+  std::array<int, DI::kMaxCandidates> order{};
+  std::array<double, DI::kMaxCandidates> scratch{};
+
+  // States at the frames, the camera poses and their Jacobians w.r.t. the parameters.
+  std::array<ImuState, DI::kMaxFrames> xs{}, xs_pert{};
+  std::array<CameraClone, DI::kMaxFrames> cam{};
+  std::array<Mat<6, kParams>, DI::kMaxFrames> J_cam{};
+  std::array<std::array<Mat3, DI::kMaxFrames>, 7> rot{};  ///< gyro rotations R_I0_Ik: nominal, +-3 axes
+
+  // Per-track Schur blocks (linear step uses the first 6 columns of B).
+  std::array<Mat3, DI::kMaxTracks> A_inv{};
+  std::array<Mat<3, kParams>, DI::kMaxTracks> B{};
+  std::array<Vec3, DI::kMaxTracks> bf{};
+  std::array<Vec3, DI::kMaxTracks> p_f_trial{};
+};
+
+}  // namespace plv::init
+
+namespace plv::init::detail {
+
+/// Linearly interpolated sample at t (a.t_ns <= t <= b.t_ns).
+ImuSample interpolate(const ImuSample& a, const ImuSample& b, TimeNs t);
+
+/// Integrate the IMU from the state at the first frame through the window (the propagator's closed-form
+/// mean, interval-averaged samples). out[k] is the state at frame k. False if the samples do not cover it.
+bool integrate_window(const DynamicInitWorkspace& ws, const ImuState& x_first, const Vec3& gravity_in_G, ImuState* out);
+
+/// Gyro-only rotations R_I0_Ik with bias b_g.
+bool gyro_rotations(const DynamicInitWorkspace& ws, const Vec3& b_g, Mat3* R_out);
+
+/// The smallest rotation R with R a = b (unit vectors).
+Mat3 rotation_between(const Vec3& a, const Vec3& b);
+
+struct ParallaxResult {
+  double parallax_rad = 0.0, raw_parallax_rad = 0.0, rotation_rad = 0.0;
+  Vec3 b_g_rotation_only = Vec3::Zero();
+  bool ok = false;
+};
+/// Median over the active tracks of the angle between the last view's bearing and the first view's
+/// rotated by the gyro rotation (gyro bias fitted under the rotation-only hypothesis), and without it.
+ParallaxResult measure_parallax(DynamicInitWorkspace& ws, const Extrinsics& T_I_C, const Vec3& b_g_prior,
+                                double sigma_b_g_prior, double sigma_norm);
+
+struct ExcitationResult {
+  double rms_m_s2 = 0.0, chi2 = 0.0, chi2_bound = 0.0;
+  bool excited = false, ok = false;
+};
+/// Frame-averaged specific force in the first IMU frame, detrended (quadratic in time), against its
+/// noise: a chi-square test of "gravity + noise only".
+ExcitationResult measure_excitation(const DynamicInitWorkspace& ws, const Vec3& b_g, const ImuNoise& noise,
+                                    double gravity_m_s2, double probability);
+
+struct LinearResult {
+  bool ok = false;
+  Vec3 g_in_I0 = Vec3::Zero(), v_in_I0 = Vec3::Zero();
+  double gravity_norm_unconstrained = 0.0, condition = 0.0;
+};
+/// Closed-form visual-inertial alignment in I0 (features into tr[i].p_f, in I0); tracks behind a camera
+/// are deactivated.
+LinearResult linear_alignment(DynamicInitWorkspace& ws, const Extrinsics& T_I_C, const Vec3& b_g, double gravity_m_s2);
+
+/// Heading of body axis j of R_G_I (the yaw gauge) and its derivative w.r.t. a left perturbation.
+double heading(const Mat3& R_G_I, int axis);
+Vec3 heading_jacobian(const Mat3& R_G_I, int axis);
+
+struct RefineInput {
+  const FilterConfig* filter = nullptr;
+  const DynamicInitConfig* cfg = nullptr;
+  int yaw_axis = 0;
+};
+struct RefineResult {
+  bool ok = false;
+  int iterations = 0, outliers = 0, tracks = 0, observations = 0;
+  double chi2 = 0.0;
+  Mat12 information = Mat12::Zero();  ///< reduced (features eliminated), priors included
+};
+/// Gauss-Newton / Levenberg-Marquardt over the window; x_first (R, v, b_g, b_a at the first frame, p = 0)
+/// and the features (tr[i].p_f, in G) are refined in place.
+RefineResult refine(DynamicInitWorkspace& ws, const RefineInput& in, ImuState& x_first);
+
+/// x_first moved by the parameter step d: R <- Exp(d_th) R, v, b_g, b_a additive.
+ImuState perturb(const ImuState& x_first, const Vec12& d);
+
+}  // namespace plv::init::detail
