@@ -300,9 +300,10 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
   // derivative of imu_error(form, x_N(y + d), x_N(y)) (central differences); the position is the gauge.
   if (!detail::integrate_window(ws, x_first, filter_.gravity_in_G, ws.xs.data())) return r;
   const ImuState xN = ws.xs[ws.nf - 1];
+  std::array<Mat<15, kParams>, 2> J;
+  std::array<Mat<15, 15>, 2> P;
   for (int form = 0; form < 2; ++form) {
     const ErrorForm ef = form == 0 ? ErrorForm::kRightInvariant : ErrorForm::kStandard;
-    Mat<15, kParams> J;
     constexpr double kEps = 1e-6;
     for (int j = 0; j < kParams; ++j) {
       if (!detail::integrate_window(ws, detail::perturb(x_first, kEps * Vec12::Unit(j)), filter_.gravity_in_G,
@@ -314,19 +315,31 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
                                     ws.xs_pert.data())) {
         return r;
       }
-      J.col(j) = (ep - imu_error(ef, ws.xs_pert[ws.nf - 1], xN)) / (2.0 * kEps);
+      J[form].col(j) = (ep - imu_error(ef, ws.xs_pert[ws.nf - 1], xN)) / (2.0 * kEps);
     }
-    Mat<15, 15> P = J * Sigma * J.transpose();
-    P.middleRows<3>(idx::kPos).setZero();
-    P.middleCols<3>(idx::kPos).setZero();
-    P.block<3, 3>(idx::kPos, idx::kPos) = cfg_.sigma_position_m * cfg_.sigma_position_m * Mat3::Identity();
-    P = 0.5 * (P + P.transpose());
-    (form == 0 ? r.P0_invariant : r.P0_standard) = P;
+    P[form] = J[form] * Sigma * J[form].transpose();
   }
+  // The IMU white noise's share (the refinement treats the readings as exact).
+  detail::add_imu_noise_covariance(ws, filter_, x_first, Sigma, J.data(), P.data());
+  // The biases random-walk over the window while the refinement holds them constant: the newest frame's
+  // bias differs from the window's by up to the walk over the window, sigma_w^2 T per axis.
+  const double T = ns_to_s(ws.t_ns[ws.nf - 1] - ws.t_ns[0]);
+  const ImuNoise& nz = filter_.imu_noise;
+  for (int form = 0; form < 2; ++form) {
+    P[form].block<3, 3>(idx::kBg, idx::kBg) += nz.gyro_random_walk * nz.gyro_random_walk * T * Mat3::Identity();
+    P[form].block<3, 3>(idx::kBa, idx::kBa) += nz.accel_random_walk * nz.accel_random_walk * T * Mat3::Identity();
+    P[form].middleRows<3>(idx::kPos).setZero();
+    P[form].middleCols<3>(idx::kPos).setZero();
+    P[form].block<3, 3>(idx::kPos, idx::kPos) = cfg_.sigma_position_m * cfg_.sigma_position_m * Mat3::Identity();
+    P[form] = 0.5 * (P[form] + P[form].transpose());
+  }
+  r.P0_invariant = P[0];
+  r.P0_standard = P[1];
   r.P0 = filter_.error_form == ErrorForm::kRightInvariant ? r.P0_invariant : r.P0_standard;
   r.x0 = xN;
   r.x0.t_ns = ws.t_ns[ws.nf - 1];
   r.x0.p_I_in_G = Vec3::Zero();
+  r.p_I_first_in_G = -xN.p_I_in_G;  // p_I0 = 0 in the solve
 
   // 7. Plausibility.
   dg.sigma_tilt_rad = max_sigma2(r.P0_standard.block<2, 2>(idx::kTh, idx::kTh));

@@ -21,8 +21,8 @@ ImuSample interpolate(const ImuSample& a, const ImuSample& b, TimeNs t) {
   return s;
 }
 
-bool integrate_window(const DynamicInitWorkspace& ws, const ImuState& x_first, const Vec3& gravity_in_G,
-                      ImuState* out) {
+bool integrate_window(const DynamicInitWorkspace& ws, const ImuState& x_first, const Vec3& gravity_in_G, ImuState* out,
+                      const ReadingOffset& offset) {
   const int nf = ws.nf, n = ws.nimu;
   if (nf < 1 || n < 2) return false;
   const TimeNs t0 = ws.t_ns[0];
@@ -42,8 +42,12 @@ bool integrate_window(const DynamicInitWorkspace& ws, const ImuState& x_first, c
     const ImuSample nxt = te == t_sample ? ws.imu[i + 1] : interpolate(ws.imu[i], ws.imu[i + 1], te);
     const double dt = ns_to_s(te - x.t_ns);
     if (dt > 0.0) {
-      const Vec3 w = 0.5 * (cur.gyro_rad_s + nxt.gyro_rad_s) - x.b_g;
-      const Vec3 a = 0.5 * (cur.accel_m_s2 + nxt.accel_m_s2) - x.b_a;
+      Vec3 w = 0.5 * (cur.gyro_rad_s + nxt.gyro_rad_s) - x.b_g;
+      Vec3 a = 0.5 * (cur.accel_m_s2 + nxt.accel_m_s2) - x.b_a;
+      if (k - 1 == offset.interval) {
+        w += offset.d_gyro;
+        a += offset.d_accel;
+      }
       Mat3 R;
       Vec3 v, p;
       integrate_mean(x, w, a, gravity_in_G, dt, R, v, p);
@@ -108,7 +112,8 @@ ExcitationResult measure_excitation(const DynamicInitWorkspace& ws, const Vec3& 
   if (nf < 5 || ws.nimu < 2) return res;
   // Bins = frame intervals; each holds the mean specific force rotated into the first sample's frame.
   constexpr int kBins = DI::kMaxFrames;
-  std::array<Vec3, kBins> sum{};
+  std::array<Vec3, kBins> sum;
+  sum.fill(Vec3::Zero());  // (Eigen types are not zeroed by value-initialization)
   std::array<int, kBins> cnt{};
   Mat3 R = Mat3::Identity();
   bool started = false;

@@ -54,6 +54,7 @@ struct DynamicInitWorkspace {
   std::array<Mat<3, kParams>, DI::kMaxTracks> B{};
   std::array<Vec3, DI::kMaxTracks> bf{};
   std::array<Vec3, DI::kMaxTracks> p_f_trial{};
+  std::array<Mat<kParams, 6>, DI::kMaxFrames> L{};  ///< reduced gradient per unit pose error of frame k
 };
 
 }  // namespace plv::init
@@ -65,7 +66,21 @@ ImuSample interpolate(const ImuSample& a, const ImuSample& b, TimeNs t);
 
 /// Integrate the IMU from the state at the first frame through the window (the propagator's closed-form
 /// mean, interval-averaged samples). out[k] is the state at frame k. False if the samples do not cover it.
-bool integrate_window(const DynamicInitWorkspace& ws, const ImuState& x_first, const Vec3& gravity_in_G, ImuState* out);
+/// An offset added to the readings of one frame interval (interval m: frames m to m + 1), for the IMU
+/// noise's effect on the solution.
+struct ReadingOffset {
+  int interval = -1;
+  Vec3 d_gyro = Vec3::Zero(), d_accel = Vec3::Zero();
+};
+bool integrate_window(const DynamicInitWorkspace& ws, const ImuState& x_first, const Vec3& gravity_in_G, ImuState* out,
+                      const ReadingOffset& offset = {});
+
+/// The IMU white noise's share of P0 (docs/init.md, "Covariance"): the refinement treats the IMU as exact, so
+/// the readings' noise moves the solution by -Sigma G H_u n and the newest state by -J_u n besides. With the
+/// refinement's final linearization in ws, Sigma its inverse information and J[f] the parameter-to-error
+/// Jacobian of the newest state in form f (0 invariant, 1 standard), adds (J Sigma G H_u - J_u) Q (.)^T to P[f].
+void add_imu_noise_covariance(DynamicInitWorkspace& ws, const FilterConfig& filter, const ImuState& x_first,
+                              const Mat12& Sigma, const Mat<15, kParams>* J, Mat<15, 15>* P);
 
 /// Gyro-only rotations R_I0_Ik with bias b_g.
 bool gyro_rotations(const DynamicInitWorkspace& ws, const Vec3& b_g, Mat3* R_out);

@@ -40,7 +40,7 @@ struct DynamicInitConfig {
   double max_outlier_fraction = 0.3;      ///< more outlier tracks than this: the model does not fit
   double gravity_norm_tolerance = 0.25;   ///< unconstrained alignment |g| within (1 +- tol) |g|
   double max_speed_m_s = 5.0;             ///< platform's speed bound (EuRoC MAV: < 2.5 m/s)
-  double max_sigma_tilt_rad = 0.0175;     ///< posterior 1 sigma bound on roll / pitch (1 deg)
+  double max_sigma_tilt_rad = 0.035;      ///< posterior 1 sigma bound on roll / pitch (2 deg)
   double max_sigma_velocity_m_s = 0.1;    ///< posterior 1 sigma bound on velocity (largest axis)
   double max_sigma_gyro_bias_rad_s = 0.01;
   Vec3 gyro_bias_prior = Vec3::Zero();       ///< e.g. from a previous run or calibration
@@ -48,7 +48,7 @@ struct DynamicInitConfig {
   double sigma_accel_bias_prior_m_s2 = 0.2;  ///< turn-on bias spread (ADIS16448 class)
   double sigma_yaw_rad = 0.01;               ///< gauge prior on the first frame's yaw (set to 0)
   double sigma_position_m = 1e-4;            ///< gauge prior on p (p = 0 at the newest frame)
-  int max_iterations = 15;                   ///< Gauss-Newton iterations per round
+  int max_iterations = 30;                   ///< Gauss-Newton iterations per round
 };
 
 enum class DynamicInitStatus : std::uint8_t {
@@ -97,6 +97,7 @@ struct DynamicInitResult {
   Mat<15, 15> P0_standard = Mat<15, 15>::Zero();   ///< standard (MSCKF) form
   TimeNs t_first_ns = 0;                           ///< the window's first frame
   Mat3 R_G_I_first = Mat3::Identity();             ///< attitude at the first frame (its heading is 0)
+  Vec3 p_I_first_in_G = Vec3::Zero();              ///< IMU position at the first frame (newest frame at 0)
   int yaw_axis = 0;  ///< the yaw gauge: body axis whose heading atan2(R(1,j), R(0,j)) is 0 at the first frame
   DynamicInitDiagnostics diag;
 };

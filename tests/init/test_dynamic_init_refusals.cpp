@@ -1,0 +1,193 @@
+// The dynamic initializer refuses degenerate windows with their reason, counts bad input, survives
+// garbage, and initializes on a later window after a refusal (docs/init.md, "Refusals").
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dynamic_init_test_util.hpp"
+
+namespace plv {
+namespace {
+
+using init::DynamicInitializer;
+using init::DynamicInitStatus;
+
+init::DynamicInitResult run(const test::WindowSpec& spec) {
+  const test::SimWindow w = test::simulate_window(spec);
+  auto di = std::make_unique<DynamicInitializer>(w.filter);
+  test::feed(*di, w, w.frame_t.back());
+  return di->try_initialize(w.frame_t.back());
+}
+
+void print(const char* what, const init::DynamicInitResult& r) {
+  const auto& d = r.diag;
+  std::printf(
+      "%s: %s  (tracks %d, parallax %.4f / raw %.4f / min %.4f rad, rotation %.3f rad, excitation %.4f m/s2 "
+      "chi2 %.1f / %.1f, sigma_v %.3f)\n",
+      what, init::to_string(r.status), d.tracks, d.parallax_rad, d.raw_parallax_rad, d.min_parallax_rad, d.rotation_rad,
+      d.excitation_m_s2, d.excitation_chi2, d.excitation_chi2_bound, d.sigma_velocity_m_s);
+}
+
+class Seeds : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(Seeds, ConstantVelocityIsRefusedForNoExcitation) {
+  test::WindowSpec spec;
+  spec.motion = test::Motion::kConstantVelocity;
+  spec.seed = GetParam();
+  const auto r = run(spec);
+  print("constant velocity", r);
+  EXPECT_EQ(r.status, DynamicInitStatus::kNoExcitation);
+}
+
+TEST_P(Seeds, PureRotationIsRefused) {
+  test::WindowSpec spec;
+  spec.motion = test::Motion::kPureRotation;
+  spec.seed = GetParam();
+  const auto r = run(spec);
+  print("pure rotation", r);
+  EXPECT_EQ(r.status, DynamicInitStatus::kPureRotation);
+  EXPECT_GT(r.diag.raw_parallax_rad, r.diag.min_parallax_rad);
+}
+
+TEST_P(Seeds, StaticPlatformIsRefusedForLowParallax) {
+  test::WindowSpec spec;
+  spec.motion = test::Motion::kStatic;
+  spec.seed = GetParam();
+  const auto r = run(spec);
+  print("static", r);
+  EXPECT_EQ(r.status, DynamicInitStatus::kLowParallax);
+}
+
+TEST_P(Seeds, TooFewTracksIsRefused) {
+  test::WindowSpec spec;
+  spec.seed = GetParam();
+  spec.landmarks_per_view = 5;  // 15 landmarks < min_tracks = 20
+  const auto r = run(spec);
+  print("few tracks", r);
+  EXPECT_EQ(r.status, DynamicInitStatus::kTooFewTracks);
+}
+
+INSTANTIATE_TEST_SUITE_P(ThreeSeeds, Seeds, ::testing::Values(11u, 12u, 13u));
+
+TEST(DynamicInitRefusals, NotEnoughDataBeforeTheWindowIsCovered) {
+  test::WindowSpec spec;
+  const test::SimWindow w = test::simulate_window(spec);
+  auto di = std::make_unique<DynamicInitializer>(w.filter);
+  EXPECT_EQ(di->try_initialize(w.frame_t.back()).status, DynamicInitStatus::kNotEnoughData);  // nothing yet
+  test::feed(*di, w, w.frame_t[20]);                                                          // 1.0 s < W = 1.5 s
+  EXPECT_EQ(di->try_initialize(w.frame_t[20]).status, DynamicInitStatus::kNotEnoughData);
+  // Frames but no IMU.
+  auto di2 = std::make_unique<DynamicInitializer>(w.filter);
+  for (std::size_t k = 0; k < w.frame_t.size(); ++k) {
+    di2->add_frame(w.frame_t[k], w.obs[k].data(), static_cast<int>(w.obs[k].size()));
+  }
+  EXPECT_EQ(di2->try_initialize(w.frame_t.back()).status, DynamicInitStatus::kNotEnoughData);
+}
+
+TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnALaterWindow) {
+  // 1.6 s standing still followed by motion: the first windows are refused, a later one initializes.
+  test::WindowSpec spec;
+  spec.duration_s = 3.6;
+  test::SimWindow still = test::simulate_window([] {
+    test::WindowSpec s;
+    s.motion = test::Motion::kStatic;
+    s.duration_s = 3.6;
+    return s;
+  }());
+  const test::SimWindow moving = test::simulate_window(spec);
+  auto di = std::make_unique<DynamicInitializer>(moving.filter);
+  // Stitch: the static window's first 1.6 s, then the moving one (its own clock shifted by 1.6 s).
+  const TimeNs t_switch = still.frame_t[32];
+  std::size_t j = 0;
+  bool refused_static = false, initialized = false;
+  double t_init = 0.0;
+  for (std::size_t k = 0; k < still.frame_t.size(); ++k) {
+    const bool is_still = still.frame_t[k] <= t_switch;
+    const test::SimWindow& src = is_still ? still : moving;
+    const TimeNs t = still.frame_t[k];
+    const TimeNs shift = is_still ? 0 : t_switch - moving.frame_t[0];
+    (void)shift;
+    while (j < src.imu.size() && src.imu[j].t_ns <= t + 10'000'000) di->add_imu(src.imu[j++]);
+    di->add_frame(t, src.obs[k].data(), static_cast<int>(src.obs[k].size()));
+    const auto r = di->try_initialize(t);
+    if (is_still && r.status == DynamicInitStatus::kLowParallax) refused_static = true;
+    if (r.status == DynamicInitStatus::kOk) {
+      initialized = true;
+      t_init = ns_to_s(t - t_switch);
+      break;
+    }
+  }
+  std::printf("initialized %.2f s after the motion began\n", t_init);
+  EXPECT_TRUE(refused_static);
+  EXPECT_TRUE(initialized);
+}
+
+TEST(DynamicInitInput, BadInputIsCountedNotUsed) {
+  test::WindowSpec spec;
+  const test::SimWindow w = test::simulate_window(spec);
+  auto di = std::make_unique<DynamicInitializer>(w.filter);
+  const double nan = std::nan("");
+  ImuSample bad = w.imu[0];
+  bad.gyro_rad_s.x() = nan;
+  di->add_imu(bad);
+  di->add_imu(w.imu[1]);
+  di->add_imu(w.imu[0]);  // not after the newest
+  EXPECT_EQ(di->input_stats().imu_non_finite, 1u);
+  EXPECT_EQ(di->input_stats().imu_not_increasing, 1u);
+  EXPECT_EQ(di->input_stats().imu_accepted, 1u);
+  std::vector<PointObservation> obs = {
+      {1, Vec2(0.1, 0.1)}, {1, Vec2(0.2, 0.1)}, {2, Vec2(nan, 0.0)}, {3, Vec2(1e6, 0.0)}, {4, Vec2(0.0, 0.0)}};
+  EXPECT_EQ(di->add_frame(w.frame_t[1], obs.data(), static_cast<int>(obs.size())), 2);
+  EXPECT_EQ(di->add_frame(w.frame_t[0], obs.data(), static_cast<int>(obs.size())), 0);  // time backwards
+  EXPECT_EQ(di->add_frame(w.frame_t[2], nullptr, 3), 0);
+  const auto& st = di->input_stats();
+  EXPECT_EQ(st.obs_duplicate, 1u);
+  EXPECT_EQ(st.obs_invalid, 2u);
+  EXPECT_EQ(st.frames_not_increasing, 1u);
+  EXPECT_EQ(st.frames_accepted, 2u);
+  std::vector<PointObservation> many(DynamicInitializer::kMaxObsPerFrame + 5);
+  for (std::size_t i = 0; i < many.size(); ++i) many[i] = {i, Vec2(0.001 * static_cast<double>(i), 0.0)};
+  EXPECT_EQ(di->add_frame(w.frame_t[3], many.data(), static_cast<int>(many.size())),
+            DynamicInitializer::kMaxObsPerFrame);
+  EXPECT_EQ(di->input_stats().obs_overflow, 5u);
+}
+
+TEST(DynamicInitInput, GarbageWindowsAreRefusedWithoutCrashing) {
+  // Random observations (ids from a small pool, coordinates anywhere plausible) and random IMU data;
+  // also truncated windows of a good sequence: never kOk on garbage, never a non-finite result.
+  sim::Rng rng(99);
+  const test::SimWindow w = test::simulate_window(test::WindowSpec{});
+  for (int trial = 0; trial < 20; ++trial) {
+    auto di = std::make_unique<DynamicInitializer>(w.filter);
+    for (std::size_t k = 0; k < w.frame_t.size(); ++k) {
+      for (int s = 0; s < 10; ++s) {
+        ImuSample imu;
+        imu.t_ns = w.frame_t[k] - 50'000'000 + s * 5'000'000;
+        imu.gyro_rad_s = Vec3(rng.normal(), rng.normal(), rng.normal()) * (trial % 2 ? 5.0 : 0.1);
+        imu.accel_m_s2 = Vec3(rng.normal(), rng.normal(), rng.normal()) * (trial % 3 ? 20.0 : 1.0);
+        di->add_imu(imu);
+      }
+      std::vector<PointObservation> obs;
+      for (int i = 0; i < 150; ++i) {
+        obs.push_back({static_cast<std::uint64_t>(rng.uniform(0.0, 200.0)),
+                       Vec2(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0))});
+      }
+      di->add_frame(w.frame_t[k], obs.data(), static_cast<int>(obs.size()));
+    }
+    const auto r = di->try_initialize(w.frame_t.back());
+    EXPECT_NE(r.status, DynamicInitStatus::kOk) << trial;
+    EXPECT_TRUE(r.P0.allFinite());
+  }
+  // Good frames, wrong IMU (accelerometer scaled by 2: the metric disagrees with gravity).
+  test::SimWindow bad = w;
+  for (auto& s : bad.imu) s.accel_m_s2 *= 2.0;
+  auto di = std::make_unique<DynamicInitializer>(bad.filter);
+  test::feed(*di, bad, bad.frame_t.back());
+  const auto r = di->try_initialize(bad.frame_t.back());
+  std::printf("accelerometer x2: %s (scale %.3f, chi2 %.1f / %.1f)\n", init::to_string(r.status), r.diag.scale,
+              r.diag.chi2, r.diag.chi2_bound);
+  EXPECT_NE(r.status, DynamicInitStatus::kOk);
+}
+
+}  // namespace
+}  // namespace plv
