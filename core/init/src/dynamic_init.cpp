@@ -232,7 +232,32 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
   }
 
   // 4. Linear alignment; |g| of the unconstrained solution as the metric check.
-  const detail::LinearResult lin = detail::linear_alignment(ws, filter_.T_I_C, cfg_.gyro_bias_prior, G);
+  // Two candidate gyro biases: the prior and the rotation-only fit of the parallax step (close to the truth
+  // when the rotation dominates the flow, biased by translation otherwise). The one whose solution keeps more
+  // tracks in front of the cameras wins (ties: |g| closer to gravity).
+  std::array<bool, kMaxTracks> active_before{};
+  for (int i = 0; i < ws.ntr; ++i) active_before[i] = ws.tr[i].active;
+  auto alive = [&] {
+    int n = 0;
+    for (int i = 0; i < ws.ntr; ++i) n += ws.tr[i].active ? 1 : 0;
+    return n;
+  };
+  Vec3 b_g_linear = par.b_g_rotation_only;
+  detail::LinearResult lin = detail::linear_alignment(ws, filter_.T_I_C, b_g_linear, G);
+  const int alive_fit = lin.ok ? alive() : -1;
+  for (int i = 0; i < ws.ntr; ++i) ws.tr[i].active = active_before[i];
+  const detail::LinearResult lin_prior = detail::linear_alignment(ws, filter_.T_I_C, cfg_.gyro_bias_prior, G);
+  const int alive_prior = lin_prior.ok ? alive() : -1;
+  const bool prior_wins =
+      alive_prior > alive_fit || (alive_prior == alive_fit && std::abs(lin_prior.gravity_norm_unconstrained - G) <=
+                                                                  std::abs(lin.gravity_norm_unconstrained - G));
+  if (prior_wins) {
+    lin = lin_prior;
+    b_g_linear = cfg_.gyro_bias_prior;
+  } else {
+    for (int i = 0; i < ws.ntr; ++i) ws.tr[i].active = active_before[i];
+    lin = detail::linear_alignment(ws, filter_.T_I_C, b_g_linear, G);  // restore its features
+  }
   dg.gravity_norm_linear = lin.gravity_norm_unconstrained;
   dg.scale = lin.gravity_norm_unconstrained / G;
   dg.condition_linear = lin.condition;
@@ -259,7 +284,7 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
   x_first.t_ns = ws.t_ns[0];
   x_first.R_G_I = R_G_I0;
   x_first.v_I_in_G = R_G_I0 * lin.v_in_I0;
-  x_first.b_g = cfg_.gyro_bias_prior;
+  x_first.b_g = b_g_linear;
   r.yaw_axis = axis;
 
   // 5. Refinement.
@@ -275,11 +300,16 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
   dg.chi2 = ref.chi2;
   dg.chi2_dof = 2 * ref.observations - 3 * ref.tracks - (kParams - 1);
   dg.residual_rms_sigmas = ref.observations > 0 ? std::sqrt(ref.chi2 / (2.0 * ref.observations)) : 0.0;
+  // Many outliers first: the model does not fit (a wrong local minimum, or bad data), whatever is left.
+  if (ref.outliers > cfg_.max_outlier_fraction * active) {
+    r.status = DynamicInitStatus::kLargeResidual;
+    return r;
+  }
   if (ref.tracks < cfg_.min_tracks) {
     r.status = DynamicInitStatus::kTooFewTracks;
     return r;
   }
-  if (dg.chi2_dof < 1 || ref.outliers > cfg_.max_outlier_fraction * active) {
+  if (dg.chi2_dof < 1) {
     r.status = DynamicInitStatus::kLargeResidual;
     return r;
   }

@@ -8,6 +8,7 @@
 // and the features follow by back-substitution. A second pass weights each row by 1 / depth^2 (rows are
 // depth x normalised-plane error).
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -100,7 +101,7 @@ LinearResult linear_alignment(DynamicInitWorkspace& ws, const Extrinsics& T_I_C,
         if (pass > 0) {
           const Vec3 p_k = y.head<3>() * tk + 0.5 * tk * tk * y.tail<3>() + ws.xs[k].p_I_in_G;
           const double z = (R_Ck_I0 * (t.p_f - p_k) + p_I_in_C).z();
-          w = 1.0 / (z * z);  // z > 0.05: tracks failing the depth test were deactivated in pass 1
+          w = 1.0 / std::max(z * z, 0.25);  // (pass 1 can be poor: depths under 0.5 m are not trusted)
         }
         Aff += w * A.transpose() * A;
         Afy += w * A.transpose() * Y;
@@ -135,11 +136,12 @@ LinearResult linear_alignment(DynamicInitWorkspace& ws, const Extrinsics& T_I_C,
     const Vec3 v0 = Nvv_inv * (n.head<3>() - Nvg * g0);
     if (!g0.allFinite() || !v0.allFinite()) return res;
     y << v0, g0;
-    // Features, and the depth test.
+    // Features, and (after the weighted pass only) the depth test.
     for (int i = 0; i < ws.ntr; ++i) {
       WindowTrack& t = ws.tr[i];
       if (!t.active) continue;
       t.p_f = ws.A_inv[i] * (ws.bf[i] - ws.B[i].leftCols<6>() * y);
+      if (pass == 0) continue;
       const auto& tr = ws.store[t.index];
       for (int k = t.first; k <= t.last; ++k) {
         if (!(tr.slot_mask >> k & 1ULL)) continue;

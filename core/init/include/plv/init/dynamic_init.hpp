@@ -48,7 +48,7 @@ struct DynamicInitConfig {
   double sigma_accel_bias_prior_m_s2 = 0.2;  ///< turn-on bias spread (ADIS16448 class)
   double sigma_yaw_rad = 0.01;               ///< gauge prior on the first frame's yaw (set to 0)
   double sigma_position_m = 1e-4;            ///< gauge prior on p (p = 0 at the newest frame)
-  int max_iterations = 30;                   ///< Gauss-Newton iterations per round
+  int max_iterations = 100;                  ///< Gauss-Newton iterations per round
 };
 
 enum class DynamicInitStatus : std::uint8_t {
