@@ -96,7 +96,8 @@ TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnALaterWindow) {
   }());
   const test::SimWindow moving = test::simulate_window(spec);
   auto di = std::make_unique<DynamicInitializer>(moving.filter);
-  // Stitch: the static window's first 1.6 s, then the moving one (its own clock shifted by 1.6 s).
+  // Stitch (one clock): the static sequence's data up to 1.6 s, the moving sequence's after it. Windows that
+  // straddle the switch see a discontinuous motion; the first window wholly after it can initialize.
   const TimeNs t_switch = still.frame_t[32];
   std::size_t j = 0;
   bool refused_static = false, initialized = false;
@@ -105,8 +106,6 @@ TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnALaterWindow) {
     const bool is_still = still.frame_t[k] <= t_switch;
     const test::SimWindow& src = is_still ? still : moving;
     const TimeNs t = still.frame_t[k];
-    const TimeNs shift = is_still ? 0 : t_switch - moving.frame_t[0];
-    (void)shift;
     while (j < src.imu.size() && src.imu[j].t_ns <= t + 10'000'000) di->add_imu(src.imu[j++]);
     di->add_frame(t, src.obs[k].data(), static_cast<int>(src.obs[k].size()));
     const auto r = di->try_initialize(t);
