@@ -13,3 +13,11 @@ if(OpenCV_FOUND)
 else()
   message(STATUS "apps/common: OpenCV not found, plv_plot (PNG figures) disabled")
 endif()
+
+# plv_cli: the programs' command lines (CLI11) with strict number validators (plv/cli/cli.hpp).
+include(${PROJECT_SOURCE_DIR}/cmake/plv_cli11.cmake)
+add_library(plv_cli STATIC src/cli.cpp)
+add_library(plv::cli ALIAS plv_cli)
+target_include_directories(plv_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(plv_cli PUBLIC plv_cli11)
+plv_set_warnings(plv_cli)

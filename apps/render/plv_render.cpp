@@ -1,6 +1,6 @@
 // plv_render: writes a complete synthetic ASL / EuRoC folder, DIR/mav0 (docs/render.md).
 //
-//   plv_render --out DIR [--seconds S] [--seed N] [--threads T] [--force]
+//   plv_render --out DIR [--seconds S] [--seed N] [--threads T] [--force]     (--help: every option)
 //
 // Deterministic: the same arguments give the same bytes (any thread count). Prints what it wrote and
 // the time taken.
@@ -10,20 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "plv/render/render_args.hpp"
 #include "plv/render/sequence.hpp"
+#include "render_cli.hpp"
 
 int main(int argc, char** argv) {
   plv::render::RenderArgs args;
+  if (const auto rc = plv::render::parse_render_command_line(argc, argv, &args)) return *rc;
   std::string err;
-  if (!plv::render::parse_render_args(argc, argv, &args, &err)) {
-    std::fprintf(stderr, "plv_render: %s\n%s", err.c_str(), plv::render::render_usage(argv[0]).c_str());
-    return 2;
-  }
-  if (args.help) {
-    std::fputs(plv::render::render_usage(argv[0]).c_str(), stdout);
-    return 0;
-  }
   plv::render::SequenceConfig cfg;
   cfg.seconds = args.seconds;
   cfg.seed = args.seed;

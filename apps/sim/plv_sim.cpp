@@ -3,7 +3,7 @@
 // square wall, 100 Hz IMU, 10 Hz camera). See docs/simulation.md.
 //
 //   plv_sim [--runs M] [--variants msckf,iekf,plv-msckf,plv-iekf] [--seed S] [--loops L] [--threads T]
-//           [--out DIR]
+//           [--init per-form|common] [--out DIR] [--quiet]          (--help: every option)
 //
 // Prints a table per variant and writes to DIR: nees_<variant>.csv, rmse_<variant>.csv, summary.json,
 // and (when built with OpenCV) nees_rmse.png and trajectory.png.
@@ -15,13 +15,18 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <unistd.h>
 
+#include "plv/cli/cli.hpp"
 #include "plv/sim/filter_study.hpp"
+#include "sim_summary.hpp"
 #ifdef PLV_HAVE_PLOT
 #include "plv/plot/plot.hpp"
 #endif
@@ -39,86 +44,67 @@ struct Options {
   std::uint64_t seed = 1;
   std::string variants = "msckf,iekf,plv-msckf,plv-iekf";
   std::string out = "out/sim";
+  std::string init_name = "per-form";
   plv::sim::InitMode init = plv::sim::InitMode::kPerFilterForm;
   bool quiet = false;
 };
 
-void usage(std::FILE* f) {
-  std::fprintf(f,
-               "usage: plv_sim [--runs M] [--variants V,...] [--seed S] [--loops L] [--threads T]\n"
-               "               [--init per-form|common] [--out DIR] [--quiet]\n"
-               "  --runs M       Monte-Carlo runs (default 30)\n"
-               "  --variants V   comma-separated: msckf (standard error form), iekf (right-invariant), with points;\n"
-               "                 pl-msckf, pl-iekf add lines; plv-msckf, plv-iekf add lines and vanishing points\n"
-               "                 (default msckf,iekf,plv-msckf,plv-iekf: the paper's four)\n"
-               "  --seed S       study seed (default 1): run r uses streams seeded from (S, r)\n"
-               "  --loops L      loops around the circle (default 10, paper)\n"
-               "  --threads T    worker threads over runs (default 2; results do not depend on it)\n"
-               "  --init MODE    per-form (default): each filter's estimate is the truth perturbed in its own\n"
-               "                 error form, with P0 as given; common: one estimate for all variants\n"
-               "                 (standard-form error), P0 mapped into each filter's form\n"
-               "  --out DIR      output directory (default out/sim)\n"
-               "  --quiet        no progress output\n");
+// The comma-separated --variants list: every name known, none twice.
+CLI::Validator variant_list() {
+  return CLI::Validator(
+      [](std::string& list) -> std::string {
+        std::stringstream ss(list);
+        std::string name;
+        std::set<std::string> seen;
+        while (std::getline(ss, name, ',')) {
+          plv::sim::Variant v;
+          if (!plv::sim::variant_from_name(name, v))
+            return "unknown variant '" + name + "' (known: " + plv::sim::known_variant_names() + ")";
+          if (!seen.insert(name).second) return "variant '" + name + "' given twice";
+        }
+        if (seen.empty()) return "no variants";
+        return {};
+      },
+      "");
 }
 
-bool parse_int(const std::string& s, long long lo, long long hi, long long& out) {
-  try {
-    std::size_t pos = 0;
-    const long long v = std::stoll(s, &pos);
-    if (pos != s.size() || v < lo || v > hi) return false;
-    out = v;
-    return true;
-  } catch (...) {
-    return false;
-  }
-}
-
-/// Returns 0 on success, 1 for --help, 2 on a usage error.
-int parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      usage(stdout);
-      return 1;
-    }
-    if (a == "--quiet") {
-      o.quiet = true;
-      continue;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "plv_sim: %s needs a value\n", a.c_str());
-      return 2;
-    }
-    const std::string v = argv[++i];
-    long long n = 0;
-    if (a == "--runs" && parse_int(v, 1, 100000, n)) {
-      o.runs = static_cast<int>(n);
-    } else if (a == "--loops" && parse_int(v, 1, 1000, n)) {
-      o.loops = static_cast<int>(n);
-    } else if (a == "--threads" && parse_int(v, 1, 256, n)) {
-      o.threads = static_cast<int>(n);
-    } else if (a == "--seed" && parse_int(v, 0, INT64_MAX, n)) {
-      o.seed = static_cast<std::uint64_t>(n);
-    } else if (a == "--variants") {
-      o.variants = v;
-    } else if (a == "--init" && (v == "per-form" || v == "common")) {
-      o.init = v == "common" ? plv::sim::InitMode::kCommonEstimate : plv::sim::InitMode::kPerFilterForm;
-    } else if (a == "--out") {
-      o.out = v;
-    } else {
-      std::fprintf(stderr, "plv_sim: bad option or value: %s %s\n", a.c_str(), v.c_str());
-      usage(stderr);
-      return 2;
-    }
-  }
-  return 0;
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.9g", v);
-  return buf;
+/// std::nullopt: parsed into o. Otherwise the exit status (0 after --help, 2 on a bad command line).
+std::optional<int> parse(int argc, char** argv, Options& o) {
+  CLI::App app{
+      "Monte-Carlo consistency study of PLV's filter on the simulated scenario of paper Sec. VII-A (ten loops "
+      "around a 6 m circle, point landmarks on two cylinder walls, lines on a square wall, 100 Hz IMU, 10 Hz "
+      "camera). Prints a table per variant and writes nees_<variant>.csv, rmse_<variant>.csv, summary.json and "
+      "(with OpenCV) nees_rmse.png, trajectory.png to DIR (docs/simulation.md). Exit status 3: some runs "
+      "diverged.",
+      "plv_sim"};
+  plv::cli::setup(app);
+  app.add_option("--runs", o.runs, "Monte-Carlo runs")->check(plv::cli::integer(1, 100000))->type_name("M");
+  app.add_option("--variants", o.variants,
+                 "comma-separated filters: msckf (standard error form), iekf (right-invariant), with points; "
+                 "pl-msckf, pl-iekf add lines; plv-msckf, plv-iekf add lines and vanishing points (default: the "
+                 "paper's four)")
+      ->check(variant_list())
+      ->type_name("V,...");
+  app.add_option("--seed", o.seed, "study seed: run r uses streams seeded from (S, r)")
+      ->check(plv::cli::unsigned_integer(0, std::numeric_limits<std::uint64_t>::max()))
+      ->type_name("S");
+  app.add_option("--loops", o.loops, "loops around the circle (paper: 10)")
+      ->check(plv::cli::integer(1, 1000))
+      ->type_name("L");
+  app.add_option("--threads", o.threads, "worker threads over runs; results do not depend on it")
+      ->check(plv::cli::integer(1, 256))
+      ->type_name("T");
+  app.add_option("--init", o.init_name,
+                 "initial estimates. per-form: each filter's estimate is the truth perturbed in its own error "
+                 "form, with P0 as given; common: one estimate for all variants (standard-form error), P0 mapped "
+                 "into each filter's form")
+      ->check(CLI::IsMember({"per-form", "common"}))
+      ->type_name("MODE");
+  app.add_option("--out", o.out, "output directory (created if missing)")->type_name("DIR");
+  app.add_flag("--quiet", o.quiet, "no progress output");
+  if (const auto rc = plv::cli::parse(app, argc, argv)) return rc;
+  o.init = o.init_name == "common" ? plv::sim::InitMode::kCommonEstimate : plv::sim::InitMode::kPerFilterForm;
+  return std::nullopt;
 }
 
 bool write_csvs(const std::filesystem::path& dir, const VariantResult& v, std::string& err) {
@@ -139,56 +125,6 @@ bool write_csvs(const std::filesystem::path& dir, const VariantResult& v, std::s
     rmse << buf;
   }
   return static_cast<bool>(nees) && static_cast<bool>(rmse);
-}
-
-bool write_summary(const std::filesystem::path& file, const MonteCarloConfig& cfg, const StudyResult& r,
-                   double frames_mean_obs, double frames_mean_lines, double wall_s) {
-  std::ofstream f(file);
-  if (!f) return false;
-  const auto& sim = cfg.sim;
-  f << "{\n";
-  f << "  \"scenario\": {\"loops\": " << sim.trajectory.loops
-    << ", \"radius_m\": " << json_number(sim.trajectory.radius_m)
-    << ", \"duration_s\": " << json_number(sim.trajectory.duration_s())
-    << ", \"speed_m_s\": " << json_number(sim.trajectory.speed_m_s())
-    << ", \"imu_rate_hz\": " << json_number(sim.imu.rate_hz)
-    << ", \"camera_rate_hz\": " << json_number(sim.imu.rate_hz / sim.imu_per_frame)
-    << ", \"landmarks\": " << r.landmarks.size()
-    << ", \"mean_observations_per_frame\": " << json_number(frames_mean_obs)
-    << ", \"line_landmarks\": " << r.line_landmarks.size()
-    << ", \"mean_line_observations_per_frame\": " << json_number(frames_mean_lines)
-    << ", \"vp_sigma_rad\": " << json_number(sim.vp_sigma_rad) << ", \"window\": " << plv::sim::kSimWindow << "},\n";
-  f << "  \"runs\": " << cfg.runs << ",\n  \"seed\": " << cfg.seed << ",\n";
-  f << "  \"init_mode\": \"" << plv::sim::to_string(cfg.init_mode) << "\",\n";
-  f << "  \"wall_time_s\": " << json_number(wall_s) << ",\n";
-  f << "  \"variants\": {";
-  for (std::size_t i = 0; i < r.variants.size(); ++i) {
-    const VariantResult& v = r.variants[i];
-    f << (i ? ",\n" : "\n") << "    \"" << v.variant.name << "\": {\n";
-    f << "      \"error_form\": \"" << plv::to_string(v.variant.form) << "\",\n";
-    f << "      \"runs\": " << v.runs << ",\n      \"failed_runs\": " << v.failed_runs << ",\n";
-    f << "      \"anees_pose\": " << json_number(v.anees_pose) << ",\n";
-    f << "      \"anees_pose_min\": " << json_number(v.anees_pose_min) << ",\n";
-    f << "      \"anees_pose_max\": " << json_number(v.anees_pose_max) << ",\n";
-    f << "      \"anees_orientation\": " << json_number(v.anees_orientation) << ",\n";
-    f << "      \"anees_orientation_min\": " << json_number(v.anees_orientation_min) << ",\n";
-    f << "      \"anees_orientation_max\": " << json_number(v.anees_orientation_max) << ",\n";
-    f << "      \"anees_position\": " << json_number(v.anees_position) << ",\n";
-    f << "      \"anees_position_min\": " << json_number(v.anees_position_min) << ",\n";
-    f << "      \"anees_position_max\": " << json_number(v.anees_position_max) << ",\n";
-    f << "      \"rmse_position_m\": " << json_number(v.rmse_position_m) << ",\n";
-    f << "      \"rmse_orientation_deg\": " << json_number(v.rmse_orientation_deg) << ",\n";
-    f << "      \"tracks_used\": " << v.tracks_used << ",\n      \"tracks_rejected_chi2\": " << v.tracks_chi2
-      << ",\n      \"tracks_rejected_geometry\": " << v.tracks_geometry << ",\n      \"updates\": " << v.updates
-      << ",\n";
-    f << "      \"uses_lines\": " << (v.variant.use_lines ? "true" : "false") << ",\n";
-    f << "      \"uses_vps\": " << (v.variant.use_vps ? "true" : "false") << ",\n";
-    f << "      \"lines_used\": " << v.lines_used << ",\n      \"lines_rejected_chi2\": " << v.lines_chi2
-      << ",\n      \"lines_rejected_geometry\": " << v.lines_geometry << ",\n      \"vp_rows\": " << v.vp_rows
-      << "\n    }";
-  }
-  f << "\n  }\n}\n";
-  return static_cast<bool>(f);
 }
 
 #ifdef PLV_HAVE_PLOT
@@ -286,7 +222,7 @@ bool write_plots(const std::filesystem::path& dir, const StudyResult& r, std::st
 
 int main(int argc, char** argv) {
   Options opt;
-  if (const int rc = parse(argc, argv, opt); rc != 0) return rc == 1 ? 0 : 2;
+  if (const auto rc = parse(argc, argv, opt)) return *rc;
 
   MonteCarloConfig cfg;
   cfg.runs = opt.runs;
@@ -397,8 +333,12 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (!write_summary(out / "summary.json", cfg, res, mean_obs, mean_lines, wall_s)) {
-    std::fprintf(stderr, "plv_sim: cannot write %s\n", (out / "summary.json").string().c_str());
+  plv::sim::SummaryScenario scenario;
+  scenario.mean_observations_per_frame = mean_obs;
+  scenario.mean_line_observations_per_frame = mean_lines;
+  scenario.wall_time_s = wall_s;
+  if (!plv::sim::write_summary_json((out / "summary.json").string(), cfg, res, scenario, &err)) {
+    std::fprintf(stderr, "plv_sim: %s\n", err.c_str());
     return 1;
   }
 #ifdef PLV_HAVE_PLOT

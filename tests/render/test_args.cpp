@@ -1,66 +1,75 @@
-// plv_render's command line: good and bad arguments.
+// plv_render's arguments: the checks core/render applies whatever parsed the command line
+// (the parser itself, CLI11, is tested in tests/apps/test_render_cli.cpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "plv/render/render_args.hpp"
+#include "plv/render/sequence.hpp"
 
 namespace plv::render {
 namespace {
 
-bool parse(std::vector<const char*> a, RenderArgs* out, std::string* err) {
-  a.insert(a.begin(), "plv_render");
-  return parse_render_args(static_cast<int>(a.size()), a.data(), out, err);
-}
-
-TEST(RenderArgs, GoodArguments) {
+RenderArgs good() {
   RenderArgs a;
-  std::string err;
-  ASSERT_TRUE(parse({"--out", "d", "--seconds", "2.5", "--seed", "18446744073709551615", "--threads", "3", "--force"},
-                    &a, &err))
-      << err;
-  EXPECT_EQ(a.out, "d");
-  EXPECT_EQ(a.seconds, 2.5);
-  EXPECT_EQ(a.seed, 18446744073709551615ULL);
-  EXPECT_EQ(a.threads, 3);
-  EXPECT_TRUE(a.force);
-  ASSERT_TRUE(parse({"--out", "d"}, &a, &err));
-  EXPECT_EQ(a.seconds, 30.0);
-  EXPECT_EQ(a.seed, 1U);
-  ASSERT_TRUE(parse({"--help"}, &a, &err));
-  EXPECT_TRUE(a.help);
+  a.out = "d";
+  return a;
 }
 
-TEST(RenderArgs, BadArgumentsNameTheProblem) {
-  const std::vector<std::pair<std::vector<const char*>, std::string>> cases = {
-      {{}, "--out DIR is required"},
-      {{"--seconds", "3"}, "--out DIR is required"},
-      {{"--out"}, "--out needs a value"},
-      {{"--out", "d", "--seconds"}, "--seconds needs a value"},
-      {{"--out", "d", "--seconds", "abc"}, "--seconds: 'abc' is not a number"},
-      {{"--out", "d", "--seconds", "3s"}, "--seconds: '3s' is not a number"},
-      {{"--out", "d", "--seconds", "nan"}, "--seconds: 'nan' is not a number"},
-      {{"--out", "d", "--seconds", "0"}, "outside (0, 3600]"},
-      {{"--out", "d", "--seconds", "-1"}, "outside (0, 3600]"},
-      {{"--out", "d", "--seconds", "4000"}, "outside (0, 3600]"},
-      {{"--out", "d", "--seed", "-1"}, "--seed: '-1' is not an unsigned 64-bit integer"},
-      {{"--out", "d", "--seed", "18446744073709551616"}, "is not an unsigned 64-bit integer"},
-      {{"--out", "d", "--seed", "1.5"}, "is not an unsigned 64-bit integer"},
-      {{"--out", "d", "--threads", "0"}, "--threads: '0' is not an integer in 1..256"},
-      {{"--out", "d", "--threads", "x"}, "--threads"},
-      {{"--out", "d", "--out", "e"}, "--out given twice"},
-      {{"--out", "--seconds"}, "--out needs a directory"},
-      {{"--out", "d", "--frobnicate"}, "unknown option '--frobnicate'"},
-  };
-  for (const auto& c : cases) {
+TEST(RenderArgs, DefaultsAndLimitsAreValid) {
+  std::string err;
+  EXPECT_TRUE(validate_render_args(good(), &err)) << err;
+  RenderArgs a = good();
+  a.seconds = kMaxRenderSeconds;
+  a.threads = kMaxRenderThreads;
+  a.seed = std::numeric_limits<std::uint64_t>::max();
+  EXPECT_TRUE(validate_render_args(a, &err)) << err;
+  a.seconds = 1e-3;
+  a.threads = 1;
+  EXPECT_TRUE(validate_render_args(a, &err)) << err;
+}
+
+TEST(RenderArgs, BadValuesNameTheOption) {
+  struct Case {
     RenderArgs a;
-    a.out = "untouched";
+    std::string want;
+  };
+  std::vector<Case> cases;
+  const auto with = [&](auto edit, const std::string& want) {
+    RenderArgs a = good();
+    edit(a);
+    cases.push_back({a, want});
+  };
+  with([](RenderArgs& a) { a.out.clear(); }, "--out DIR is required");
+  with([](RenderArgs& a) { a.seconds = 0.0; }, "--seconds: 0 is outside (0, 3600]");
+  with([](RenderArgs& a) { a.seconds = -1.0; }, "--seconds: -1 is outside (0, 3600]");
+  with([](RenderArgs& a) { a.seconds = 3600.5; }, "--seconds: 3600.5 is outside (0, 3600]");
+  with([](RenderArgs& a) { a.seconds = std::nan(""); }, "--seconds: nan is outside");
+  with([](RenderArgs& a) { a.seconds = std::numeric_limits<double>::infinity(); }, "--seconds: inf is outside");
+  with([](RenderArgs& a) { a.threads = -1; }, "--threads: -1 is outside 1..256");
+  with([](RenderArgs& a) { a.threads = 257; }, "--threads: 257 is outside 1..256");
+  for (const Case& c : cases) {
     std::string err;
-    EXPECT_FALSE(parse(c.first, &a, &err)) << c.second;
-    EXPECT_NE(err.find(c.second), std::string::npos) << "got: " << err << "\nwanted: " << c.second;
-    EXPECT_EQ(a.out, "untouched");
+    EXPECT_FALSE(validate_render_args(c.a, &err)) << c.want;
+    EXPECT_NE(err.find(c.want), std::string::npos) << "got: " << err << "\nwanted: " << c.want;
   }
+}
+
+// What validate_render_args accepts, write_sequence's own check accepts too (one set of limits).
+TEST(RenderArgs, LimitsAgreeWithTheSequenceWriter) {
+  SequenceConfig c;
+  c.seconds = kMaxRenderSeconds;
+  c.threads = kMaxRenderThreads;
+  std::string err;
+  EXPECT_TRUE(validate(c, &err)) << err;
+  c.seconds = std::nextafter(kMaxRenderSeconds, 1e9);
+  EXPECT_FALSE(validate(c, &err));
+  c.seconds = kMaxRenderSeconds;
+  c.threads = kMaxRenderThreads + 1;
+  EXPECT_FALSE(validate(c, &err));
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include "plv/render/png.hpp"
+#include "plv/render/render_args.hpp"
 #include "plv/render/renderer.hpp"
 #include "plv/render/scene.hpp"
 #include "plv/sim/rng.hpp"
@@ -144,7 +145,7 @@ bool validate(const SequenceConfig& c, std::string* error) {
     *error = m;
     return false;
   };
-  if (!std::isfinite(c.seconds) || c.seconds <= 0.0 || c.seconds > 3600.0)
+  if (!std::isfinite(c.seconds) || c.seconds <= 0.0 || c.seconds > kMaxRenderSeconds)
     return bad("seconds must be in (0, 3600], got " + std::to_string(c.seconds));
   if (!std::isfinite(c.camera.rate_hz) || c.camera.rate_hz <= 0.0)
     return bad("camera rate must be positive, got " + std::to_string(c.camera.rate_hz));
@@ -158,7 +159,8 @@ bool validate(const SequenceConfig& c, std::string* error) {
   if (c.t0_ns < 0) return bad("t0_ns must not be negative");
   if (!(c.trajectory.rest_s >= 0.0) || !(c.trajectory.ramp_s > 0.0))
     return bad("rest must be >= 0 s and the ramp > 0 s");
-  if (c.threads < 0 || c.threads > 256) return bad("threads must be in 0..256, got " + std::to_string(c.threads));
+  if (c.threads < 0 || c.threads > kMaxRenderThreads)
+    return bad("threads must be in 0..256, got " + std::to_string(c.threads));
   if (!(c.pixel_noise_sigma >= 0.0F) || c.pixel_noise_sigma > 50.0F) return bad("pixel noise sigma must be in [0, 50]");
   return true;
 }

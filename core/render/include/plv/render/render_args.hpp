@@ -1,26 +1,27 @@
 #pragma once
-// Command line of plv_render (apps/render/plv_render.cpp), parsed strictly: every value must be a whole,
-// well-formed number in range; unknown options, missing values and repeated options are errors that
-// name the option.
-//   plv_render --out DIR [--seconds S] [--seed N] [--threads T] [--force]
+// What plv_render (apps/render/plv_render.cpp) is asked to do, and the checks on it. The command line
+// itself is parsed on the program's side (CLI11, apps/render/render_cli.hpp); this library stays free
+// of it. The limits are the ones write_sequence() accepts (SequenceConfig).
 #include <cstdint>
 #include <string>
 
 namespace plv::render {
 
+/// Longest sequence: one hour (72 000 frames, 720 000 IMU rows, ~26 GB of PNGs).
+inline constexpr double kMaxRenderSeconds = 3600.0;
+/// Most render threads (a bound on what a caller may ask for, far above any machine this runs on).
+inline constexpr int kMaxRenderThreads = 256;
+
 struct RenderArgs {
   std::string out;         ///< required: the sequence is written to out/mav0
-  double seconds = 30.0;   ///< (0, 3600]
+  double seconds = 30.0;   ///< (0, kMaxRenderSeconds]
   std::uint64_t seed = 1;  ///< 0 .. 2^64 - 1
-  int threads = 0;         ///< 0: all hardware threads; else 1..256
+  int threads = 0;         ///< 0: all hardware threads; else 1..kMaxRenderThreads
   bool force = false;      ///< replace an existing out/mav0
-  bool help = false;       ///< --help / -h: print usage, do nothing else
 };
 
-/// Usage text (one paragraph, ends with a newline).
-std::string render_usage(const char* program);
-
-/// Parse argv[1 .. argc-1]. False with *error ("--seconds: 'abc' is not a number", ...) on bad input.
-bool parse_render_args(int argc, const char* const* argv, RenderArgs* out, std::string* error);
+/// True if a is something write_sequence() can do; else false with *error naming the option
+/// ("--seconds: 4000 is outside (0, 3600]", "--out DIR is required", ...).
+bool validate_render_args(const RenderArgs& a, std::string* error);
 
 }  // namespace plv::render
