@@ -13,16 +13,20 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/video/tracking.hpp>
+#include "plv/cli/cli.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/frontend/evaluation.hpp"
 #include "plv/frontend/frontend.hpp"
@@ -68,7 +72,7 @@ const plv::frontend::VanishingPoint* find_vp(const FramePacket& p, std::uint32_t
   return nullptr;
 }
 
-void draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::CameraModel& cam, const std::string& path) {
+bool draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::CameraModel& cam, const std::string& path) {
   cv::Mat img;
   cv::cvtColor(gray, img, cv::COLOR_GRAY2BGR);
   const cv::Scalar green(0, 200, 0), blue(255, 80, 0), red(0, 0, 255);
@@ -103,7 +107,7 @@ void draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::Camera
   char txt[160];
   std::snprintf(txt, sizeof txt, "points %d  lines %d  vps %d", p.num_points, p.num_lines, p.num_vps);
   cv::putText(img, txt, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
-  cv::imwrite(path, img);
+  return cv::imwrite(path, img);
 }
 
 }  // namespace
@@ -161,92 +165,128 @@ void alloc_breakdown(const plv::drivers::euroc::EurocSequence& s, std::size_t nf
   for (const auto& kv : st) print_stat(kv.first.c_str(), kv.second, "");
 }
 
-int main(int argc, char** argv) {
+namespace {
+
+struct BenchOptions {
   std::string seq = std::string(PLV_EUROC_DIR) + "/MH_05_difficult_clip/mav0";
   std::string png_dir;
-  int png_from = 0, png_to = -1, max_frames = -1;
+  int png_from = 0, png_to = -1, max_frames = -1;  ///< -1: to the end / all frames
   bool use_prior = true;
-  std::size_t alloc_breakdown_frames = 0;
+  bool alloc_breakdown = false;
   plv::frontend::FrontendConfig cfg;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto next = [&](const char* what) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs %s\n", a.c_str(), what);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--seq")
-      seq = next("a mav0 folder");
-    else if (a == "--no-prior")
-      use_prior = false;
-    else if (a == "--no-lines")
-      cfg.enable_lines = false;
-    else if (a == "--no-vps")
-      cfg.enable_vps = false;
-    else if (a == "--frames")
-      max_frames = std::atoi(next("a count").c_str());
-    else if (a == "--alloc-breakdown")
-      alloc_breakdown_frames = 50;
-    else if (a == "--max-points")
-      cfg.points.max_points = std::atoi(next("a count").c_str());
-    else if (a == "--redetect-below")
-      cfg.points.redetect_below = std::atoi(next("a count").c_str());
-    else if (a == "--klt-levels")
-      cfg.points.klt_levels = std::atoi(next("a count").c_str());
-    else if (a == "--klt-window")
-      cfg.points.klt_window = std::atoi(next("pixels").c_str());
-    else if (a == "--klt-iterations")
-      cfg.points.klt_iterations = std::atoi(next("a count").c_str());
-    else if (a == "--lsd-level")
-      cfg.lines.level = std::atoi(next("a level").c_str());
-    else if (a == "--max-lines")
-      cfg.tracks.max_lines = std::atoi(next("a count").c_str());
-    else if (a == "--lsd-quant")
-      cfg.lines.lsd_quant = std::atof(next("a bound").c_str());
-    else if (a == "--opencv-lsd")
-      cfg.lines.opencv_lsd = true;
-    else if (a == "--no-merge")
-      cfg.lines.merge_gap_px = -1.0;
-    else if (a == "--rematch-distance")
-      cfg.tracks.rematch_descriptor_distance = static_cast<float>(std::atof(next("a distance").c_str()));
-    else if (a == "--rematch-perp")
-      cfg.tracks.rematch_perp_px = std::atof(next("pixels").c_str());
-    else if (a == "--max-perp")
-      cfg.tracks.matcher.max_perp_px = std::atof(next("pixels").c_str());
-    else if (a == "--max-misses")
-      cfg.tracks.max_misses = std::atoi(next("a count").c_str());
-    else if (a == "--min-length")
-      cfg.lines.min_length_px = std::atof(next("pixels").c_str());
-    else if (a == "--desc-samples")
-      cfg.descriptor_samples = std::atoi(next("a count").c_str());
-    else if (a == "--vp-hypotheses")
-      cfg.vps.hypotheses = std::atoi(next("a count").c_str());
-    else if (a == "--png")
-      png_dir = next("a folder");
-    else if (a == "--png-from")
-      png_from = std::atoi(next("a frame index").c_str());
-    else if (a == "--png-to")
-      png_to = std::atoi(next("a frame index").c_str());
-    else {
-      std::fprintf(
-          stderr,
-          "usage: %s [--seq MAV0] [--no-prior] [--no-lines] [--no-vps] [--frames N] [--alloc-breakdown] [--png DIR "
-          "--png-from A --png-to B]\n  tuning: --max-points N --klt-levels N --klt-window PX "
-          "--redetect-below N --klt-iterations N --lsd-level L --lsd-quant Q --opencv-lsd --no-merge --max-misses N "
-          "--rematch-distance D "
-          "--rematch-perp PX --max-perp PX --max-lines N --min-length PX "
-          "--desc-samples N --vp-hypotheses N\n",
-          argv[0]);
-      return 2;
-    }
+};
+
+/// std::nullopt: parsed into o. Otherwise the exit status (0 after --help, 2 on a bad command line).
+std::optional<int> parse(int argc, char** argv, BenchOptions& o) {
+  namespace cli = plv::cli;
+  CLI::App app{
+      "Runs the vision front end over a EuRoC / ASL sequence on one thread and prints per-stage wall and CPU "
+      "time (image decoding excluded), feature counts, track lengths, ground-truth consistency (epipolar "
+      "distance of point tracks, three-view transfer of line tracks, VP angle errors) and heap allocations per "
+      "frame; optionally annotated PNGs (points green, lines blue, VPs and their lines red). docs/frontend.md.",
+      "plv_frontend_bench"};
+  cli::setup(app);
+  auto& c = o.cfg;
+  app.add_option("--seq", o.seq, "the sequence's mav0 folder")->check(CLI::ExistingDirectory)->type_name("MAV0");
+  app.add_flag(
+      "--no-prior", [&o](std::int64_t) { o.use_prior = false; }, "no gyro rotation prior (vision only)");
+  app.add_flag(
+      "--no-lines", [&c](std::int64_t) { c.enable_lines = false; }, "no line features");
+  app.add_flag(
+      "--no-vps", [&c](std::int64_t) { c.enable_vps = false; }, "no vanishing points");
+  app.add_option("--frames", o.max_frames, "process only the first N frames (default: all)")
+      ->check(cli::integer(1, std::numeric_limits<int>::max()))
+      ->default_str("")
+      ->type_name("N");
+  app.add_flag("--alloc-breakdown", o.alloc_breakdown,
+               "also count OpenCV's heap allocations per call over the first 50 frames");
+  app.add_option("--png", o.png_dir, "write annotated frames DIR/frame_NNNN.png (DIR is created if missing)")
+      ->type_name("DIR");
+  app.add_option("--png-from", o.png_from, "first frame index written with --png")
+      ->check(cli::integer(0, std::numeric_limits<int>::max()))
+      ->type_name("A");
+  app.add_option("--png-to", o.png_to, "last frame index written with --png (default: the last frame)")
+      ->check(cli::integer(0, std::numeric_limits<int>::max()))
+      ->default_str("")
+      ->type_name("B");
+  const std::string tuning = "Tuning (defaults: FrontendConfig, docs/frontend.md)";
+  const auto add = [&](const char* name, auto& var, const char* what, const CLI::Validator& v, const char* type) {
+    app.add_option(name, var, what)->check(v)->type_name(type)->group(tuning);
+  };
+  add("--max-points", c.points.max_points, "point tracks kept per frame (at most the packet's capacity)",
+      cli::integer(1, plv::frontend::kMaxPoints), "N");
+  add("--redetect-below", c.points.redetect_below, "detect new corners when fewer tracks survive",
+      cli::integer(0, plv::frontend::kMaxPoints), "N");
+  add("--klt-levels", c.points.klt_levels,
+      "KLT pyramid levels above the full image (the coarsest level must still hold the KLT window)",
+      cli::integer(0, 16), "N");
+  add("--klt-window", c.points.klt_window, "KLT window [px] (OpenCV needs more than 2)", cli::integer(3, 255), "PX");
+  add("--klt-iterations", c.points.klt_iterations, "KLT iterations per level", cli::integer(1, 1000), "N");
+  add("--lsd-level", c.lines.level, "pyramid level the line detector runs on (0 = full resolution; it has 0..3)",
+      cli::integer(0, 3), "L");
+  add("--max-lines", c.tracks.max_lines, "lines output per frame (at most the packet's capacity)",
+      cli::integer(1, plv::frontend::kMaxLines), "N");
+  add("--lsd-quant", c.lines.lsd_quant, "gradient quantisation bound of the line detector [grey levels]",
+      cli::real(0.0, 255.0, cli::End::kOpen), "Q");
+  app.add_flag("--opencv-lsd", c.lines.opencv_lsd, "OpenCV's LSD instead of our level-line detector")->group(tuning);
+  app.add_flag(
+         "--no-merge", [&c](std::int64_t) { c.lines.merge_gap_px = -1.0; }, "do not merge collinear line pieces")
+      ->group(tuning);
+  add("--rematch-distance", c.tracks.rematch_descriptor_distance,
+      "descriptor distance bound of the re-match step (L2 of unit vectors: 0..2)", cli::real(0.0, 2.0), "D");
+  add("--rematch-perp", c.tracks.rematch_perp_px, "endpoint-to-line gate of the re-match step [px]", cli::positive(),
+      "PX");
+  add("--max-perp", c.tracks.matcher.max_perp_px, "endpoint-to-line gate of the frame-to-frame matcher [px]",
+      cli::positive(), "PX");
+  add("--max-misses", c.tracks.max_misses, "frames a line track may go unobserved before removal",
+      cli::integer(0, 10000), "N");
+  add("--min-length", c.lines.min_length_px, "shortest line kept, after merging [full-resolution px]",
+      cli::real(0.0, std::numeric_limits<double>::infinity()), "PX");
+  add("--desc-samples", c.descriptor_samples, "samples along a segment for its descriptor (at least 2 are taken)",
+      cli::integer(2, 10000), "N");
+  add("--vp-hypotheses", c.vps.hypotheses, "two-line hypotheses for the first VP of a frame", cli::integer(1, 100000),
+      "N");
+  if (const auto rc = cli::parse(app, argc, argv)) return rc;
+  if (o.png_to >= 0 && o.png_to < o.png_from) {
+    std::fprintf(stderr, "plv_frontend_bench: --png-to %d is before --png-from %d\n", o.png_to, o.png_from);
+    return 2;
   }
+  return std::nullopt;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  BenchOptions opt;
+  if (const auto rc = parse(argc, argv, opt)) return *rc;
+  const std::string& seq = opt.seq;
+  const std::string& png_dir = opt.png_dir;
+  const int png_from = opt.png_from, png_to = opt.png_to, max_frames = opt.max_frames;
+  const bool use_prior = opt.use_prior;
+  const std::size_t alloc_breakdown_frames = opt.alloc_breakdown ? 50 : 0;
+  const plv::frontend::FrontendConfig& cfg = opt.cfg;
   plv::drivers::euroc::EurocSequence s;
   std::string err;
   if (!s.load(seq, &err)) {
-    std::fprintf(stderr, "cannot load %s: %s\n", seq.c_str(), err.c_str());
+    std::fprintf(stderr, "plv_frontend_bench: cannot load %s: %s\n", seq.c_str(), err.c_str());
     return 1;
+  }
+  // The coarsest KLT level must still hold the KLT window (OpenCV would track nothing useful there).
+  const int coarsest = std::min(s.cam.width, s.cam.height) >> std::min(cfg.points.klt_levels, 30);
+  if (coarsest < cfg.points.klt_window) {
+    std::fprintf(stderr,
+                 "plv_frontend_bench: --klt-levels %d: the coarsest level of a %dx%d image is %d px, smaller than "
+                 "the %d px KLT window\n",
+                 cfg.points.klt_levels, s.cam.width, s.cam.height, coarsest, cfg.points.klt_window);
+    return 2;
+  }
+  if (!png_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(png_dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "plv_frontend_bench: cannot create %s: %s\n", png_dir.c_str(), ec.message().c_str());
+      return 1;
+    }
   }
   const std::size_t nf =
       max_frames > 0 ? std::min(s.images.size(), static_cast<std::size_t>(max_frames)) : s.images.size();
@@ -370,7 +410,10 @@ int main(int argc, char** argv) {
     if (!png_dir.empty() && static_cast<int>(k) >= png_from && (png_to < 0 || static_cast<int>(k) <= png_to)) {
       char name[64];
       std::snprintf(name, sizeof name, "/frame_%04zu.png", k);
-      draw(gray, p, s.cam, png_dir + name);
+      if (!draw(gray, p, s.cam, png_dir + name)) {
+        std::fprintf(stderr, "plv_frontend_bench: cannot write %s%s\n", png_dir.c_str(), name);
+        return 1;
+      }
     }
   }
   Stats plen, llen, llen_obs;

@@ -20,6 +20,7 @@ plv_set_warnings(plv_replay_lib)
 # The program plv_eval is target plv_eval_app (the library core/eval is target plv_eval).
 add_executable(plv_replay plv_replay.cpp)
 add_executable(plv_eval_app plv_eval.cpp)
+target_link_libraries(plv_eval_app PRIVATE plv::cli)  # its command line (CLI11)
 set_target_properties(plv_eval_app PROPERTIES OUTPUT_NAME plv_eval)
 foreach(_app plv_replay plv_eval_app)
   target_link_libraries(${_app} PRIVATE plv_replay_lib)

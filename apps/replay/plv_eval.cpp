@@ -2,32 +2,36 @@
 // truth with the same metrics as plv_replay (plv::eval: ATE after SE3 and 4-DoF alignment, rotation
 // RMSE, RPE over fixed distances, drift from the start).
 //
-//   plv_eval --est trajectory.tum --gt DIR|state_groundtruth_estimate0/data.csv
+//   plv_eval --est trajectory.tum --gt DIR|state_groundtruth_estimate0/data.csv     (--help: every option)
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
+#include "plv/cli/cli.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/eval/tum_io.hpp"
 #include "replay_metrics.hpp"
 
 int main(int argc, char** argv) {
   std::string est_path, gt_path;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--est") {
-      est_path = argv[i + 1];
-    } else if (a == "--gt") {
-      gt_path = argv[i + 1];
-    } else {
-      est_path.clear();
-      break;
-    }
-  }
-  if (est_path.empty() || gt_path.empty()) {
-    std::fprintf(stderr, "usage: %s --est TRAJECTORY.tum --gt ASL_DIR|GROUNDTRUTH.csv\n", argv[0]);
-    return 2;
-  }
+  CLI::App app{
+      "Scores a TUM trajectory (timestamp tx ty tz qx qy qz qw, IMU frame) against an ASL ground truth with "
+      "plv_replay's metrics: ATE after SE3 and 4-DoF alignment, rotation RMSE, RPE over fixed distances, drift "
+      "from the start (docs/replay.md). Exit status 1: a file could not be read or the trajectories could not be "
+      "compared.",
+      "plv_eval"};
+  plv::cli::setup(app);
+  app.add_option("--est", est_path, "estimated trajectory, TUM format")
+      ->required()
+      ->check(CLI::ExistingFile)
+      ->type_name("TRAJECTORY");
+  app.add_option("--gt", gt_path,
+                 "ground truth: an ASL folder (DIR/mav0/state_groundtruth_estimate0/data.csv or "
+                 "DIR/state_groundtruth_estimate0/data.csv) or the CSV itself")
+      ->required()
+      ->check(CLI::ExistingPath)
+      ->type_name("GT");
+  if (const auto rc = plv::cli::parse(app, argc, argv)) return *rc;
   if (std::filesystem::is_directory(gt_path)) {
     for (const char* sub : {"/mav0/state_groundtruth_estimate0/data.csv", "/state_groundtruth_estimate0/data.csv"}) {
       if (std::filesystem::exists(gt_path + sub)) {
