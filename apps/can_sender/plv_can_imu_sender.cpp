@@ -2,7 +2,7 @@
 // IMU-over-CAN protocol (docs/drivers.md), paced in real time, so a CAN bus can be fed from a dataset.
 //
 //   plv_can_imu_sender --iface vcan0 --csv MH_01_easy/mav0/imu0/data.csv [--fd] [--base-id 0x100]
-//                      [--speed 1.0] [--max N]
+//                      [--speed 1.0] [--max N]                                  (--help: every option)
 //
 // The device clock is the dataset's timestamp in microseconds (wrapping at 2^32 like a real device's
 // counter). Rows: timestamp [ns], w_x, w_y, w_z [rad/s], a_x, a_y, a_z [m/s^2]; '#' lines are comments.
@@ -13,8 +13,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <string>
 
+#include "plv/cli/cli.hpp"
 #include "plv/drivers/can_imu_protocol.hpp"
 #include "plv/drivers/can_sender.hpp"
 #include "plv/platform/clock.hpp"
@@ -30,15 +33,49 @@ struct Options {
   bool fd = false;
   std::uint32_t base_id = canimu::kDefaultBaseId;
   double speed = 1.0;
-  long long max_samples = -1;
+  long long max_samples = -1;  ///< -1: every row
 };
 
-int usage(const char* msg) {
-  std::fprintf(stderr,
-               "error: %s\nusage: plv_can_imu_sender --iface IF --csv imu0/data.csv [--fd] [--base-id 0x100] "
-               "[--speed 1.0] [--max N]\n",
-               msg);
-  return 2;
+/// std::nullopt: parsed into o. Otherwise the exit status (0 after --help, 2 on a bad command line).
+std::optional<int> parse(int argc, char** argv, Options& o) {
+  CLI::App app{
+      "Replays an ASL (EuRoC) imu0/data.csv onto a CAN interface in the PLV IMU-over-CAN protocol "
+      "(docs/drivers.md), paced in real time. The device clock is the dataset's timestamp in microseconds "
+      "(wrapping at 2^32). Rows: timestamp [ns], w_x, w_y, w_z [rad/s], a_x, a_y, a_z [m/s^2]; '#' lines are "
+      "comments. Exit status 1: unreadable or malformed CSV (file:line named), or a CAN error.",
+      "plv_can_imu_sender"};
+  plv::cli::setup(app);
+  app.add_option("--iface", o.iface, "CAN network interface (e.g. vcan0, can0)")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            // Linux interface names: IFNAMSIZ (16) bytes including the terminating NUL.
+            if (s.empty() || s.size() > 15) return "'" + s + "' is not an interface name (1..15 characters)";
+            return {};
+          },
+          ""))
+      ->type_name("IF");
+  app.add_option("--csv", o.csv, "the ASL imu0/data.csv to replay")
+      ->required()
+      ->check(CLI::ExistingFile)
+      ->type_name("CSV");
+  app.add_flag("--fd", o.fd,
+               "CAN FD: one 32-byte frame per sample (default: classic CAN, three 8-byte frames per sample)");
+  char base[16];
+  std::snprintf(base, sizeof base, "0x%X", static_cast<unsigned>(canimu::kDefaultBaseId));
+  app.add_option("--base-id", o.base_id,
+                 "CAN identifier of the first frame (decimal or 0x hex); the protocol uses ids up to base + 8, "
+                 "all within the 11-bit range")
+      ->check(plv::cli::unsigned_integer(0, 0x7FF - canimu::kFdOffset, true))
+      ->default_str(base)
+      ->type_name("ID");
+  app.add_option("--speed", o.speed, "replay speed factor: 2 replays twice as fast as recorded")
+      ->check(plv::cli::positive())
+      ->type_name("X");
+  app.add_option("--max", o.max_samples, "stop after N samples (default: every row)")
+      ->check(plv::cli::integer(1, std::numeric_limits<long long>::max()))
+      ->default_str("")
+      ->type_name("N");
+  return plv::cli::parse(app, argc, argv);
 }
 
 // One CSV row: 7 comma-separated numbers. Returns false with *why on a malformed row.
@@ -78,29 +115,7 @@ bool parse_row(const std::string& line, long long* t_ns, double v[6], std::strin
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (a == "--fd") {
-      o.fd = true;
-    } else if (a == "--iface" && (v = next()) != nullptr) {
-      o.iface = v;
-    } else if (a == "--csv" && (v = next()) != nullptr) {
-      o.csv = v;
-    } else if (a == "--base-id" && (v = next()) != nullptr) {
-      o.base_id = static_cast<std::uint32_t>(std::strtoul(v, nullptr, 0));
-    } else if (a == "--speed" && (v = next()) != nullptr) {
-      o.speed = std::atof(v);
-    } else if (a == "--max" && (v = next()) != nullptr) {
-      o.max_samples = std::atoll(v);
-    } else {
-      return usage(("unknown or incomplete option " + a).c_str());
-    }
-  }
-  if (o.csv.empty()) return usage("--csv is required");
-  if (!(o.speed > 0.0)) return usage("--speed must be > 0");
-  if (o.base_id > 0x7FF - canimu::kFdOffset) return usage("--base-id must be <= 0x7F7");
+  if (const auto rc = parse(argc, argv, o)) return *rc;
 
   std::ifstream in(o.csv);
   if (!in) {

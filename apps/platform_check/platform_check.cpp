@@ -4,16 +4,22 @@
 // included), and times the platform primitives (ring hand-over, histogram record, clock read).
 //
 //   platform_check [--loops N] [--interval-us U] [--prio P] [--cpu C] [--no-mlock] [--skip-normal]
+//                                                                              (--help: every option)
 //
 // Worst-case figures on a shared VM are upper bounds dominated by the hypervisor; read the percentiles.
+#include <sched.h>
+
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <thread>
 
+#include "plv/cli/cli.hpp"
 #include "plv/platform/clock.hpp"
 #include "plv/platform/histogram.hpp"
 #include "plv/platform/jitter.hpp"
@@ -33,34 +39,41 @@ struct Options {
   bool normal = true;
 };
 
-void usage() {
-  std::fprintf(stderr,
-               "usage: platform_check [--loops N] [--interval-us U] [--prio P (0: no SCHED_FIFO run)] [--cpu C] "
-               "[--no-mlock] [--skip-normal]\n");
-}
-
-bool parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (std::strcmp(a, "--loops") == 0 && (v = next())) {
-      o.loops = std::strtoull(v, nullptr, 10);
-    } else if (std::strcmp(a, "--interval-us") == 0 && (v = next())) {
-      o.interval_us = std::strtol(v, nullptr, 10);
-    } else if (std::strcmp(a, "--prio") == 0 && (v = next())) {
-      o.prio = std::atoi(v);
-    } else if (std::strcmp(a, "--cpu") == 0 && (v = next())) {
-      o.cpu = std::atoi(v);
-    } else if (std::strcmp(a, "--no-mlock") == 0) {
-      o.mlock = false;
-    } else if (std::strcmp(a, "--skip-normal") == 0) {
-      o.normal = false;
-    } else {
-      return false;
-    }
+/// std::nullopt: parsed into o. Otherwise the exit status (0 after --help, 2 on a bad command line).
+std::optional<int> parse(int argc, char** argv, Options& o) {
+  CLI::App app{
+      "Measures this machine's timer wake-up jitter the way cyclictest does (absolute clock_nanosleep on "
+      "CLOCK_MONOTONIC, wake-up minus deadline), first with normal scheduling, then with the real-time setup "
+      "(SCHED_FIFO, affinity, mlockall, prefaulting; each step reported, refusals included), and times the "
+      "platform primitives (ring hand-over, histogram record, clock read). docs/platform.md.",
+      "platform_check"};
+  plv::cli::setup(app);
+  app.add_option("--loops", o.loops, "timer wake-ups per run")
+      ->check(plv::cli::unsigned_integer(1, std::numeric_limits<std::uint64_t>::max()))
+      ->type_name("N");
+  // Up to 10 s per wake-up: 10 000 s of wall time at the default loop count already.
+  app.add_option("--interval-us", o.interval_us, "period of the wake-ups [us]")
+      ->check(plv::cli::integer(1, 10'000'000))
+      ->type_name("U");
+  app.add_option("--prio", o.prio, "SCHED_FIFO priority of the real-time run (Linux: 1..99); 0: no real-time run")
+      ->check(plv::cli::integer(0, 99))
+      ->type_name("P");
+  app.add_option("--cpu", o.cpu, "pin the real-time run to this CPU; -1: not pinned")
+      ->check(plv::cli::integer(-1, CPU_SETSIZE - 1))
+      ->type_name("C");
+  app.add_flag(
+      "--no-mlock", [&o](std::int64_t) { o.mlock = false; }, "no mlockall in the real-time run");
+  app.add_flag(
+      "--skip-normal", [&o](std::int64_t) { o.normal = false; }, "no run with normal scheduling");
+  if (const auto rc = plv::cli::parse(app, argc, argv)) return rc;
+  // The run's deadlines are int64 nanoseconds: loops * interval must fit (2^63 ns is 292 years).
+  const auto max_ns = static_cast<unsigned long long>(std::numeric_limits<TimeNs>::max());
+  if (o.loops > max_ns / (static_cast<unsigned long long>(o.interval_us) * kNsPerUs)) {
+    std::fprintf(stderr, "platform_check: --loops %llu of --interval-us %ld: longer than 292 years\n", o.loops,
+                 o.interval_us);
+    return 2;
   }
-  return o.loops > 0 && o.interval_us >= 1;
+  return std::nullopt;
 }
 
 void print_loop(const char* name, const JitterResult& r) {
@@ -102,10 +115,7 @@ void ring_handover(LatencyHistogram& h, int n) {
 
 int main(int argc, char** argv) {
   Options o;
-  if (!parse(argc, argv, o)) {
-    usage();
-    return 2;
-  }
+  if (const auto rc = parse(argc, argv, o)) return *rc;
   const TimeNs interval = static_cast<TimeNs>(o.interval_us) * kNsPerUs;
   std::printf(
       "platform_check: %llu timer wake-ups every %ld us per run (clock_nanosleep CLOCK_MONOTONIC "

@@ -48,8 +48,12 @@ if(_plv_qemu_arch)
     ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp
     ${PROJECT_SOURCE_DIR}/platform/src/wakeup.cpp
     ${PROJECT_SOURCE_DIR}/platform/src/histogram.cpp)
-  add_executable(plv_can_imu_sender_guest ${_app}/can_sender/plv_can_imu_sender.cpp
+  add_executable(plv_can_imu_sender_guest ${_app}/can_sender/plv_can_imu_sender.cpp ${_app}/common/src/cli.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_sender.cpp)
+  # Its command line: CLI11 (header-only) and plv/cli/cli.hpp.
+  include(${PROJECT_SOURCE_DIR}/cmake/plv_cli11.cmake)
+  target_include_directories(plv_can_imu_sender_guest PRIVATE ${_app}/common/include)
+  target_link_libraries(plv_can_imu_sender_guest PRIVATE plv_cli11)
   foreach(_t plv_live_guest plv_can_imu_sender_guest)
     plv_set_warnings(${_t})
     target_include_directories(${_t} PRIVATE ${_app}/live

@@ -108,8 +108,14 @@ CLI::Validator integer(std::int64_t lo, std::int64_t hi) {
 }
 
 CLI::Validator unsigned_integer(std::uint64_t lo, std::uint64_t hi, bool hex) {
-  const std::string range =
-      std::to_string(lo) + ".." + (hi == std::numeric_limits<std::uint64_t>::max() ? "2^64-1" : std::to_string(hi));
+  const auto show_u = [hex](std::uint64_t v) {
+    if (v == std::numeric_limits<std::uint64_t>::max()) return std::string("2^64-1");
+    if (!hex) return std::to_string(v);
+    char buf[24];
+    std::snprintf(buf, sizeof buf, "0x%llX", static_cast<unsigned long long>(v));
+    return std::string(buf);
+  };
+  const std::string range = show_u(lo) + ".." + show_u(hi);
   return CLI::Validator(
       [lo, hi, hex, range](std::string& s) -> std::string {
         std::uint64_t v = 0;
@@ -141,7 +147,7 @@ CLI::Validator real(double lo, double hi, End lo_end, End hi_end) {
         if (read_whole(s, &v) != Read::kOk || !std::isfinite(v)) return in_quotes(s) + " is not a finite number";
         const bool below = lo_end == End::kOpen ? !(v > lo) : !(v >= lo);
         const bool above = hi_end == End::kOpen ? !(v < hi) : !(v <= hi);
-        if (below || above) return in_quotes(s) + " is outside " + range;
+        if (below || above) return in_quotes(s) + (std::isinf(hi) ? " is not " : " is outside ") + range;
         // Exact hexadecimal spelling: CLI11 reads it with strtold and narrows to double, which would
         // otherwise round twice (decimal -> long double -> double).
         char buf[64];
