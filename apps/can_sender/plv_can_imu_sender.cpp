@@ -65,14 +65,14 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
   app.add_option("--base-id", o.base_id,
                  "CAN identifier of the first frame (decimal or 0x hex); the protocol uses ids up to base + 8, "
                  "all within the 11-bit range")
-      ->check(plv::cli::unsigned_integer(0, 0x7FF - canimu::kFdOffset, true))
+      ->transform(plv::cli::unsigned_integer(0, 0x7FF - canimu::kFdOffset, true))
       ->default_str(base)
       ->type_name("ID");
   app.add_option("--speed", o.speed, "replay speed factor: 2 replays twice as fast as recorded")
-      ->check(plv::cli::positive())
+      ->transform(plv::cli::positive())
       ->type_name("X");
   app.add_option("--max", o.max_samples, "stop after N samples (default: every row)")
-      ->check(plv::cli::integer(1, std::numeric_limits<long long>::max()))
+      ->transform(plv::cli::integer(1, std::numeric_limits<long long>::max()))
       ->default_str("")
       ->type_name("N");
   return plv::cli::parse(app, argc, argv);

@@ -195,7 +195,7 @@ std::optional<int> parse(int argc, char** argv, BenchOptions& o) {
   app.add_flag(
       "--no-vps", [&c](std::int64_t) { c.enable_vps = false; }, "no vanishing points");
   app.add_option("--frames", o.max_frames, "process only the first N frames (default: all)")
-      ->check(cli::integer(1, std::numeric_limits<int>::max()))
+      ->transform(cli::integer(1, std::numeric_limits<int>::max()))
       ->default_str("")
       ->type_name("N");
   app.add_flag("--alloc-breakdown", o.alloc_breakdown,
@@ -203,15 +203,15 @@ std::optional<int> parse(int argc, char** argv, BenchOptions& o) {
   app.add_option("--png", o.png_dir, "write annotated frames DIR/frame_NNNN.png (DIR is created if missing)")
       ->type_name("DIR");
   app.add_option("--png-from", o.png_from, "first frame index written with --png")
-      ->check(cli::integer(0, std::numeric_limits<int>::max()))
+      ->transform(cli::integer(0, std::numeric_limits<int>::max()))
       ->type_name("A");
   app.add_option("--png-to", o.png_to, "last frame index written with --png (default: the last frame)")
-      ->check(cli::integer(0, std::numeric_limits<int>::max()))
+      ->transform(cli::integer(0, std::numeric_limits<int>::max()))
       ->default_str("")
       ->type_name("B");
   const std::string tuning = "Tuning (defaults: FrontendConfig, docs/frontend.md)";
   const auto add = [&](const char* name, auto& var, const char* what, const CLI::Validator& v, const char* type) {
-    app.add_option(name, var, what)->check(v)->type_name(type)->group(tuning);
+    app.add_option(name, var, what)->transform(v)->type_name(type)->group(tuning);
   };
   add("--max-points", c.points.max_points, "point tracks kept per frame (at most the packet's capacity)",
       cli::integer(1, plv::frontend::kMaxPoints), "N");

@@ -49,17 +49,17 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
       "platform_check"};
   plv::cli::setup(app);
   app.add_option("--loops", o.loops, "timer wake-ups per run")
-      ->check(plv::cli::unsigned_integer(1, std::numeric_limits<std::uint64_t>::max()))
+      ->transform(plv::cli::unsigned_integer(1, std::numeric_limits<std::uint64_t>::max()))
       ->type_name("N");
   // Up to 10 s per wake-up: 10 000 s of wall time at the default loop count already.
   app.add_option("--interval-us", o.interval_us, "period of the wake-ups [us]")
-      ->check(plv::cli::integer(1, 10'000'000))
+      ->transform(plv::cli::integer(1, 10'000'000))
       ->type_name("U");
   app.add_option("--prio", o.prio, "SCHED_FIFO priority of the real-time run (Linux: 1..99); 0: no real-time run")
-      ->check(plv::cli::integer(0, 99))
+      ->transform(plv::cli::integer(0, 99))
       ->type_name("P");
   app.add_option("--cpu", o.cpu, "pin the real-time run to this CPU; -1: not pinned")
-      ->check(plv::cli::integer(-1, CPU_SETSIZE - 1))
+      ->transform(plv::cli::integer(-1, CPU_SETSIZE - 1))
       ->type_name("C");
   app.add_flag(
       "--no-mlock", [&o](std::int64_t) { o.mlock = false; }, "no mlockall in the real-time run");

@@ -20,14 +20,14 @@ std::optional<int> parse_render_command_line(int argc, const char* const* argv, 
       ->required()
       ->type_name("DIR");
   app.add_option("--seconds", a.seconds, "length [s]: round(20 S) frames")
-      ->check(plv::cli::positive(kMaxRenderSeconds))
+      ->transform(plv::cli::positive(kMaxRenderSeconds))
       ->type_name("S");
   app.add_option("--seed", a.seed, "seed of the trajectory, textures, biases and noise (unsigned 64-bit)")
-      ->check(plv::cli::unsigned_integer(0, UINT64_MAX))
+      ->transform(plv::cli::unsigned_integer(0, UINT64_MAX))
       ->type_name("N");
   app.add_option("--threads", a.threads,
                  "render threads (default: all hardware threads); the output does not depend on it")
-      ->check(plv::cli::integer(1, kMaxRenderThreads))
+      ->transform(plv::cli::integer(1, kMaxRenderThreads))
       ->default_str("")
       ->type_name("T");
   app.add_flag("--force", a.force, "replace an existing DIR/mav0 (without it, an existing one is an error)");

@@ -78,7 +78,7 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
       "diverged.",
       "plv_sim"};
   plv::cli::setup(app);
-  app.add_option("--runs", o.runs, "Monte-Carlo runs")->check(plv::cli::integer(1, 100000))->type_name("M");
+  app.add_option("--runs", o.runs, "Monte-Carlo runs")->transform(plv::cli::integer(1, 100000))->type_name("M");
   app.add_option("--variants", o.variants,
                  "comma-separated filters: msckf (standard error form), iekf (right-invariant), with points; "
                  "pl-msckf, pl-iekf add lines; plv-msckf, plv-iekf add lines and vanishing points (default: the "
@@ -86,13 +86,13 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
       ->check(variant_list())
       ->type_name("V,...");
   app.add_option("--seed", o.seed, "study seed: run r uses streams seeded from (S, r)")
-      ->check(plv::cli::unsigned_integer(0, std::numeric_limits<std::uint64_t>::max()))
+      ->transform(plv::cli::unsigned_integer(0, std::numeric_limits<std::uint64_t>::max()))
       ->type_name("S");
   app.add_option("--loops", o.loops, "loops around the circle (paper: 10)")
-      ->check(plv::cli::integer(1, 1000))
+      ->transform(plv::cli::integer(1, 1000))
       ->type_name("L");
   app.add_option("--threads", o.threads, "worker threads over runs; results do not depend on it")
-      ->check(plv::cli::integer(1, 256))
+      ->transform(plv::cli::integer(1, 256))
       ->type_name("T");
   app.add_option("--init", o.init_name,
                  "initial estimates. per-form: each filter's estimate is the truth perturbed in its own error "

@@ -85,6 +85,12 @@ class WrappingFormatter : public CLI::Formatter {
   }
 };
 
+// "010", "-07": C's strtol(base 0), which CLI11 uses, reads these as octal. Refused rather than guessed.
+bool leading_zero(std::string_view s) {
+  if (!s.empty() && s[0] == '-') s.remove_prefix(1);
+  return s.size() > 1 && s[0] == '0';
+}
+
 }  // namespace
 
 void setup(CLI::App& app) {
@@ -100,8 +106,9 @@ CLI::Validator integer(std::int64_t lo, std::int64_t hi) {
         std::int64_t v = 0;
         const Read r = read_whole(s, &v);
         if (r == Read::kMalformed) return in_quotes(s) + " is not an integer";
+        if (leading_zero(s)) return in_quotes(s) + " has a leading zero (octal?): write it without";
         if (r == Read::kOutOfRange || v < lo || v > hi) return in_quotes(s) + " is outside " + range;
-        s = std::to_string(v);  // canonical: CLI11's strtoll(base 0) would read "010" as octal
+        s = std::to_string(v);  // canonical decimal for CLI11's strtoll(base 0)
         return {};
       },
       range);
@@ -125,6 +132,7 @@ CLI::Validator unsigned_integer(std::uint64_t lo, std::uint64_t hi, bool hex) {
         if (r == Read::kMalformed)
           return in_quotes(s) + (hex ? " is not a non-negative integer (decimal or 0x hexadecimal)"
                                      : " is not a non-negative integer");
+        if (!is_hex && leading_zero(s)) return in_quotes(s) + " has a leading zero (octal?): write it without";
         if (r == Read::kOutOfRange || v < lo || v > hi) return in_quotes(s) + " is outside " + range;
         s = std::to_string(v);  // canonical decimal for CLI11's strtoull(base 0)
         return {};
@@ -170,6 +178,16 @@ std::optional<int> parse(CLI::App& app, int argc, const char* const* argv, std::
     out << app.help("", CLI::AppFormatMode::All);
     return 0;
   } catch (const CLI::ParseError& e) {
+    // CLI11 checks required options and values before it complains about arguments it did not
+    // recognise, so "--outt d" would only say "--out is required": name the unrecognised ones first.
+    const std::vector<std::string> extra = app.remaining();
+    if (!extra.empty() && dynamic_cast<const CLI::ExtrasError*>(&e) == nullptr) {
+      err << app.get_name() << ": "
+          << (extra.size() == 1 ? "The following argument was not expected:"
+                                : "The following arguments were not expected:");
+      for (const std::string& x : extra) err << " " << x;
+      err << "\n";
+    }
     err << app.get_name() << ": " << e.what() << "\n"
         << "Run '" << app.get_name() << " --help' for the options.\n";
     return 2;

@@ -4,14 +4,18 @@
 //
 //   CLI::App app{"Renders a synthetic sequence.", "plv_render"};
 //   plv::cli::setup(app);
-//   app.add_option("--threads", threads, "render threads")->check(plv::cli::integer(1, 256));
+//   app.add_option("--threads", threads, "render threads")->transform(plv::cli::integer(1, 256));
 //   if (const auto rc = plv::cli::parse(app, argc, argv)) return *rc;
 //
 // Why not CLI11's own checks: CLI11 2.1 converts integers with strtoll/strtoull base 0, so "-1" is
 // accepted as 2^64 - 1 for an unsigned option, "010" is octal 8 and an overflow clamps silently; and
 // CLI::Range / CLI::PositiveNumber let NaN through (every comparison with NaN is false). The
-// validators here accept exactly one decimal spelling (no '+', no blanks, no suffix), check the range
-// and hand CLI11 a canonical string that its converter reads back exactly.
+// validators here accept exactly one decimal spelling (no '+', no blanks, no suffix, no leading zero),
+// check the range and hand CLI11 a canonical string that its converter reads back exactly.
+//
+// Attach them with ->transform(), not ->check(): check() runs a validator on a copy, so the canonical
+// string would not reach the converter (integers are still right, leading zeros being refused, but a
+// real number would be rounded twice, decimal -> long double -> double).
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <iostream>

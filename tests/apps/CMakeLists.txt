@@ -1,0 +1,25 @@
+# The programs' command lines and JSON files (apps/): the shared parser helper plv::cli, plv_render's
+# parser in-process, plv_sim's summary.json, and every program run with --help and bad arguments.
+# Only where the programs are built (PLV_BUILD_APPS, the host preset).
+if(NOT TARGET plv_cli)
+  return()
+endif()
+plv_add_test(test_cli SOURCES test_cli.cpp LIBS plv::cli TIMEOUT 120)
+if(TARGET plv_render_cli)
+  plv_add_test(test_render_cli SOURCES test_render_cli.cpp LIBS plv_render_cli TIMEOUT 60)
+endif()
+if(TARGET plv_sim_summary)
+  find_package(nlohmann_json 3 REQUIRED)
+  plv_add_test(test_sim_summary SOURCES test_sim_summary.cpp LIBS plv_sim_summary nlohmann_json::nlohmann_json
+               TIMEOUT 60)
+endif()
+
+plv_add_test(test_command_lines SOURCES test_command_lines.cpp run_program.cpp TIMEOUT 120)
+foreach(_prog plv_render plv_sim plv_eval_app plv_frontend_bench plv_can_imu_sender platform_check)
+  if(TARGET ${_prog})
+    string(REPLACE "_app" "" _name ${_prog})
+    string(TOUPPER ${_name} _upper)
+    target_compile_definitions(test_command_lines PRIVATE PLV_APP_${_upper}="$<TARGET_FILE:${_prog}>")
+    add_dependencies(test_command_lines ${_prog})
+  endif()
+endforeach()
