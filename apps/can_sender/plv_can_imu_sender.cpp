@@ -154,7 +154,15 @@ int main(int argc, char** argv) {
       return 1;
     }
     // Pace: sample time relative to the first row, scaled by --speed, on CLOCK_MONOTONIC.
-    const auto due = start_host + static_cast<plv::TimeNs>(static_cast<double>(t_ns - first_t) / o.speed);
+    // A tiny --speed can push the deadline beyond the int64 ns clock (2^63 ns: 292 years); the cast
+    // would then be undefined.
+    const double rel_ns = static_cast<double>(t_ns - first_t) / o.speed;
+    if (!(rel_ns < 0.5 * static_cast<double>(std::numeric_limits<plv::TimeNs>::max()))) {
+      std::fprintf(stderr, "error: %s:%lld: at --speed %g this sample is due in more than 146 years\n", o.csv.c_str(),
+                   line_no, o.speed);
+      return 1;
+    }
+    const auto due = start_host + static_cast<plv::TimeNs>(rel_ns);
     const timespec ts = plv::platform::to_timespec(due);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
