@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "program_paths.hpp"
 #include "run_program.hpp"
 
 namespace {
@@ -27,25 +28,6 @@ struct Program {
 };
 
 void PrintTo(const Program& p, std::ostream* os) { *os << p.name; }
-
-#ifndef PLV_APP_PLV_RENDER
-#define PLV_APP_PLV_RENDER nullptr
-#endif
-#ifndef PLV_APP_PLV_SIM
-#define PLV_APP_PLV_SIM nullptr
-#endif
-#ifndef PLV_APP_PLV_EVAL
-#define PLV_APP_PLV_EVAL nullptr
-#endif
-#ifndef PLV_APP_PLV_FRONTEND_BENCH
-#define PLV_APP_PLV_FRONTEND_BENCH nullptr
-#endif
-#ifndef PLV_APP_PLV_CAN_IMU_SENDER
-#define PLV_APP_PLV_CAN_IMU_SENDER nullptr
-#endif
-#ifndef PLV_APP_PLATFORM_CHECK
-#define PLV_APP_PLATFORM_CHECK nullptr
-#endif
 
 const std::string kMissing = "/nonexistent-plv-test-path/x";
 
