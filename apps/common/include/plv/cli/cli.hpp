@@ -15,7 +15,7 @@
 //
 // Attach them with ->transform(), not ->check(): check() runs a validator on a copy, so the canonical
 // string would not reach the converter (integers are still right, leading zeros being refused, but a
-// real number would be rounded twice, decimal -> long double -> double).
+// real number could be rounded twice, decimal -> long double -> double).
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <iostream>
@@ -24,11 +24,11 @@
 
 namespace plv::cli {
 
-/// Common settings: every option's default is shown in --help; unknown options and stray
-/// positionals are refused (CLI11's default, made explicit).
+/// Common settings: every option's default is shown in --help, descriptions are wrapped to 110
+/// columns; unknown options and stray positionals are refused (CLI11's default, made explicit).
 void setup(CLI::App& app);
 
-/// A decimal integer in [lo, hi] (a leading '-' only where lo < 0). Description "lo..hi".
+/// A decimal integer (optionally with a leading '-') in [lo, hi]. Description "lo..hi".
 CLI::Validator integer(std::int64_t lo, std::int64_t hi);
 
 /// A non-negative integer in [lo, hi], decimal or, with hex, also 0x-prefixed hexadecimal.
