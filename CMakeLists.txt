@@ -73,6 +73,8 @@ if(PLV_BUILD_TESTS)
     add_executable(${name} ${ARG_SOURCES})
     plv_set_warnings(${name})
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+    # Shared test helpers: #include "common/temp_dir.hpp" (one fresh folder per test).
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     if(CMAKE_CROSSCOMPILING_EMULATOR)
       # Tests that are statistics of the algorithm rather than checks of the platform (long Monte-Carlo
       # studies) skip themselves under the emulator; see tests/sim/test_consistency.cpp.

@@ -7,14 +7,15 @@
 #include <fstream>
 #include <random>
 
+#include "common/temp_dir.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/drivers/euroc/sensor_yaml.hpp"
 
 namespace plv::drivers::euroc {
 namespace {
 
-std::string write_file(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+std::string write_file(const plv::test::TempDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir.file(name);
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   std::ofstream(path, std::ios::binary) << text;
   return path;
@@ -27,10 +28,11 @@ const char* kGt =
 const char* kImu = "#timestamp,w_x,w_y,w_z,a_x,a_y,a_z\n1000,0.1,0.2,0.3,0,0,9.8\n1005,0.1,0.2,0.3,0,0,9.8\n";
 
 TEST(EurocCsv, ValidFilesParse) {
+  const plv::test::TempDir tmp;
   std::vector<GroundTruthState> gt;
   std::string err;
   ReadLog log;
-  ASSERT_TRUE(read_groundtruth(write_file("plv_gt.csv", kGt), &gt, &log, &err)) << err;
+  ASSERT_TRUE(read_groundtruth(write_file(tmp, "plv_gt.csv", kGt), &gt, &log, &err)) << err;
   ASSERT_EQ(gt.size(), 2u);
   EXPECT_EQ(gt[1].t_ns, 2000);
   EXPECT_DOUBLE_EQ(gt[1].p_I_in_G.x(), 1.5);
@@ -38,13 +40,13 @@ TEST(EurocCsv, ValidFilesParse) {
   EXPECT_DOUBLE_EQ(gt[0].b_g.z(), 0.3);
   EXPECT_DOUBLE_EQ(gt[0].b_a.y(), 0.02);
   std::vector<ImuRow> imu;
-  ASSERT_TRUE(read_imu(write_file("plv_imu.csv", kImu), 200.0, &imu, &log, &err)) << err;
+  ASSERT_TRUE(read_imu(write_file(tmp, "plv_imu.csv", kImu), 200.0, &imu, &log, &err)) << err;
   ASSERT_EQ(imu.size(), 2u);
   EXPECT_DOUBLE_EQ(imu[0].gyro_rad_s.y(), 0.2);
   EXPECT_DOUBLE_EQ(imu[1].accel_m_s2.z(), 9.8);
   EXPECT_EQ(imu[1].line, 3);
-  const std::string cam0 = ::testing::TempDir() + "plv_cam0";
-  write_file("plv_cam0/data.csv", "#timestamp [ns],filename\r\n1000,1000.png\r\n2000,2000.png\r\n");
+  const std::string cam0 = tmp.file("plv_cam0");
+  write_file(tmp, "plv_cam0/data.csv", "#timestamp [ns],filename\r\n1000,1000.png\r\n2000,2000.png\r\n");
   std::vector<ImageEntry> images;
   ASSERT_TRUE(read_image_list(cam0, &images, &log, &err)) << err;
   ASSERT_EQ(images.size(), 2u);
@@ -54,10 +56,11 @@ TEST(EurocCsv, ValidFilesParse) {
 }
 
 TEST(EurocCsv, InterpolationUsesTheEvalPoseAndLinearRest) {
+  const plv::test::TempDir tmp;
   std::vector<GroundTruthState> gt;
   ReadLog log;
   std::string err;
-  ASSERT_TRUE(read_groundtruth(write_file("plv_gt_i.csv", kGt), &gt, &log, &err)) << err;
+  ASSERT_TRUE(read_groundtruth(write_file(tmp, "plv_gt_i.csv", kGt), &gt, &log, &err)) << err;
   GroundTruthState g;
   ASSERT_TRUE(interpolate_state(gt, 1500, kMaxGroundTruthGapNs, &g));
   EXPECT_DOUBLE_EQ(g.p_I_in_G.x(), 1.25);
@@ -67,11 +70,12 @@ TEST(EurocCsv, InterpolationUsesTheEvalPoseAndLinearRest) {
 }
 
 TEST(EurocCsv, BadRowsAreCountedDropsNamingFileAndLine) {
+  const plv::test::TempDir tmp;
   std::string err;
   ReadLog log;
   std::vector<GroundTruthState> gt;
   const std::string bad_gt =
-      write_file("plv_bad_gt.csv", "#header\n1000,1,2,3,1,0,0,0\n2000,1,x,3,1,0,0,0\n3000,1,2,nan,1,0,0,0\n");
+      write_file(tmp, "plv_bad_gt.csv", "#header\n1000,1,2,3,1,0,0,0\n2000,1,x,3,1,0,0,0\n3000,1,2,nan,1,0,0,0\n");
   ASSERT_TRUE(read_groundtruth(bad_gt, &gt, &log, &err)) << err;
   EXPECT_EQ(gt.size(), 1u);
   EXPECT_EQ(log.dropped_rows, 2u);
@@ -81,7 +85,7 @@ TEST(EurocCsv, BadRowsAreCountedDropsNamingFileAndLine) {
 
   log = ReadLog{};
   std::vector<ImuRow> imu;
-  const std::string imu_path = write_file("plv_bad_imu.csv",
+  const std::string imu_path = write_file(tmp, "plv_bad_imu.csv",
                                           "1000,0,0,0,0,0,9.8\n1005,0.1,0.2\n1010,0,0,inf,0,0,9.8\n1008,0,0,0,0,0,9.8\n"
                                           "1015,0,0,0,0,0,9.8\n1015,0,0,0,0,0,9.8\n");
   ASSERT_TRUE(read_imu(imu_path, 200.0, &imu, &log, &err)) << err;
@@ -94,8 +98,8 @@ TEST(EurocCsv, BadRowsAreCountedDropsNamingFileAndLine) {
 
   std::vector<ImageEntry> images;
   log = ReadLog{};
-  const std::string cam0 = ::testing::TempDir() + "plv_cam0_bad";
-  write_file("plv_cam0_bad/data.csv", "1000,1000.png\n2000\n3000,3000.png\n2500,2500.png\n");
+  const std::string cam0 = tmp.file("plv_cam0_bad");
+  write_file(tmp, "plv_cam0_bad/data.csv", "1000,1000.png\n2000\n3000,3000.png\n2500,2500.png\n");
   ASSERT_TRUE(read_image_list(cam0, &images, &log, &err)) << err;
   EXPECT_EQ(images.size(), 2u);
   EXPECT_EQ(log.dropped_rows, 2u);
@@ -104,12 +108,13 @@ TEST(EurocCsv, BadRowsAreCountedDropsNamingFileAndLine) {
 }
 
 TEST(EurocCsv, MissingOrEmptyFilesFail) {
+  const plv::test::TempDir tmp;
   std::string err;
   std::vector<ImuRow> imu;
   ReadLog log;
   EXPECT_FALSE(read_imu("/nonexistent/imu.csv", 200.0, &imu, &log, &err));
   EXPECT_EQ(err, "/nonexistent/imu.csv: cannot open");
-  const std::string only_bad = write_file("plv_only_bad.csv", "#h\nfoo\n");
+  const std::string only_bad = write_file(tmp, "plv_only_bad.csv", "#h\nfoo\n");
   EXPECT_FALSE(read_imu(only_bad, 200.0, &imu, &log, &err));
   EXPECT_EQ(err, only_bad + ": no valid IMU rows");
   EurocSequence seq;
@@ -118,12 +123,13 @@ TEST(EurocCsv, MissingOrEmptyFilesFail) {
 }
 
 TEST(EurocCsv, GapsAreCounted) {
+  const plv::test::TempDir tmp;
   std::string err;
   ReadLog log;
   std::vector<ImageEntry> images;
-  const std::string cam0 = ::testing::TempDir() + "plv_cam0_gap";
+  const std::string cam0 = tmp.file("plv_cam0_gap");
   // 50 ms period; 200 -> 350 ms misses two frames.
-  write_file("plv_cam0_gap/data.csv",
+  write_file(tmp, "plv_cam0_gap/data.csv",
              "0,a.png\n50000000,b.png\n100000000,c.png\n150000000,d.png\n"
              "200000000,e.png\n350000000,f.png\n400000000,g.png\n");
   ASSERT_TRUE(read_image_list(cam0, &images, &log, &err)) << err;
@@ -133,7 +139,7 @@ TEST(EurocCsv, GapsAreCounted) {
 
   log = ReadLog{};
   std::vector<ImuRow> imu;
-  const std::string p = write_file("plv_imu_gap.csv",
+  const std::string p = write_file(tmp, "plv_imu_gap.csv",
                                    "0,0,0,0,0,0,9.8\n5000000,0,0,0,0,0,9.8\n"
                                    "10000000,0,0,0,0,0,9.8\n40000000,0,0,0,0,0,9.8\n");
   ASSERT_TRUE(read_imu(p, 200.0, &imu, &log, &err)) << err;
@@ -202,10 +208,11 @@ int fuzz(const std::string& good, std::uint64_t seed, Parse&& parse) {
 }
 
 TEST(EurocFuzz, CsvReadersNeverCrashNorPassNonFinite) {
-  const std::string path = ::testing::TempDir() + "plv_fuzz.csv";
+  const plv::test::TempDir tmp;
+  const std::string path = tmp.file("plv_fuzz.csv");
   std::uint64_t drops = 0;
   fuzz(kGt, 7, [&](const std::string& s) {
-    write_file("plv_fuzz.csv", s);
+    write_file(tmp, "plv_fuzz.csv", s);
     std::vector<GroundTruthState> gt;
     ReadLog log;
     std::string err;
@@ -223,7 +230,7 @@ TEST(EurocFuzz, CsvReadersNeverCrashNorPassNonFinite) {
   });
   EXPECT_GT(drops, 100u);
   fuzz(kImu, 8, [&](const std::string& s) {
-    write_file("plv_fuzz.csv", s);
+    write_file(tmp, "plv_fuzz.csv", s);
     std::vector<ImuRow> imu;
     ReadLog log;
     std::string err;

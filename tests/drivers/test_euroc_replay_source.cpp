@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
+#include "common/temp_dir.hpp"
 #include "plv/drivers/euroc/replay_source.hpp"
 
 namespace plv::drivers::euroc {
@@ -41,9 +42,9 @@ cv::Mat pattern(int w, int h, int k) {
 }
 
 /// Frames 0..4 at 50 ms: 0 good, 1 truncated, 2 missing, 3 wrong size, 4 good. IMU at 5 ms.
-std::string make_folder() {
-  const std::string mav0 = ::testing::TempDir() + "plv_replay_src/mav0";
-  std::filesystem::remove_all(mav0);
+/// In the test's own folder `tmp` (ctest runs the tests of this file in parallel).
+std::string make_folder(const plv::test::TempDir& tmp) {
+  const std::string mav0 = tmp.file("mav0");
   std::filesystem::create_directories(mav0 + "/cam0/data");
   write(mav0 + "/cam0/sensor.yaml", kCamYaml);
   write(mav0 + "/imu0/sensor.yaml", kImuYaml);
@@ -64,7 +65,8 @@ std::string make_folder() {
 }
 
 TEST(EurocReplaySource, FramesAndDropsInOrder) {
-  const std::string dir = make_folder();
+  const plv::test::TempDir tmp;
+  const std::string dir = make_folder(tmp);
   EurocSequence seq;
   std::string err;
   ASSERT_TRUE(seq.load(dir, &err)) << err;
@@ -91,7 +93,8 @@ TEST(EurocReplaySource, FramesAndDropsInOrder) {
 }
 
 TEST(EurocReplaySource, TruncatedPngMessage) {
-  const std::string dir = make_folder();
+  const plv::test::TempDir tmp;
+  const std::string dir = make_folder(tmp);
   EurocSequence seq;
   std::string err;
   ASSERT_TRUE(seq.load(dir, &err)) << err;
@@ -108,7 +111,8 @@ TEST(EurocReplaySource, TruncatedPngMessage) {
 }
 
 TEST(EurocReplaySource, SmallBufferIsAnError) {
-  const std::string dir = make_folder();
+  const plv::test::TempDir tmp;
+  const std::string dir = make_folder(tmp);
   EurocSequence seq;
   std::string err;
   ASSERT_TRUE(seq.load(dir, &err)) << err;
@@ -122,7 +126,8 @@ TEST(EurocReplaySource, SmallBufferIsAnError) {
 }
 
 TEST(EurocReplaySource, ImuSamplesAndRealtimePacing) {
-  const std::string dir = make_folder();
+  const plv::test::TempDir tmp;
+  const std::string dir = make_folder(tmp);
   EurocSequence seq;
   std::string err;
   ASSERT_TRUE(seq.load(dir, &err)) << err;
@@ -154,7 +159,8 @@ TEST(EurocReplaySource, ImuSamplesAndRealtimePacing) {
 // that times out has already written it (and counted the drops before it); the next read with the same
 // buffer returns it without decoding again, one with another buffer decodes into that one.
 TEST(EurocReplaySource, PacedCameraDecodesAheadIntoTheBuffer) {
-  const std::string dir = make_folder();
+  const plv::test::TempDir tmp;
+  const std::string dir = make_folder(tmp);
   EurocSequence seq;
   std::string err;
   ASSERT_TRUE(seq.load(dir, &err)) << err;
@@ -186,7 +192,8 @@ TEST(EurocReplaySource, PacedCameraDecodesAheadIntoTheBuffer) {
 
 // set_decode_ahead(false): the old behaviour, a paced read decodes only once the frame is due.
 TEST(EurocReplaySource, PacedCameraCanDecodeAtRelease) {
-  const std::string dir = make_folder();
+  const plv::test::TempDir tmp;
+  const std::string dir = make_folder(tmp);
   EurocSequence seq;
   std::string err;
   ASSERT_TRUE(seq.load(dir, &err)) << err;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 
+#include "common/temp_dir.hpp"
 #include "plv/estimator/so3.hpp"
 #include "plv/eval/tum_io.hpp"
 
@@ -50,11 +51,11 @@ TEST(TumIo, RoundTripKeepsNanosecondsAndPoses) {
   }
   ASSERT_TRUE(parse_tum(crlf, "crlf.tum", back, &err)) << err;
   EXPECT_EQ(back.size(), t.size());
-  const std::string path = ::testing::TempDir() + "plv_tum_roundtrip.tum";
+  const plv::test::TempDir tmp;
+  const std::string path = tmp.file("roundtrip.tum");
   ASSERT_TRUE(write_tum(path, t, &err)) << err;
   ASSERT_TRUE(read_tum(path, back, &err)) << err;
   EXPECT_EQ(back.back().t_ns, t.back().t_ns);
-  std::remove(path.c_str());
   EXPECT_FALSE(read_tum("/nonexistent/dir/x.tum", back, &err));
   EXPECT_NE(err.find("/nonexistent/dir/x.tum"), std::string::npos);
 }

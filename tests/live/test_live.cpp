@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "asl_recorder.hpp"
+#include "common/temp_dir.hpp"
 #include "live_config.hpp"
 #include "png_writer.hpp"
 #include "record_only.hpp"
@@ -128,9 +129,9 @@ std::string read_all(const std::string& p) {
 }
 
 TEST(AslRecorder, WritesTheAslLayoutExactly) {
-  char tmpl[] = "/tmp/plv_live_testXXXXXX";
-  ASSERT_NE(mkdtemp(tmpl), nullptr);
-  const std::string root = tmpl;
+  const plv::test::TempDir tmp;
+  const std::string& root = tmp.path();
+  ASSERT_FALSE(root.empty());
   std::string err;
   auto rec = AslRecorder::create(root, fake_png, "", "", &err);
   ASSERT_NE(rec, nullptr) << err;
@@ -164,18 +165,17 @@ TEST(AslRecorder, WritesTheAslLayoutExactly) {
   EXPECT_NE(err.find("exists already"), std::string::npos) << err;
   EXPECT_EQ(AslRecorder::create(root + "/other", fake_png, "/nonexistent/cam.yaml", "", &err), nullptr);
   EXPECT_NE(err.find("cannot open calibration file"), std::string::npos) << err;
-  std::system(("rm -rf " + root).c_str());
 }
 
 TEST(PngWriter, DecodesToTheSamePixels) {
-  char tmpl[] = "/tmp/plv_png_testXXXXXX";
-  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const plv::test::TempDir tmp;
+  ASSERT_FALSE(tmp.path().empty());
   // 400 x 300 = 120 300 raw bytes: two stored deflate blocks.
   const std::uint32_t w = 400, h = 300;
   std::vector<std::uint8_t> img(w * h);
   std::mt19937 rng(3);
   for (auto& p : img) p = static_cast<std::uint8_t>(rng());
-  const std::string path = std::string(tmpl) + "/a.png";
+  const std::string path = tmp.file("a.png");
   std::string err;
   ASSERT_TRUE(write_grey_png(path, img.data(), w, h, &err)) << err;
   const cv::Mat back = cv::imread(path, cv::IMREAD_UNCHANGED);
@@ -186,10 +186,9 @@ TEST(PngWriter, DecodesToTheSamePixels) {
   for (std::uint32_t y = 0; y < h; ++y) {
     for (std::uint32_t x = 0; x < w; ++x) ASSERT_EQ(back.at<std::uint8_t>(y, x), img[y * w + x]) << x << "," << y;
   }
-  EXPECT_FALSE(write_grey_png(std::string(tmpl) + "/no/such/dir.png", img.data(), w, h, &err));
+  EXPECT_FALSE(write_grey_png(tmp.file("no/such/dir.png"), img.data(), w, h, &err));
   EXPECT_NE(err.find("cannot create"), std::string::npos) << err;
   EXPECT_FALSE(write_grey_png(path, img.data(), 0, h, &err));
-  std::system(("rm -rf " + std::string(tmpl)).c_str());
 }
 
 }  // namespace
@@ -276,9 +275,8 @@ class FakeCamera final : public plv::platform::CameraSource {
 };
 
 TEST(RecordOnly, RecordsEverythingTheSourcesDelivered) {
-  const std::string root = ::testing::TempDir() + "plv_record_only_" + std::to_string(getpid());
-  std::string rm = "rm -rf '" + root + "'";
-  ASSERT_EQ(std::system(rm.c_str()), 0);
+  const plv::test::TempDir tmp;
+  const std::string root = tmp.file("rec");  // run_record_only creates it
   plv::live::LiveConfig cfg;
   cfg.record_path = root;
   cfg.duration_s = 1.0;
@@ -311,7 +309,6 @@ TEST(RecordOnly, RecordsEverythingTheSourcesDelivered) {
     ++frames;
   }
   EXPECT_EQ(frames, cam.stats().delivered);
-  ASSERT_EQ(std::system(rm.c_str()), 0);
 }
 
 }  // namespace
