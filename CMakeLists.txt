@@ -41,6 +41,12 @@ endif()
 
 # Eigen is header-only: the host's headers serve the cross build too.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# yaml-cpp: plv::yaml_cpp on host and cross builds (see the module).
+include(${PROJECT_SOURCE_DIR}/cmake/yaml_cpp.cmake)
+
+# The shared data (EuRoC clips, read in place, never copied): next to the repository by default; a
+# worktree elsewhere points it at the real folder (-DPLV_SHARED_DIR=/work/shared).
+set(PLV_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared data folder (data/euroc/...)")
 
 if(PLV_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,7 @@
 # core/: the estimator (Eigen only) and, later, the vision front end (OpenCV), which the estimator
 # never includes.
 add_subdirectory(estimator)
+add_subdirectory(yaml)
 add_subdirectory(eval)
 add_subdirectory(init)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)

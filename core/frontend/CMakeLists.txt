@@ -37,6 +37,7 @@ if(OpenCV_INCLUDE_DIRS)
 endif()
 # The estimator's headers give the observation types the adapter fills (the dependency goes this way
 # only: the estimator never sees the front end).
+target_link_libraries(plv_frontend PRIVATE plv::yaml)
 target_link_libraries(plv_frontend PUBLIC plv::estimator opencv_core opencv_imgproc opencv_video opencv_calib3d
                                           opencv_features2d)
 plv_set_warnings(plv_frontend)

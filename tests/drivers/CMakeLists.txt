@@ -78,5 +78,5 @@ if(TARGET plv_drivers_euroc AND PLV_HAVE_EUROC_REPLAY)
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
   plv_add_test(test_drivers_euroc SOURCES test_euroc_dataset.cpp test_euroc_replay_source.cpp
                LIBS plv::drivers_euroc opencv_core opencv_imgcodecs)
-  target_compile_definitions(test_drivers_euroc PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")
+  target_compile_definitions(test_drivers_euroc PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
 endif()

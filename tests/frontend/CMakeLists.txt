@@ -46,5 +46,5 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 # The real clips live next to the repository (../shared/data/euroc); tests skip when it is absent.
 foreach(_t ${_euroc_tests})
-  target_compile_definitions(${_t} PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")
+  target_compile_definitions(${_t} PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
 endforeach()

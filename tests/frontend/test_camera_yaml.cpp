@@ -130,12 +130,14 @@ TEST(CameraYaml, ErrorsNameFileLineAndReason) {
       {"T_BS not a rotation", "0.0148655429818, -0.999880929698", "0.5148655429818, -0.999880929698", "10",
        "not a rotation"},
       {"T_BS short", "0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 1.0]", "10", "must have 16 values, has 15"},
-      {"unterminated list", "1.76187114e-05]", "1.76187114e-05", "21", "unterminated '['"},
-      {"list swallowing the next key", "0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 0.0, 1.0", "10", "nested lists"},
+      {"unterminated list", "1.76187114e-05]", "1.76187114e-05", "22", "'[' list is not closed with ']'"},
+      // yaml-cpp reads on into the list; it fails where "rate_hz: 20" cannot be a list item.
+      {"list swallowing the next key", "0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 0.0, 1.0", "16", "not closed with ']'"},
       {"duplicate key", "rate_hz: 20", "rate_hz: 20\nresolution: [1, 1]", "18", "duplicate key 'resolution'"},
-      {"no colon", "rate_hz: 20", "rate_hz 20", "16", "expected 'key: value'"},
+      // "rate_hz 20" continues as a plain scalar onto the next line, where yaml-cpp sees the error.
+      {"no colon", "rate_hz: 20", "rate_hz 20", "17", "a missing ':'"},
       {"tab indentation", "  cols: 4", "\tcols: 4", "8", "tab in indentation"},
-      {"nested list", "[752, 480]", "[[752, 480]]", "17", "nested lists"},
+      {"nested list", "[752, 480]", "[[752, 480]]", "17", "'resolution' must be [width, height], found a list"},
       {"control character", "rate_hz: 20", "rate_hz: 2\x01", "16", "control character"},
   };
   for (const BadCase& bc : cases) {

@@ -13,7 +13,7 @@ target_compile_definitions(test_live PRIVATE PLV_LIVE_EXAMPLE="${PROJECT_SOURCE_
 # plv_live's estimator wiring fed by the EuRoC replay sources (real time, a few seconds per clip).
 if(TARGET plv_live_vio)
   plv_add_test(test_live_vio SOURCES test_live_vio.cpp LIBS plv_live_vio TIMEOUT 180 LABELS threads)
-  target_compile_definitions(test_live_vio PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")
+  target_compile_definitions(test_live_vio PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
   if(TARGET plv_render_core)
     target_link_libraries(test_live_vio PRIVATE plv::render)
     target_compile_definitions(test_live_vio PRIVATE PLV_HAVE_RENDER=1)

@@ -8,5 +8,5 @@ if(TARGET plv_drivers_euroc AND NOT CMAKE_CROSSCOMPILING)
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
   plv_add_test(test_render_frontend SOURCES test_against_frontend.cpp
                LIBS plv::render plv::frontend plv::drivers_euroc opencv_imgcodecs)
-  target_compile_definitions(test_render_frontend PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")
+  target_compile_definitions(test_render_frontend PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
 endif()

@@ -1,9 +1,12 @@
 #pragma once
 // Reader for EuRoC / Kalibr camera sensor.yaml files (cam0/sensor.yaml): resolution, intrinsics,
 // camera_model (pinhole), distortion_model (radial-tangential | equidistant), distortion_coefficients
-// and T_BS (camera to body = IMU, 4x4 row-major). Only the YAML subset these files use is accepted:
-// "key: scalar", "key: [flow, list]" (which may span lines), and one level of nested block mapping.
-// Every error names the file, the line and the reason; no input makes it crash or throw.
+// and T_BS (camera to body = IMU, 4x4 row-major; optional rows/cols must be 4). Parsed with yaml-cpp
+// (plv/yaml/yaml_file.hpp: UTF-8 BOM, quotes and '#' in values, one document, no control
+// characters, no duplicate keys); other keys are ignored. Checked: resolution two integers in
+// 1..65536, intrinsics 4 finite numbers with fu, fv > 0, distortion_coefficients 4 finite numbers,
+// T_BS.data 16 finite numbers forming a rigid transform. Every error names the file, the line and
+// the reason ("EOF" for a missing key); no input makes it crash or throw.
 #include <string>
 #include <string_view>
 
