@@ -4,7 +4,7 @@
 # test (tests/drivers/CMakeLists.txt, plv_live_guest).
 add_library(plv_live_lib STATIC live_config.cpp live_sources.cpp record_only.cpp asl_recorder.cpp png_writer.cpp)
 target_include_directories(plv_live_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(plv_live_lib PUBLIC plv::v4l2_camera plv::can_imu plv::spi_imu)
+target_link_libraries(plv_live_lib PUBLIC plv::v4l2_camera plv::can_imu plv::spi_imu PRIVATE plv::yaml)
 plv_set_warnings(plv_live_lib)
 add_executable(plv_live plv_live.cpp)
 target_link_libraries(plv_live PRIVATE plv_live_lib)

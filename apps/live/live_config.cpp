@@ -3,21 +3,15 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
-#include <fstream>
+#include <exception>
 #include <initializer_list>
 #include <sstream>
+
+#include "plv/yaml/yaml_file.hpp"
 
 namespace plv::live {
 
 namespace {
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
 
 // "name:line: a b c" built by appending (no chain of temporaries).
 std::string at(const std::string& name, int line, std::initializer_list<std::string> parts) {
@@ -95,58 +89,49 @@ const char* const kKnown[] = {
 }  // namespace
 
 bool parse_live_config(const std::string& text, const std::string& name, LiveConfig* out, std::string* error) {
+  // yaml-cpp (plv/yaml/yaml_file.hpp) into the flat "section.key" -> (text, line) map the checks
+  // below read; an empty file (or comments only) leaves every default.
   std::map<std::string, Entry> m;
-  std::istringstream in(text);
-  std::string raw;
-  std::string section;
-  int line_no = 0;
-  while (std::getline(in, raw)) {
-    ++line_no;
-    std::string line = raw;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    if (trim(line).empty()) continue;
-    const bool indented = line[0] == ' ' || line[0] == '\t';
-    const auto colon = line.find(':');
-    if (colon == std::string::npos) {
-      *error = at(name, line_no, {"expected 'key: value'"});
-      return false;
-    }
-    const std::string key = trim(line.substr(0, colon));
-    std::string value = trim(line.substr(colon + 1));
-    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') && value.back() == value.front()) {
-      value = value.substr(1, value.size() - 2);
-    }
-    if (key.empty()) {
-      *error = at(name, line_no, {"empty key"});
-      return false;
-    }
-    if (!indented) {
-      if (value.empty()) {
-        section = key;
-        continue;
+  YAML::Node root;
+  try {
+    if (!plv::yaml::parse_document(text, name, &root, error)) return false;
+    if (!root.IsNull() && !plv::yaml::check_mapping(root, "", name, error)) return false;
+    for (auto sec = root.begin(); root.IsMap() && sec != root.end(); ++sec) {
+      const std::string section = sec->first.Scalar();
+      const YAML::Node body = sec->second;
+      const int sec_line = plv::yaml::line_of(sec->first);
+      if (!body.IsMap() && !body.IsNull()) {
+        *error = at(name, sec_line, {"top-level '", section, "' must be a section (camera, imu, record, run)"});
+        return false;
       }
-      *error = at(name, line_no, {"top-level '", key, "' must be a section (camera, imu, record, run)"});
-      return false;
+      if (section != "camera" && section != "imu" && section != "record" && section != "run") {
+        *error = at(name, sec_line, {"unknown section '", section, "' (camera, imu, record, run)"});
+        return false;
+      }
+      if (body.IsNull()) continue;  // "record:" with everything commented out
+      if (!plv::yaml::check_mapping(body, section, name, error)) return false;
+      for (auto kv = body.begin(); kv != body.end(); ++kv) {
+        std::string full = section;
+        full += '.';
+        full += kv->first.Scalar();
+        const int key_line = plv::yaml::line_of(kv->first);
+        bool known = false;
+        for (const char* k : kKnown) known = known || full == k;
+        if (!known) {
+          *error = at(name, key_line, {"unknown key '", full, "'"});
+          return false;
+        }
+        const YAML::Node v = kv->second;
+        if (!v.IsScalar() && !v.IsNull()) {
+          *error = at(name, key_line, {full, ": expected a single value, found ", plv::yaml::describe(v)});
+          return false;
+        }
+        m[full] = Entry{v.IsScalar() ? v.Scalar() : std::string(), key_line};
+      }
     }
-    if (section.empty()) {
-      *error = at(name, line_no, {"indented key outside a section"});
-      return false;
-    }
-    std::string full = section;
-    full += '.';
-    full += key;
-    bool known = false;
-    for (const char* k : kKnown) known = known || full == k;
-    if (!known) {
-      *error = at(name, line_no, {"unknown key '", full, "'"});
-      return false;
-    }
-    if (m.count(full) != 0) {
-      *error = at(name, line_no, {"'", full, "' given twice"});
-      return false;
-    }
-    m[full] = Entry{value, line_no};
+  } catch (const std::exception& e) {  // yaml-cpp's accessors; not expected after the checks
+    *error = name + ": YAML reader failed: " + e.what();
+    return false;
   }
 
   LiveConfig c;
@@ -209,14 +194,8 @@ bool parse_live_config(const std::string& text, const std::string& name, LiveCon
 }
 
 bool load_live_config(const std::string& path, LiveConfig* out, std::string* error) {
-  std::ifstream f(path);
-  if (!f) {
-    *error = path + ": cannot open: " + std::strerror(errno);
-    return false;
-  }
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_live_config(ss.str(), path, out, error);
+  std::string text;
+  return plv::yaml::read_text_file(path, &text, error) && parse_live_config(text, path, out, error);
 }
 
 }  // namespace plv::live

@@ -1,7 +1,8 @@
 #pragma once
-// plv_live's configuration file: a small YAML subset (two levels of "key: value", '#' comments,
-// optional quotes). Unknown keys, malformed lines and out-of-range values are errors naming file:line
-// or the key.
+// plv_live's configuration file, read with yaml-cpp (plv/yaml/yaml_file.hpp): sections camera, imu,
+// record, run of "key: value" (quotes, '#' inside values, a UTF-8 BOM are fine). Unknown sections or
+// keys, duplicate keys, lists or mappings where a value belongs, malformed YAML and out-of-range
+// values are errors naming file:line and the key; a directory or unreadable file says so.
 #include <map>
 #include <string>
 

@@ -11,7 +11,7 @@ add_library(plv_drivers_euroc STATIC
 )
 add_library(plv::drivers_euroc ALIAS plv_drivers_euroc)
 target_include_directories(plv_drivers_euroc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(plv_drivers_euroc PUBLIC plv::frontend plv::eval plv::platform)
+target_link_libraries(plv_drivers_euroc PUBLIC plv::frontend plv::eval plv::platform PRIVATE plv::yaml)
 if(NOT CMAKE_CROSSCOMPILING)
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
   target_sources(plv_drivers_euroc PRIVATE src/replay_source.cpp)

@@ -37,8 +37,16 @@ if(_plv_qemu_arch)
   endif()
   target_link_libraries(test_drivers_kernel PRIVATE GTest::gtest GTest::gtest_main)
   target_link_options(test_drivers_kernel PRIVATE -static)
-  # plv_live and plv_can_imu_sender, static, for the end-to-end script (qemu/e2e_live.sh).
+  # plv_live and plv_can_imu_sender, static, for the end-to-end script (qemu/e2e_live.sh). plv_live
+  # reads its config with yaml-cpp, so it needs the static libyaml-cpp.a (cmake/yaml_cpp.cmake): the
+  # host's libyaml-cpp-dev has it; for arm64 Debian ships it only in libyaml-cpp-dev:arm64, which
+  # cannot be installed next to the amd64 one, so the aarch64 guest runs the kernel tests only.
   set(_app ${PROJECT_SOURCE_DIR}/apps)
+  set(_plv_guest_e2e ${PLV_YAML_CPP_STATIC})
+  if(NOT _plv_guest_e2e)
+    message(STATUS "tests/drivers: no static yaml-cpp for ${_plv_qemu_arch}, the QEMU guest skips the plv_live "
+                   "end-to-end script (kernel tests only)")
+  endif()
   # The guest's plv_live is record-only (no OpenCV, no estimator: PLV_LIVE_HAVE_ESTIMATOR is not set).
   add_executable(plv_live_guest ${_app}/live/plv_live.cpp ${_app}/live/live_config.cpp ${_app}/live/asl_recorder.cpp
     ${_app}/live/png_writer.cpp ${_app}/live/live_sources.cpp ${_app}/live/record_only.cpp
@@ -47,7 +55,15 @@ if(_plv_qemu_arch)
     ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp
     ${PROJECT_SOURCE_DIR}/platform/src/clock_sync.cpp ${PROJECT_SOURCE_DIR}/platform/src/fixed_rate_loop.cpp
     ${PROJECT_SOURCE_DIR}/platform/src/wakeup.cpp
-    ${PROJECT_SOURCE_DIR}/platform/src/histogram.cpp)
+    ${PROJECT_SOURCE_DIR}/platform/src/histogram.cpp
+    ${PROJECT_SOURCE_DIR}/core/yaml/src/yaml_file.cpp)
+  target_include_directories(plv_live_guest PRIVATE ${PROJECT_SOURCE_DIR}/core/yaml/include)
+  if(_plv_guest_e2e)
+    target_link_libraries(plv_live_guest PRIVATE plv::yaml_cpp_static)
+  else()
+    # Not part of 'all': without libyaml-cpp.a it cannot link statically.
+    set_target_properties(plv_live_guest PROPERTIES EXCLUDE_FROM_ALL ON)
+  endif()
   add_executable(plv_can_imu_sender_guest ${_app}/can_sender/plv_can_imu_sender.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_sender.cpp)
   foreach(_t plv_live_guest plv_can_imu_sender_guest)
@@ -65,11 +81,15 @@ if(_plv_qemu_arch)
   set_target_properties(plv_live_guest PROPERTIES OUTPUT_NAME plv_live RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
   set_target_properties(plv_can_imu_sender_guest PROPERTIES OUTPUT_NAME plv_can_imu_sender
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
+  if(_plv_guest_e2e)
+    set(_plv_guest_args ${CMAKE_CURRENT_SOURCE_DIR}/qemu/e2e_live.sh
+                        --support $<TARGET_FILE:plv_live_guest> $<TARGET_FILE:plv_can_imu_sender_guest>)
+  else()
+    set(_plv_guest_args "")
+  endif()
   add_test(NAME drivers_qemu_${_plv_qemu_arch}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu/run_qemu.sh ${_plv_qemu_arch}
-                   ${CMAKE_BINARY_DIR}/qemu-${_plv_qemu_arch} $<TARGET_FILE:test_drivers_kernel>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/qemu/e2e_live.sh
-                   --support $<TARGET_FILE:plv_live_guest> $<TARGET_FILE:plv_can_imu_sender_guest>)
+                   ${CMAKE_BINARY_DIR}/qemu-${_plv_qemu_arch} $<TARGET_FILE:test_drivers_kernel> ${_plv_guest_args})
   set_tests_properties(drivers_qemu_${_plv_qemu_arch} PROPERTIES LABELS qemu SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
 

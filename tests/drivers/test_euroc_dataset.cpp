@@ -168,7 +168,7 @@ TEST(EurocYaml, ImuAndBody) {
   std::string bad = kYaml;
   bad.replace(bad.find("2.0000e-3"), 9, "nan");
   EXPECT_FALSE(parse_imu_yaml(bad, "imu.yaml", &c, &err));
-  EXPECT_EQ(err, "imu.yaml:17: 'accelerometer_noise_density' must be a positive number");
+  EXPECT_EQ(err, "imu.yaml:17: 'accelerometer_noise_density' must be a positive number, found 'nan'");
   bad = kYaml;
   bad.replace(bad.find("rate_hz: 200"), 12, "");
   EXPECT_FALSE(parse_imu_yaml(bad, "imu.yaml", &c, &err));
@@ -176,13 +176,14 @@ TEST(EurocYaml, ImuAndBody) {
   bad = kYaml;
   bad.replace(bad.find(" 1.0]"), 5, " 1.0");
   EXPECT_FALSE(parse_imu_yaml(bad, "imu.yaml", &c, &err));
-  EXPECT_EQ(err, "imu.yaml:9: flow list not closed with ']'");
+  // yaml-cpp reads on into the open list and fails where "rate_hz: 200" cannot be an item.
+  EXPECT_EQ(err, "imu.yaml:13: a '[' list is not closed with ']' (end of sequence flow not found) (column 8)");
 
   BodyInfo b;
   ASSERT_TRUE(parse_body_yaml("%YAML:1.0\ncomment: Asctec Firefly MAV\n", "body.yaml", &b, &err)) << err;
   EXPECT_EQ(b.comment, "Asctec Firefly MAV");
   EXPECT_FALSE(parse_body_yaml("comment\n", "body.yaml", &b, &err));
-  EXPECT_EQ(err, "body.yaml:1: expected 'key: value'");
+  EXPECT_EQ(err, "body.yaml:1: the file must be a mapping of 'key: value', found 'comment'");
 }
 
 // Fuzz-style: random byte flips and truncations of valid files.

@@ -79,9 +79,9 @@ TEST(LiveConfig, ErrorsNameFileLineAndKey) {
       {"imu:\n  fd: yes\n", "imu.fd: expected true or false"},
       {"imu:\n  base_id: 0x800\n", "imu.base_id: expected a number"},
       {"width: 5\n", "bad.yaml:1: top-level 'width' must be a section"},
-      {"  width: 5\n", "bad.yaml:1: indented key outside a section"},
-      {"camera:\n  just text\n", "bad.yaml:2: expected 'key: value'"},
-      {"camera:\n  width: 5\n  width: 6\n", "bad.yaml:3: 'camera.width' given twice"},
+      {"  width: 5\n", "bad.yaml:1: top-level 'width' must be a section"},             // YAML: an indented document
+      {"camera:\n  just text\n", "bad.yaml:1: top-level 'camera' must be a section"},  // camera: "just text"
+      {"camera:\n  width: 5\n  width: 6\n", "bad.yaml:3: duplicate key 'camera.width' (first on line 2)"},
       {"run:\n  rate_hz: 0.5\n", "bad.yaml:2: run.rate_hz: expected a number in [1, 2000]"},
   };
   for (const Case& k : cases) {

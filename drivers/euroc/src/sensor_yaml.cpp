@@ -1,124 +1,75 @@
 #include "plv/drivers/euroc/sensor_yaml.hpp"
 
-#include <charconv>
-#include <cmath>
-#include <fstream>
-#include <map>
-#include <sstream>
-#include <vector>
+#include <exception>
+
+#include "plv/yaml/yaml_file.hpp"
 
 namespace plv::drivers::euroc {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
+using plv::yaml::describe;
+using plv::yaml::line_of;
+
+// "<name>:<line>: why", or "<name>: why" without a line (a missing key).
+std::string at(std::string_view name, int line, const std::string& why) {
+  return std::string(name) + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + why;
 }
 
-bool parse_number(std::string_view s, double* v) {
-  s = trim(s);
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), *v);
-  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(*v);
-}
-
-struct Value {
-  int line = 0;
-  std::string text;  ///< scalar, or the inside of a flow list (brackets removed)
-  bool is_list = false;
-};
-
-/// Flat "key" / "parent.key" -> value; false with "<name>:<line>: reason" on malformed input.
-bool tokenize(std::string_view text, std::string_view name, std::map<std::string, Value>* out, std::string* error) {
-  auto fail = [&](int line, const std::string& why) {
-    if (error) *error = std::string(name) + ":" + std::to_string(line) + ": " + why;
+// The root mapping of a parsed file; an empty document is accepted when `empty_ok`.
+bool root_mapping(std::string_view text, std::string_view name, bool empty_ok, YAML::Node* root, std::string* error) {
+  if (!plv::yaml::parse_document(text, name, root, error)) return false;
+  if (root->IsNull()) {
+    if (empty_ok) return true;
+    *error = at(name, 0, "no 'key: value' content (empty file?)");
     return false;
-  };
-  std::string parent;
-  Value* open_list = nullptr;  // a flow list that continues on the next lines
-  int lineno = 0;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    std::string_view raw = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
-    ++lineno;
-    for (char c : raw) {
-      if (c == '\0' || (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r')) {
-        return fail(lineno, "control character in input");
-      }
-    }
-    if (const std::size_t hash = raw.find('#'); hash != std::string_view::npos) raw = raw.substr(0, hash);
-    const std::string_view body = trim(raw);
-    if (body.empty()) continue;
-    if (open_list) {
-      const std::size_t close = body.find(']');
-      open_list->text += " ";
-      open_list->text += std::string(body.substr(0, close));
-      if (close != std::string_view::npos) {
-        if (!trim(body.substr(close + 1)).empty()) return fail(lineno, "text after ']'");
-        open_list = nullptr;
-      }
-      continue;
-    }
-    if (body.front() == '%' || body == "---" || body == "...") continue;
-    const bool indented = raw.front() == ' ' || raw.front() == '\t';
-    const std::size_t colon = body.find(':');
-    if (colon == std::string_view::npos) return fail(lineno, "expected 'key: value'");
-    const std::string key(trim(body.substr(0, colon)));
-    const std::string_view value = trim(body.substr(colon + 1));
-    if (key.empty() || key.find_first_of(" []{},") != std::string::npos) return fail(lineno, "invalid key");
-    if (indented && parent.empty()) return fail(lineno, "indented key '" + key + "' outside a block");
-    if (!indented) parent.clear();
-    std::string full = indented ? parent : key;
-    if (indented) full.append(".").append(key);
-    if (value.empty()) {
-      if (indented) return fail(lineno, "nested block '" + key + "' (only one level is supported)");
-      parent = key;
-      continue;
-    }
-    if (out->count(full)) return fail(lineno, "duplicate key '" + full + "'");
-    Value& v = (*out)[full];
-    v.line = lineno;
-    if (value.front() == '[') {
-      v.is_list = true;
-      const std::size_t close = value.find(']');
-      v.text = std::string(value.substr(1, close == std::string_view::npos ? std::string_view::npos : close - 1));
-      if (close == std::string_view::npos) {
-        open_list = &v;
-      } else if (!trim(value.substr(close + 1)).empty()) {
-        return fail(lineno, "text after ']'");
-      }
-    } else {
-      v.text = std::string(value);
+  }
+  return plv::yaml::check_mapping(*root, "", name, error);
+}
+
+bool read_T_BS(const YAML::Node& tbs, std::string_view name, Eigen::Matrix4d* T_B_S, std::string* error) {
+  if (!plv::yaml::check_mapping(tbs, "T_BS", name, error)) return false;
+  for (const char* rc : {"rows", "cols"}) {
+    const YAML::Node v = tbs[rc];
+    int n = 0;
+    if (v.IsDefined() && (!v.IsScalar() || !plv::yaml::to_int(v.Scalar(), &n) || n != 4)) {
+      *error = at(name, line_of(v), std::string("T_BS.") + rc + ": expected 4, found " + describe(v));
+      return false;
     }
   }
-  if (open_list) return fail(open_list->line, "flow list not closed with ']'");
+  const YAML::Node data = tbs["data"];
+  if (!data.IsDefined()) {
+    *error = at(name, line_of(tbs), "T_BS: missing key 'data' (16 numbers, row-major)");
+    return false;
+  }
+  if (!data.IsSequence() || data.size() != 16) {
+    *error = at(name, line_of(data),
+                "T_BS.data: expected 16 numbers, found " +
+                    (data.IsSequence() ? "a list of " + std::to_string(data.size()) : describe(data)));
+    return false;
+  }
+  Eigen::Matrix4d T;
+  for (std::size_t i = 0; i < 16; ++i) {
+    const YAML::Node item = data[i];
+    double v = 0.0;
+    if (!item.IsScalar() || !plv::yaml::to_finite_double(item.Scalar(), &v)) {
+      *error = at(name, line_of(item),
+                  "T_BS.data: value " + std::to_string(i + 1) + " is not a finite number (" + describe(item) + ")");
+      return false;
+    }
+    T(static_cast<Eigen::Index>(i / 4), static_cast<Eigen::Index>(i % 4)) = v;
+  }
+  // 1e-3 on R^T R - I (Frobenius): the files print rotations to 9+ digits; this admits any honest
+  // rounding and rejects a matrix that is not a rotation. The last row is exact in every ASL file.
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || T.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
+    *error = at(name, line_of(data), "T_BS is not a rigid transform");
+    return false;
+  }
+  *T_B_S = T;
   return true;
 }
 
-bool read_text(const std::string& path, std::string* text, std::string* error) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    if (error) *error = path + ": cannot open";
-    return false;
-  }
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  *text = ss.str();
-  return true;
-}
-
-}  // namespace
-
-bool parse_imu_yaml(std::string_view text, std::string_view name, ImuCalibration* out, std::string* error) {
-  std::map<std::string, Value> kv;
-  if (!tokenize(text, name, &kv, error)) return false;
-  auto fail = [&](int line, const std::string& why) {
-    if (error) *error = std::string(name) + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + why;
-    return false;
-  };
+bool build_imu(const YAML::Node& root, std::string_view name, ImuCalibration* out, std::string* error) {
   ImuCalibration c;
   const struct {
     const char* key;
@@ -129,55 +80,81 @@ bool parse_imu_yaml(std::string_view text, std::string_view name, ImuCalibration
                  {"accelerometer_random_walk", &c.accel_random_walk},
                  {"rate_hz", &c.rate_hz}};
   for (const auto& s : scalars) {
-    const auto it = kv.find(s.key);
-    if (it == kv.end()) return fail(0, std::string("missing key '") + s.key + "'");
-    if (it->second.is_list || !parse_number(it->second.text, s.dst) || !(*s.dst > 0.0)) {
-      return fail(it->second.line, std::string("'") + s.key + "' must be a positive number");
+    const YAML::Node v = root[s.key];
+    if (!v.IsDefined()) {
+      *error = at(name, 0, std::string("missing key '") + s.key + "'");
+      return false;
+    }
+    if (!v.IsScalar() || !plv::yaml::to_finite_double(v.Scalar(), s.dst) || !(*s.dst > 0.0)) {
+      *error = at(name, line_of(v), std::string("'") + s.key + "' must be a positive number, found " + describe(v));
+      return false;
     }
   }
-  if (const auto it = kv.find("T_BS.data"); it != kv.end()) {
-    std::vector<double> vals;
-    std::string_view rest = it->second.text;
-    while (!trim(rest).empty()) {
-      const std::size_t comma = rest.find(',');
-      double v = 0.0;
-      if (!parse_number(rest.substr(0, comma), &v)) return fail(it->second.line, "T_BS.data: not a number");
-      vals.push_back(v);
-      rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
-    }
-    if (vals.size() != 16) return fail(it->second.line, "T_BS.data: expected 16 numbers");
-    for (int r = 0; r < 4; ++r) {
-      for (int col = 0; col < 4; ++col)
-        c.T_B_S(r, col) =
-            vals[static_cast<std::size_t>(4) * static_cast<std::size_t>(r) + static_cast<std::size_t>(col)];
-    }
-    const Eigen::Matrix3d R = c.T_B_S.topLeftCorner<3, 3>();
-    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 ||
-        c.T_B_S.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
-      return fail(it->second.line, "T_BS is not a rigid transform");
-    }
-  }
+  if (const YAML::Node tbs = root["T_BS"]; tbs.IsDefined() && !read_T_BS(tbs, name, &c.T_B_S, error)) return false;
   *out = c;
   return true;
 }
 
+}  // namespace
+
+bool parse_imu_yaml(std::string_view text, std::string_view name, ImuCalibration* out, std::string* error) {
+  std::string err;
+  YAML::Node root;
+  bool ok = false;
+  try {
+    ok = root_mapping(text, name, false, &root, &err) && build_imu(root, name, out, &err);
+  } catch (const std::exception& e) {  // yaml-cpp's accessors; not expected after the checks
+    err = at(name, 0, std::string("YAML reader failed: ") + e.what());
+  }
+  if (!ok && error) *error = err;
+  return ok;
+}
+
 bool load_imu_yaml(const std::string& path, ImuCalibration* out, std::string* error) {
-  std::string text;
-  return read_text(path, &text, error) && parse_imu_yaml(text, path, out, error);
+  std::string text, err;
+  if (!plv::yaml::read_text_file(path, &text, &err)) {
+    if (error) *error = err;
+    return false;
+  }
+  return parse_imu_yaml(text, path, out, error);
 }
 
 bool parse_body_yaml(std::string_view text, std::string_view name, BodyInfo* out, std::string* error) {
-  std::map<std::string, Value> kv;
-  if (!tokenize(text, name, &kv, error)) return false;
+  std::string err;
+  YAML::Node root;
   BodyInfo b;
-  if (const auto it = kv.find("comment"); it != kv.end()) b.comment = it->second.text;
+  bool ok = false;
+  try {
+    ok = root_mapping(text, name, true, &root, &err);
+    if (ok && root.IsMap()) {
+      if (const YAML::Node c = root["comment"]; c.IsDefined()) {
+        if (c.IsScalar()) {
+          b.comment = c.Scalar();
+        } else if (!c.IsNull()) {
+          err = at(name, line_of(c), "'comment' must be text, found " + describe(c));
+          ok = false;
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    err = at(name, 0, std::string("YAML reader failed: ") + e.what());
+    ok = false;
+  }
+  if (!ok) {
+    if (error) *error = err;
+    return false;
+  }
   *out = b;
   return true;
 }
 
 bool load_body_yaml(const std::string& path, BodyInfo* out, std::string* error) {
-  std::string text;
-  return read_text(path, &text, error) && parse_body_yaml(text, path, out, error);
+  std::string text, err;
+  if (!plv::yaml::read_text_file(path, &text, &err)) {
+    if (error) *error = err;
+    return false;
+  }
+  return parse_body_yaml(text, path, out, error);
 }
 
 }  // namespace plv::drivers::euroc

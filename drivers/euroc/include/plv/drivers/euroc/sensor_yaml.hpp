@@ -2,9 +2,12 @@
 // The IMU's and the body's YAML files of an ASL folder (imu0/sensor.yaml, body.yaml). The camera's
 // sensor.yaml is read by plv::frontend::load_camera_yaml (intrinsics, distortion, T_BS).
 //
-// Accepted subset (what the EuRoC / Kalibr files use): an optional "%YAML:1.0" directive, '#' comments,
-// top-level "key: scalar", and one block mapping "T_BS:" whose "data: [16 numbers]" flow list may span
-// lines. Every error is "<name>:<line>: <reason>"; no input makes the parser crash or throw.
+// Parsed with yaml-cpp (plv/yaml/yaml_file.hpp: OpenCV's "%YAML:1.0" line, a UTF-8 BOM, quotes, '#'
+// inside values, one document, no control characters, no duplicate keys). imu0: the four noise
+// figures and rate_hz must be positive finite numbers; T_BS (optional) a mapping with rows/cols 4 if
+// given and data 16 finite numbers forming a rigid transform. body: an optional text 'comment'.
+// Other keys are ignored. Every error is "<name>:<line>: <reason>" ("<name>: <reason>" for a missing
+// key); no input makes the parser crash or throw.
 #include <Eigen/Core>
 #include <string>
 #include <string_view>
