@@ -4,11 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "common/temp_dir.hpp"
 #include "plv/frontend/camera_yaml.hpp"
 
 namespace {
@@ -138,7 +142,21 @@ TEST(CameraYaml, ErrorsNameFileLineAndReason) {
       {"no colon", "rate_hz: 20", "rate_hz 20", "17", "a missing ':'"},
       {"tab indentation", "  cols: 4", "\tcols: 4", "8", "tab in indentation"},
       {"nested list", "[752, 480]", "[[752, 480]]", "17", "'resolution' must be [width, height], found a list"},
-      {"control character", "rate_hz: 20", "rate_hz: 2\x01", "16", "control character"},
+      {"control character", "rate_hz: 20", "rate_hz: 2\x01", "16", "control character 0x01"},
+      {"text for a list", "[458.654, 457.296, 367.215, 248.375]", "fast", "19",
+       "'intrinsics' must be a [list] of 4 numbers, found 'fast'"},
+      {"five distortion coefficients", "1.76187114e-05]", "1.76187114e-05, 0.1]", "21", "must have 4 values, has 5"},
+      {"YAML infinity", "457.296", ".inf", "19", "value 2 ('.inf') is not a finite number"},
+      {"nan", "457.296", "nan", "19", "value 2 ('nan') is not a finite number"},
+      {"list in a list", "457.296", "[1]", "19", "value 2 (a list) is not a finite number"},
+      {"item on its own line", "0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, x, 1.0]", "13", "'T_BS.data' value 15 ('x')"},
+      {"duplicate nested key", "  rows: 4", "  rows: 4\n  rows: 4", "10",
+       "duplicate key 'T_BS.rows' (first on line 9)"},
+      {"T_BS not a mapping", "T_BS:", "T_BS: 5\nT_BS_old:", "7", "'T_BS' must be a mapping of 'key: value', found '5'"},
+      {"second document", "rate_hz: 20", "---\nrate_hz: 20", "16", "more YAML after the document"},
+      {"mapping in a list", "[752, 480]", "[752, {a: 1}]", "17", "found ['752', a mapping]"},
+      {"quoted '#' kept", "radial-tangential", "'radial-tangential # x'", "20",
+       "distortion_model 'radial-tangential # x' is not supported"},
   };
   for (const BadCase& bc : cases) {
     std::string s = kEuroc;
@@ -152,6 +170,89 @@ TEST(CameraYaml, ErrorsNameFileLineAndReason) {
     EXPECT_EQ(err.rfind(std::string("cam.yaml:") + bc.line + ":", 0), 0u) << bc.what << ": " << err;
     EXPECT_NE(err.find(bc.reason), std::string::npos) << bc.what << ": " << err;
     EXPECT_EQ(c.width, 17) << bc.what << ": output must be untouched on failure";
+  }
+}
+
+TEST(CameraYaml, ByteOrderMarkQuotesAndHashes) {
+  CameraModel c;
+  std::string err;
+  ASSERT_TRUE(parse_camera_yaml(std::string("\xEF\xBB\xBF") + kEuroc, "bom.yaml", &c, &err)) << err;
+  expect_euroc_values(c);
+  std::string s = kEuroc;
+  s.replace(s.find("camera_model: pinhole"), 21, "camera_model: \"pinhole\" # the only model, #1");
+  s.replace(s.find("radial-tangential"), 17, "'radial-tangential'");
+  ASSERT_TRUE(parse_camera_yaml(s, "quoted.yaml", &c, &err)) << err;
+  expect_euroc_values(c);
+}
+
+TEST(CameraYaml, DirectoryAndUnreadableFilesAreNamedAsSuch) {
+  const plv::test::TempDir tmp;
+  CameraModel c;
+  std::string err;
+  EXPECT_FALSE(plv::frontend::load_camera_yaml(tmp.path(), &c, &err));
+  EXPECT_EQ(err, tmp.path() + ": is a directory, not a YAML file");
+  EXPECT_FALSE(plv::frontend::load_camera_yaml(tmp.file("none.yaml"), &c, &err));
+  EXPECT_EQ(err, tmp.file("none.yaml") + ": cannot open: No such file or directory");
+#ifndef PLV_UNDER_EMULATOR
+  // Opens, but reading at offset 0 fails (EIO: address 0 is not mapped).
+  EXPECT_FALSE(plv::frontend::load_camera_yaml("/proc/self/mem", &c, &err));
+  EXPECT_EQ(err.rfind("/proc/self/mem: cannot read: ", 0), 0u) << err;
+#endif
+}
+
+TEST(CameraYaml, EmptyOrNonMappingTextsAreErrors) {
+  const std::string deep(5000, '[');
+  for (const std::string& s : {std::string(), std::string("# only a comment\n"), std::string(","),
+                               std::string("- a\n,"), std::string("just text"), std::string("[1, 2]"), deep}) {
+    CameraModel c;
+    std::string err;
+    EXPECT_FALSE(parse_camera_yaml(s, "odd.yaml", &c, &err)) << s.substr(0, 20);
+    EXPECT_EQ(err.rfind("odd.yaml:", 0), 0u) << err;
+  }
+}
+
+// The values are the doubles nearest to the file's decimal digits, bit for bit (what the earlier
+// hand-written reader gave: std::from_chars): read here from the raw text, independently of YAML.
+std::vector<double> numbers_after(const std::string& text, const std::string& key) {
+  std::vector<double> v;
+  std::size_t at = text.find(key + ":");
+  if (at == std::string::npos) return v;
+  at = text.find('[', at);
+  const std::size_t end = text.find(']', at);
+  std::string inner = text.substr(at + 1, end - at - 1);
+  for (char& ch : inner) {
+    if (ch == ',' || ch == '\n' || ch == '\r') ch = ' ';
+  }
+  std::istringstream in(inner);
+  std::string tok;
+  while (in >> tok) v.push_back(std::strtod(tok.c_str(), nullptr));
+  return v;
+}
+
+TEST(CameraYaml, DatasetValuesAreTheFileDigitsBitForBit) {
+  for (const char* clip : {"MH_05_difficult_clip", "V1_01_easy_clip"}) {
+    const std::string path = std::string(PLV_EUROC_DIR) + "/" + clip + "/mav0/cam0/sensor.yaml";
+    std::ifstream f(path, std::ios::binary);
+    if (!f) GTEST_SKIP() << "EuRoC data not found at " << path << " (../shared absent)";
+    std::stringstream ss;
+    ss << f.rdbuf();
+    CameraModel c;
+    std::string err;
+    ASSERT_TRUE(plv::frontend::load_camera_yaml(path, &c, &err)) << err;
+    const std::vector<double> k = numbers_after(ss.str(), "intrinsics");
+    const std::vector<double> d = numbers_after(ss.str(), "distortion_coefficients");
+    const std::vector<double> t = numbers_after(ss.str(), "data");
+    ASSERT_EQ(k.size(), 4u);
+    ASSERT_EQ(d.size(), 4u);
+    ASSERT_EQ(t.size(), 16u);
+    EXPECT_EQ(c.fx, k[0]);
+    EXPECT_EQ(c.fy, k[1]);
+    EXPECT_EQ(c.cx, k[2]);
+    EXPECT_EQ(c.cy, k[3]);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(c.coeffs[i], d[static_cast<std::size_t>(i)]) << i;
+    EXPECT_EQ(c.p_C_in_I.x(), t[3]);
+    EXPECT_EQ(c.p_C_in_I.y(), t[7]);
+    EXPECT_EQ(c.p_C_in_I.z(), t[11]);
   }
 }
 
