@@ -3,9 +3,12 @@
 // never crashes a parser and never lets a non-finite value through.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "common/temp_dir.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
@@ -186,6 +189,115 @@ TEST(EurocYaml, ImuAndBody) {
   EXPECT_EQ(err, "body.yaml:1: the file must be a mapping of 'key: value', found 'comment'");
 }
 
+const char* kImuYaml =
+    "%YAML:1.0\n#c\nsensor_type: imu\ncomment: VI-Sensor IMU (ADIS16448)\n\nT_BS:\n  cols: 4\n  rows: 4\n"
+    "  data: [1.0, 0.0, 0.0, 0.5,\n         0.0, 1.0, 0.0, 0.0,\n         0.0, 0.0, 1.0, 0.0,\n"
+    "         0.0, 0.0, 0.0, 1.0]\nrate_hz: 200\n\n"
+    "gyroscope_noise_density: 1.6968e-04     # [ rad / s / sqrt(Hz) ]\ngyroscope_random_walk: 1.9393e-05\n"
+    "accelerometer_noise_density: 2.0000e-3\naccelerometer_random_walk: 3.0000e-3\n";
+
+TEST(EurocYaml, ImuErrorsNameLineAndWhatWasFound) {
+  struct Case {
+    const char* from;
+    const char* to;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"rate_hz: 200", "rate_hz: fast", "imu.yaml:13: 'rate_hz' must be a positive number, found 'fast'"},
+      {"rate_hz: 200", "rate_hz: [200]", "imu.yaml:13: 'rate_hz' must be a positive number, found a list"},
+      {"rate_hz: 200", "rate_hz: -200", "imu.yaml:13: 'rate_hz' must be a positive number, found '-200'"},
+      {"rate_hz: 200", "rate_hz: .inf", "imu.yaml:13: 'rate_hz' must be a positive number, found '.inf'"},
+      {"rate_hz: 200", "rate_hz:", "imu.yaml:13: 'rate_hz' must be a positive number, found an empty value"},
+      {"rate_hz: 200", "rate_hz: 200\nrate_hz: 100", "imu.yaml:14: duplicate key 'rate_hz' (first on line 13)"},
+      {" 1.0]", " 1.0, 0.0]", "imu.yaml:9: T_BS.data: expected 16 numbers, found a list of 17"},
+      {" 1.0]", "]", "imu.yaml:9: T_BS.data: expected 16 numbers, found a list of 15"},
+      {"0.0, 0.0, 1.0, 0.0,", "0.0, 0.0, nan, 0.0,", "imu.yaml:11: T_BS.data: value 11 is not a finite number ('nan')"},
+      {"  rows: 4", "  rows: 3", "imu.yaml:8: T_BS.rows: expected 4, found '3'"},
+      {"  rows: 4", "  rows:", "imu.yaml:8: T_BS.rows: expected 4, found an empty value"},
+      {"  cols: 4", "  cols: 4\n  cols: 4", "imu.yaml:8: duplicate key 'T_BS.cols' (first on line 7)"},
+      {"1.0, 0.0, 0.0, 0.5,", "2.0, 0.0, 0.0, 0.5,", "imu.yaml:9: T_BS is not a rigid transform"},
+      {"rate_hz: 200", "rate_hz: 2\x01", "imu.yaml:13: control character 0x01"},
+      {"rate_hz: 200", "---\nrate_hz: 200", "imu.yaml:13: more YAML after the document"},
+  };
+  for (const Case& k : cases) {
+    std::string s = kImuYaml;
+    ASSERT_NE(s.find(k.from), std::string::npos) << k.from;
+    s.replace(s.find(k.from), std::strlen(k.from), k.to);
+    ImuCalibration c;
+    c.rate_hz = -1.0;
+    std::string err;
+    EXPECT_FALSE(parse_imu_yaml(s, "imu.yaml", &c, &err)) << k.to;
+    EXPECT_EQ(err.rfind(k.expect, 0), 0u) << "got: " << err << "\nexpected: " << k.expect;
+    EXPECT_EQ(c.rate_hz, -1.0) << "output must be untouched on failure";
+  }
+}
+
+TEST(EurocYaml, ByteOrderMarkQuotesDirectoriesAndEmptyFiles) {
+  ImuCalibration c;
+  std::string err;
+  ASSERT_TRUE(parse_imu_yaml(std::string("\xEF\xBB\xBF") + kImuYaml, "bom.yaml", &c, &err)) << err;
+  EXPECT_DOUBLE_EQ(c.T_B_S(0, 3), 0.5);
+  BodyInfo b;
+  ASSERT_TRUE(
+      parse_body_yaml("\xEF\xBB\xBF"
+                      "comment: \"rig #2: left camera\"  # the '#' inside quotes stays\n",
+                      "b.yaml", &b, &err))
+      << err;
+  EXPECT_EQ(b.comment, "rig #2: left camera");
+  ASSERT_TRUE(parse_body_yaml("", "empty.yaml", &b, &err)) << err;  // EuRoC's body.yaml is optional text
+  EXPECT_EQ(b.comment, "");
+  EXPECT_FALSE(parse_body_yaml("comment: [a, b]\n", "b.yaml", &b, &err));
+  EXPECT_EQ(err, "b.yaml:1: 'comment' must be text, found a list");
+  EXPECT_FALSE(parse_imu_yaml("", "imu.yaml", &c, &err));
+  EXPECT_EQ(err, "imu.yaml: no 'key: value' content (empty file?)");
+  EXPECT_FALSE(parse_imu_yaml(",", "imu.yaml", &c, &err));  // yaml-cpp's LoadAll would never return
+  EXPECT_EQ(err.rfind("imu.yaml:1: ", 0), 0u) << err;
+
+  const plv::test::TempDir tmp;
+  EXPECT_FALSE(load_imu_yaml(tmp.path(), &c, &err));
+  EXPECT_EQ(err, tmp.path() + ": is a directory, not a YAML file");
+  EXPECT_FALSE(load_body_yaml(tmp.path(), &b, &err));
+  EXPECT_EQ(err, tmp.path() + ": is a directory, not a YAML file");
+  EXPECT_FALSE(load_imu_yaml(tmp.file("none.yaml"), &c, &err));
+  EXPECT_EQ(err, tmp.file("none.yaml") + ": cannot open: No such file or directory");
+  // A sequence folder whose imu0/sensor.yaml is a directory says so (not "missing key").
+  std::filesystem::create_directories(tmp.file("mav0/imu0/sensor.yaml"));
+  write_file(
+      tmp, "mav0/cam0/sensor.yaml",
+      "resolution: [32, 24]\nintrinsics: [30.0, 30.0, 16.0, 12.0]\ndistortion_model: radtan\n"
+      "distortion_coefficients: [0, 0, 0, 0]\nT_BS:\n  data: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n");
+  EurocSequence seq;
+  EXPECT_FALSE(seq.load(tmp.file("mav0"), &err));
+  EXPECT_NE(err.find("imu0/sensor.yaml: is a directory"), std::string::npos) << err;
+}
+
+// The shared clips' imu0 values are the doubles nearest to the file's digits, bit for bit (what the
+// earlier hand-written reader gave: std::from_chars), read here from the raw text.
+TEST(EurocYaml, DatasetImuValuesAreTheFileDigitsBitForBit) {
+  for (const char* clip : {"MH_05_difficult_clip", "V1_01_easy_clip"}) {
+    const std::string path = std::string(PLV_EUROC_DIR) + "/" + clip + "/mav0/imu0/sensor.yaml";
+    std::ifstream f(path, std::ios::binary);
+    if (!f) GTEST_SKIP() << "EuRoC data not found at " << path << " (../shared absent)";
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string text = ss.str();
+    const auto value_of = [&](const std::string& key) {
+      const std::size_t at = text.find("\n" + key + ":");
+      EXPECT_NE(at, std::string::npos) << key;
+      return at == std::string::npos ? 0.0 : std::strtod(text.c_str() + at + key.size() + 2, nullptr);
+    };
+    ImuCalibration c;
+    std::string err;
+    ASSERT_TRUE(load_imu_yaml(path, &c, &err)) << err;
+    EXPECT_EQ(c.gyro_noise_density, value_of("gyroscope_noise_density"));
+    EXPECT_EQ(c.gyro_random_walk, value_of("gyroscope_random_walk"));
+    EXPECT_EQ(c.accel_noise_density, value_of("accelerometer_noise_density"));
+    EXPECT_EQ(c.accel_random_walk, value_of("accelerometer_random_walk"));
+    EXPECT_EQ(c.rate_hz, value_of("rate_hz"));
+    EXPECT_EQ(c.T_B_S, Eigen::Matrix4d::Identity());
+  }
+}
+
 // Fuzz-style: random byte flips and truncations of valid files.
 template <typename Parse>
 int fuzz(const std::string& good, std::uint64_t seed, Parse&& parse) {
@@ -263,6 +375,19 @@ TEST(EurocFuzz, ImuYamlNeverCrashes) {
     return ok;
   });
   EXPECT_GT(failures, 100);
+  fuzz(kImuYaml, 10, [&](const std::string& s) {
+    ImuCalibration c;
+    BodyInfo b;
+    std::string err;
+    const bool ok = parse_imu_yaml(s, "g.yaml", &c, &err);
+    if (!ok) {
+      EXPECT_EQ(err.rfind("g.yaml", 0), 0u) << err;
+    }
+    if (!parse_body_yaml(s, "b.yaml", &b, &err)) {
+      EXPECT_EQ(err.rfind("b.yaml", 0), 0u) << err;
+    }
+    return ok;
+  });
 }
 
 }  // namespace

@@ -145,6 +145,8 @@ TEST(CameraYaml, ErrorsNameFileLineAndReason) {
       {"control character", "rate_hz: 20", "rate_hz: 2\x01", "16", "control character 0x01"},
       {"text for a list", "[458.654, 457.296, 367.215, 248.375]", "fast", "19",
        "'intrinsics' must be a [list] of 4 numbers, found 'fast'"},
+      {"empty value", "[458.654, 457.296, 367.215, 248.375]", "", "19",
+       "'intrinsics' must be a [list] of 4 numbers, found an empty value"},
       {"five distortion coefficients", "1.76187114e-05]", "1.76187114e-05, 0.1]", "21", "must have 4 values, has 5"},
       {"YAML infinity", "457.296", ".inf", "19", "value 2 ('.inf') is not a finite number"},
       {"nan", "457.296", "nan", "19", "value 2 ('nan') is not a finite number"},

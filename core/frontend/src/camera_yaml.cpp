@@ -10,6 +10,7 @@ namespace {
 
 using plv::yaml::describe;
 using plv::yaml::line_of;
+using plv::yaml::line_of_value;
 
 struct Failure {
   int line = 0;  ///< 1-based; 0: no line (a missing key), printed as "EOF"
@@ -21,6 +22,7 @@ class Reader {
   explicit Reader(const YAML::Node& map) : map_(map) {}
 
   YAML::Node get(const std::string& key) const { return map_[key]; }
+  int line(const std::string& key) const { return line_of_value(map_, key); }
 
   // A list of exactly n finite numbers; `path` names the key in messages ("intrinsics", "T_BS.data").
   bool numbers(const std::string& key, const std::string& path, std::size_t n, double* out, Failure* fail) const {
@@ -30,7 +32,7 @@ class Reader {
       return false;
     }
     if (!v.IsSequence()) {
-      *fail = {line_of(v),
+      *fail = {line_of_value(map_, key),
                "'" + path + "' must be a [list] of " + std::to_string(n) + " numbers, found " + describe(v)};
       return false;
     }
@@ -57,7 +59,7 @@ class Reader {
       return false;
     }
     if (!v.IsScalar()) {
-      *fail = {line_of(v), "'" + key + "' must be a single value, found " + describe(v)};
+      *fail = {line_of_value(map_, key), "'" + key + "' must be a single value, found " + describe(v)};
       return false;
     }
     *out = v.Scalar();
@@ -75,7 +77,7 @@ bool read_resolution(const Reader& rd, CameraModel* cam, Failure* fail) {
     return false;
   }
   if (!e.IsSequence() || e.size() != 2) {
-    *fail = {line_of(e), "'resolution' must be [width, height], found " + describe(e)};
+    *fail = {rd.line("resolution"), "'resolution' must be [width, height], found " + describe(e)};
     return false;
   }
   const YAML::Node w = e[0], h = e[1];
@@ -91,8 +93,8 @@ bool read_resolution(const Reader& rd, CameraModel* cam, Failure* fail) {
 
 bool read_T_BS(const Reader& rd, std::string_view name, CameraModel* cam, Failure* fail) {
   const YAML::Node tbs = rd.get("T_BS");
-  if (!tbs.IsDefined() || (tbs.IsMap() && !tbs["data"].IsDefined())) {
-    *fail = {line_of(tbs), "missing key 'T_BS' with 'data'"};
+  if (!tbs.IsDefined() || tbs.IsNull() || (tbs.IsMap() && !tbs["data"].IsDefined())) {
+    *fail = {rd.line("T_BS"), "missing key 'T_BS' with 'data'"};
     return false;
   }
   std::string err;
@@ -106,7 +108,7 @@ bool read_T_BS(const Reader& rd, std::string_view name, CameraModel* cam, Failur
     if (!v.IsDefined()) continue;
     int n = 0;
     if (!v.IsScalar() || !plv::yaml::to_int(v.Scalar(), &n) || n != 4) {
-      *fail = {line_of(v), std::string("'T_BS.") + rc + "' must be 4, found " + describe(v)};
+      *fail = {line_of_value(tbs, rc), std::string("'T_BS.") + rc + "' must be 4, found " + describe(v)};
       return false;
     }
   }
@@ -151,14 +153,14 @@ bool build(const YAML::Node& root, std::string_view name, CameraModel* cam, Fail
     std::string model;
     if (!rd.scalar("camera_model", &model, fail)) return false;
     if (model != "pinhole") {
-      *fail = {line_of(rd.get("camera_model")), "camera_model '" + model + "' is not supported (only pinhole)"};
+      *fail = {rd.line("camera_model"), "camera_model '" + model + "' is not supported (only pinhole)"};
       return false;
     }
   }
   double k[4];
   if (!rd.numbers("intrinsics", "intrinsics", 4, k, fail)) return false;
   if (!(k[0] > 0.0 && k[1] > 0.0)) {
-    *fail = {line_of(rd.get("intrinsics")), "focal lengths fu, fv must be positive"};
+    *fail = {rd.line("intrinsics"), "focal lengths fu, fv must be positive"};
     return false;
   }
   cam->fx = k[0];
@@ -172,7 +174,7 @@ bool build(const YAML::Node& root, std::string_view name, CameraModel* cam, Fail
   } else if (dm == "equidistant") {
     cam->distortion = Distortion::kEquidistant;
   } else {
-    *fail = {line_of(rd.get("distortion_model")),
+    *fail = {rd.line("distortion_model"),
              "distortion_model '" + dm + "' is not supported (radial-tangential or equidistant)"};
     return false;
   }

@@ -173,6 +173,20 @@ int line_of(const YAML::Node& node) {
   }
 }
 
+int line_of_value(const YAML::Node& map, const std::string& key) {
+  try {
+    if (!map.IsMap()) return 0;
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      if (it->first.IsScalar() && it->first.Scalar() == key) {
+        return it->second.IsNull() ? line_of(it->first) : line_of(it->second);
+      }
+    }
+    return 0;
+  } catch (const YAML::Exception&) {
+    return 0;
+  }
+}
+
 std::string describe(const YAML::Node& node) {
   try {
     switch (node.Type()) {

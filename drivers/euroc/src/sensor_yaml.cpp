@@ -32,7 +32,8 @@ bool read_T_BS(const YAML::Node& tbs, std::string_view name, Eigen::Matrix4d* T_
     const YAML::Node v = tbs[rc];
     int n = 0;
     if (v.IsDefined() && (!v.IsScalar() || !plv::yaml::to_int(v.Scalar(), &n) || n != 4)) {
-      *error = at(name, line_of(v), std::string("T_BS.") + rc + ": expected 4, found " + describe(v));
+      *error =
+          at(name, plv::yaml::line_of_value(tbs, rc), std::string("T_BS.") + rc + ": expected 4, found " + describe(v));
       return false;
     }
   }
@@ -42,7 +43,7 @@ bool read_T_BS(const YAML::Node& tbs, std::string_view name, Eigen::Matrix4d* T_
     return false;
   }
   if (!data.IsSequence() || data.size() != 16) {
-    *error = at(name, line_of(data),
+    *error = at(name, plv::yaml::line_of_value(tbs, "data"),
                 "T_BS.data: expected 16 numbers, found " +
                     (data.IsSequence() ? "a list of " + std::to_string(data.size()) : describe(data)));
     return false;
@@ -86,11 +87,18 @@ bool build_imu(const YAML::Node& root, std::string_view name, ImuCalibration* ou
       return false;
     }
     if (!v.IsScalar() || !plv::yaml::to_finite_double(v.Scalar(), s.dst) || !(*s.dst > 0.0)) {
-      *error = at(name, line_of(v), std::string("'") + s.key + "' must be a positive number, found " + describe(v));
+      *error = at(name, plv::yaml::line_of_value(root, s.key),
+                  std::string("'") + s.key + "' must be a positive number, found " + describe(v));
       return false;
     }
   }
-  if (const YAML::Node tbs = root["T_BS"]; tbs.IsDefined() && !read_T_BS(tbs, name, &c.T_B_S, error)) return false;
+  if (const YAML::Node tbs = root["T_BS"]; tbs.IsDefined()) {
+    if (tbs.IsNull()) {
+      *error = at(name, plv::yaml::line_of_value(root, "T_BS"), "T_BS: missing key 'data' (16 numbers, row-major)");
+      return false;
+    }
+    if (!read_T_BS(tbs, name, &c.T_B_S, error)) return false;
+  }
   *out = c;
   return true;
 }
@@ -131,7 +139,7 @@ bool parse_body_yaml(std::string_view text, std::string_view name, BodyInfo* out
         if (c.IsScalar()) {
           b.comment = c.Scalar();
         } else if (!c.IsNull()) {
-          err = at(name, line_of(c), "'comment' must be text, found " + describe(c));
+          err = at(name, plv::yaml::line_of_value(root, "comment"), "'comment' must be text, found " + describe(c));
           ok = false;
         }
       }

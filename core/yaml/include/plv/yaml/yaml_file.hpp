@@ -32,6 +32,11 @@ bool parse_document(std::string_view text, std::string_view name, YAML::Node* ro
 /// 1-based line of a node in its text; 0 when it has none (an undefined node).
 int line_of(const YAML::Node& node);
 
+/// Line of map[key] for messages about that value: the value's own line, or the key's when the
+/// value is empty ("key:" with nothing after it: yaml-cpp marks such a null at the next token).
+/// 0 when the key is absent.
+int line_of_value(const YAML::Node& map, const std::string& key);
+
 /// What a node is, for "expected X, found Y" messages: "nothing", "an empty value", "a list",
 /// "a mapping", or the scalar in quotes (cut to 40 characters).
 std::string describe(const YAML::Node& node);
