@@ -114,6 +114,80 @@ TEST(LiveConfig, FuzzedInputNeverCrashes) {
   EXPECT_LT(accepted, 3000);
 }
 
+TEST(LiveConfig, YamlDetailsANewUserMeets) {
+  LiveConfig c;
+  std::string err;
+  // A UTF-8 byte-order mark (editors on some systems write one) is not part of the first key.
+  ASSERT_TRUE(parse_live_config(std::string("\xEF\xBB\xBF") + kGood, "bom.yaml", &c, &err)) << err;
+  EXPECT_EQ(c.camera.device, "/dev/video2");
+  // '#' starts a comment only after a space; inside quotes it is text.
+  ASSERT_TRUE(
+      parse_live_config("camera:\n  device: /dev/v4l/by-id/cam#1   # comment\n"
+                        "  calibration: \"/data/rig #2/cam0.yaml\"\nrecord:\n  path: 'run # 3'\n",
+                        "hash.yaml", &c, &err))
+      << err;
+  EXPECT_EQ(c.camera.device, "/dev/v4l/by-id/cam#1");
+  EXPECT_EQ(c.camera_calibration, "/data/rig #2/cam0.yaml");
+  EXPECT_EQ(c.record_path, "run # 3");
+  // Empty text and an empty section keep the defaults.
+  LiveConfig d;
+  ASSERT_TRUE(parse_live_config("# nothing yet\nrecord:\n", "empty.yaml", &d, &err)) << err;
+  EXPECT_EQ(d.out_dir, "plv_live_out");
+  EXPECT_TRUE(d.record_path.empty());
+
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"camera:\n  width: [752, 480]\n", "bad.yaml:2: camera.width: expected a single value, found a list"},
+      {"camera:\n  width: \"wide\"\n", "bad.yaml:2: camera.width: expected a number in [1, 16384], got 'wide'"},
+      {"camera:\n  width:\n", "bad.yaml:2: camera.width: expected a number in [1, 16384], got ''"},
+      {"run:\n  duration_s: .nan\n", "bad.yaml:2: run.duration_s: expected a number"},
+      {"run:\n  duration_s: inf\n", "bad.yaml:2: run.duration_s: expected a number"},
+      {"cam:\n  width: 5\n", "bad.yaml:1: unknown section 'cam' (camera, imu, record, run)"},
+      {"camera:\n  width: 5\ncamera:\n  height: 4\n", "bad.yaml:3: duplicate key 'camera' (first on line 1)"},
+      {"camera:\n  device: [/dev/video0\n", "bad.yaml:3: a '[' list is not closed with ']'"},
+      {"camera:\n  device: x\x01\n", "bad.yaml:2: control character 0x01"},
+      {"camera:\n  width: 5\n---\nrun:\n  rate_hz: 2\n", "bad.yaml:3: more YAML after the document"},
+      {",", "bad.yaml:1: more YAML after the document"},
+      {"- camera\n", "bad.yaml:1: the file must be a mapping of 'key: value', found a list"},
+  };
+  for (const Case& k : cases) {
+    LiveConfig e;
+    EXPECT_FALSE(parse_live_config(k.text, "bad.yaml", &e, &err)) << k.text;
+    EXPECT_EQ(err.rfind(k.expect, 0), 0U) << "got: " << err << "\nexpected: " << k.expect;
+  }
+
+  const plv::test::TempDir tmp;
+  EXPECT_FALSE(load_live_config(tmp.path(), &c, &err));
+  EXPECT_EQ(err, tmp.path() + ": is a directory, not a YAML file");
+}
+
+TEST(LiveConfig, TruncatedOrByteFlippedFilesGiveCleanErrors) {
+  std::mt19937 rng(11);
+  const std::string good = kGood;
+  int accepted = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string t = good;
+    if (i % 2 == 0) {
+      t.resize(rng() % (good.size() + 1));  // truncation
+    } else {
+      for (int k = 0; k < 3; ++k) t[rng() % t.size()] = static_cast<char>(rng() % 256);  // byte flips
+    }
+    LiveConfig c;
+    std::string err;
+    if (parse_live_config(t, "cut.yaml", &c, &err)) {
+      ++accepted;
+    } else {
+      EXPECT_EQ(err.rfind("cut.yaml", 0), 0U) << err;
+    }
+  }
+  // Truncations at a line end (or in a comment) are valid configs with defaults for the rest.
+  EXPECT_GT(accepted, 0);
+  EXPECT_LT(accepted, 3000);
+}
+
 bool fake_png(const std::string& path, const std::uint8_t* grey, std::uint32_t w, std::uint32_t h, std::string* error) {
   std::ofstream f(path, std::ios::binary);
   f.write(reinterpret_cast<const char*>(grey), static_cast<std::streamsize>(w) * h);
@@ -202,6 +276,21 @@ TEST(LiveConfig, TheExampleFileParses) {
   EXPECT_FALSE(c.camera_calibration.empty());
   EXPECT_FALSE(c.imu_calibration.empty());
   EXPECT_EQ(c.variant, "plv-iekf");
+  // The file's values (what the earlier hand-written reader gave, compared field by field when the
+  // reader moved to yaml-cpp).
+  EXPECT_EQ(c.camera.device, "/dev/video0");
+  EXPECT_EQ(c.camera.width, 752U);
+  EXPECT_EQ(c.camera.height, 480U);
+  EXPECT_EQ(c.camera.exposure_ns, 5'000'000);
+  EXPECT_EQ(c.camera.n_formats, 3U);  // format: auto
+  EXPECT_EQ(c.can.interface, "can0");
+  EXPECT_FALSE(c.can.fd);
+  EXPECT_EQ(c.can.base_id, 0x100U);
+  EXPECT_EQ(c.camera_calibration, "../shared/data/euroc/V1_01_easy_clip/mav0/cam0/sensor.yaml");
+  EXPECT_TRUE(c.record_path.empty());
+  EXPECT_EQ(c.duration_s, 10.0);
+  EXPECT_EQ(c.rate_hz, 200.0);
+  EXPECT_EQ(c.out_dir, "plv_live_out");
 }
 
 }  // namespace
