@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/temp_dir.hpp"
 #include "live_vio.hpp"
 #include "plv/drivers/euroc/replay_source.hpp"
 #include "plv/eval/tum_io.hpp"
@@ -58,21 +59,6 @@ bool load(const char* name, EurocSequence* seq) {
   EXPECT_TRUE(seq->load(clip(name), &err)) << err;
   return true;
 }
-
-std::string scratch_dir(const char* tag) {
-  const fs::path p = fs::temp_directory_path() / ("plv_live_vio_" + std::string(tag) + "_" + std::to_string(getpid()));
-  fs::remove_all(p);
-  return p.string();
-}
-
-/// Removes the test's folders however the test ends.
-struct Cleanup {
-  std::vector<std::string> dirs;
-  ~Cleanup() {
-    std::error_code ec;
-    for (const std::string& d : dirs) fs::remove_all(d, ec);
-  }
-};
 
 /// The replay sources as plv_latency wires them: paced in real time, the first `frames` frames.
 struct ReplayFeed {
@@ -148,8 +134,8 @@ void expect_prefix_bit_identical(const plv::eval::Trajectory& live, const plv::e
 TEST(LiveVio, RunsThePipelineAndTheRecordingReplaysToTheSameTrajectory) {
   EurocSequence seq;
   if (!load("MH_05_difficult_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
-  const std::string out = scratch_dir("mh05_out"), rec = scratch_dir("mh05_rec");
-  const Cleanup cleanup{{out, rec}};
+  const plv::test::TempDir tmp;  // removed however the test ends
+  const std::string out = tmp.file("mh05_out"), rec = tmp.file("mh05_rec");
   constexpr std::size_t kFrames = 60;  // 3 s
   ReplayFeed feed(seq, kFrames);
   plv::live::LiveOptions opt = options(seq, out, rec);
@@ -204,8 +190,8 @@ TEST(LiveVio, RunsThePipelineAndTheRecordingReplaysToTheSameTrajectory) {
 TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
   EurocSequence seq;
   if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
-  const std::string out = scratch_dir("v101_out"), rec = scratch_dir("v101_rec");
-  const Cleanup cleanup{{out, rec}};
+  const plv::test::TempDir tmp;  // removed however the test ends
+  const std::string out = tmp.file("v101_out"), rec = tmp.file("v101_rec");
   ReplayFeed feed(seq, seq.images.size());  // 4.7 s; stopped after 2.5 s
   plv::live::LiveOptions opt = options(seq, out, rec);
   opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
@@ -268,8 +254,8 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
 // plv_live's own situation: the robot at rest for a second, then moving (a rendered room, core/render).
 TEST(LiveVio, StaticStartThenMotionOnARenderedSequence) {
   if (kSlowBuild) GTEST_SKIP() << "rendering skipped in unoptimised / sanitizer / emulator builds";
-  const std::string data = scratch_dir("render"), out = scratch_dir("render_out"), rec = scratch_dir("render_rec");
-  const Cleanup cleanup{{data, out, rec}};
+  const plv::test::TempDir tmp;  // removed however the test ends
+  const std::string data = tmp.file("render"), out = tmp.file("render_out"), rec = tmp.file("render_rec");
   plv::render::SequenceConfig rc;
   rc.seconds = 3.0;  // 1 s at rest, then the smooth start
   rc.seed = 3;
@@ -342,8 +328,8 @@ class FailingImu final : public plv::platform::ImuSource {
 TEST(LiveVio, AFailedSensorStopsTheRunWithItsMessage) {
   EurocSequence seq;
   if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
-  const std::string out = scratch_dir("fail_out");
-  const Cleanup cleanup{{out}};
+  const plv::test::TempDir tmp;  // removed however the test ends
+  const std::string out = tmp.file("fail_out");
   ReplayFeed feed(seq, seq.images.size());
   FailingImu imu(feed.imu, 200);  // 1 s of IMU, then an error; the camera goes on (4.7 s)
   plv::live::LiveOptions opt = options(seq, out, "");
@@ -364,8 +350,8 @@ TEST(LiveVio, AFailedSensorStopsTheRunWithItsMessage) {
 TEST(LiveVio, AnEndedSensorStopsTheRunAfterTheGrace) {
   EurocSequence seq;
   if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
-  const std::string out = scratch_dir("end_out");
-  const Cleanup cleanup{{out}};
+  const plv::test::TempDir tmp;  // removed however the test ends
+  const std::string out = tmp.file("end_out");
   ReplayFeed feed(seq, seq.images.size());
   FailingImu imu(feed.imu, 200, plv::platform::SourceStatus::kEnd);  // 1 s, then a closed socket
   plv::live::LiveOptions opt = options(seq, out, "");
@@ -416,8 +402,8 @@ TEST(LiveVio, CalibrationErrorsNameTheProblem) {
   std::stringstream ss;
   ss << std::ifstream(imu).rdbuf();
   std::string text = ss.str();
-  const std::string dir = scratch_dir("calib");
-  const Cleanup cleanup{{dir}};
+  const plv::test::TempDir tmp;  // removed however the test ends
+  const std::string dir = tmp.file("calib");
   fs::create_directories(dir);
   const auto at = text.find("[1.0, 0.0, 0.0, 0.0,");
   ASSERT_NE(at, std::string::npos);

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "common/temp_dir.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/frontend/camera_yaml.hpp"
 #include "plv/render/camera.hpp"
@@ -57,8 +58,8 @@ TEST(RenderAgainstFrontend, CameraYamlMatchesEurocAndParses) {
 }
 
 TEST(RenderAgainstFrontend, RenderedFolderLoadsWithTheEurocReader) {
-  const fs::path dir = fs::temp_directory_path() / ("plv_render_fe_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const plv::test::TempDir tmp;  // removed however the test ends
+  const fs::path dir = fs::path(tmp.file("seq"));
   SequenceConfig cfg;
   cfg.seconds = 0.5;
   cfg.seed = 3;

@@ -11,17 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "common/temp_dir.hpp"
 #include "plv/render/sequence.hpp"
 
 namespace plv::render {
 namespace fs = std::filesystem;
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("plv_render_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p;
-}
+/// `name` inside the test's own folder (plv::test::TempDir, removed however the test ends).
+fs::path temp_dir(const plv::test::TempDir& tmp, const std::string& name) { return fs::path(tmp.file(name)); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -67,7 +65,8 @@ SequenceConfig small(std::uint64_t seed, int threads) {
 }
 
 TEST(RenderSequence, WritesTheEurocLayoutAndFormats) {
-  const fs::path dir = temp_dir("layout");
+  const plv::test::TempDir tmp;
+  const fs::path dir = temp_dir(tmp, "layout");
   SequenceStats st;
   std::string err;
   ASSERT_TRUE(write_sequence(dir.string(), small(4, 2), &st, &err)) << err;
@@ -155,7 +154,8 @@ std::vector<std::pair<std::string, std::string>> all_files(const fs::path& root)
 }
 
 TEST(RenderSequence, SameSeedSameBytesWhateverTheThreads) {
-  const fs::path a = temp_dir("det_a"), b = temp_dir("det_b"), c = temp_dir("det_c");
+  const plv::test::TempDir tmp;
+  const fs::path a = temp_dir(tmp, "det_a"), b = temp_dir(tmp, "det_b"), c = temp_dir(tmp, "det_c");
   std::string err;
   ASSERT_TRUE(write_sequence(a.string(), small(11, 1), nullptr, &err)) << err;
   ASSERT_TRUE(write_sequence(b.string(), small(11, 3), nullptr, &err)) << err;
@@ -175,7 +175,8 @@ TEST(RenderSequence, SameSeedSameBytesWhateverTheThreads) {
 }
 
 TEST(RenderSequence, RefusesToOverwriteUnlessAsked) {
-  const fs::path dir = temp_dir("overwrite");
+  const plv::test::TempDir tmp;
+  const fs::path dir = temp_dir(tmp, "overwrite");
   std::string err;
   ASSERT_TRUE(write_sequence(dir.string(), small(1, 1), nullptr, &err)) << err;
   EXPECT_FALSE(write_sequence(dir.string(), small(1, 1), nullptr, &err));
