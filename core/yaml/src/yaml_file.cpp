@@ -221,8 +221,14 @@ bool check_mapping(const YAML::Node& map, std::string_view path, std::string_vie
       }
       for (const auto& [k, l] : seen) {
         if (k == key.Scalar()) {
-          *error = where(name, line_of(key)) + "duplicate key '" + prefix + k + "' (first on line " +
-                   std::to_string(l) + ")";
+          std::string msg = where(name, line_of(key));
+          msg += "duplicate key '";
+          msg += prefix;
+          msg += k;
+          msg += "' (first on line ";
+          msg += std::to_string(l);
+          msg += ")";
+          *error = msg;
           return false;
         }
       }
