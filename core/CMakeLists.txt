@@ -2,6 +2,7 @@
 # and vio/, the VIO system that composes them (the engine; its OpenCV-free part, the variants, is what
 # sim/ links).
 add_subdirectory(estimator)
+add_subdirectory(yaml)
 add_subdirectory(eval)
 add_subdirectory(init)
 add_subdirectory(health)

@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "asl_recorder.hpp"
+#include "common/temp_dir.hpp"
 #include "live_config.hpp"
 #include "png_writer.hpp"
 #include "record_only.hpp"
@@ -78,9 +79,9 @@ TEST(LiveConfig, ErrorsNameFileLineAndKey) {
       {"imu:\n  fd: yes\n", "imu.fd: expected true or false"},
       {"imu:\n  base_id: 0x800\n", "imu.base_id: expected a number"},
       {"width: 5\n", "bad.yaml:1: top-level 'width' must be a section"},
-      {"  width: 5\n", "bad.yaml:1: indented key outside a section"},
-      {"camera:\n  just text\n", "bad.yaml:2: expected 'key: value'"},
-      {"camera:\n  width: 5\n  width: 6\n", "bad.yaml:3: 'camera.width' given twice"},
+      {"  width: 5\n", "bad.yaml:1: top-level 'width' must be a section"},             // YAML: an indented document
+      {"camera:\n  just text\n", "bad.yaml:1: top-level 'camera' must be a section"},  // camera: "just text"
+      {"camera:\n  width: 5\n  width: 6\n", "bad.yaml:3: duplicate key 'camera.width' (first on line 2)"},
       {"run:\n  rate_hz: 0.5\n", "bad.yaml:2: run.rate_hz: expected a number in [1, 2000]"},
   };
   for (const Case& k : cases) {
@@ -113,6 +114,80 @@ TEST(LiveConfig, FuzzedInputNeverCrashes) {
   EXPECT_LT(accepted, 3000);
 }
 
+TEST(LiveConfig, YamlDetailsANewUserMeets) {
+  LiveConfig c;
+  std::string err;
+  // A UTF-8 byte-order mark (editors on some systems write one) is not part of the first key.
+  ASSERT_TRUE(parse_live_config(std::string("\xEF\xBB\xBF") + kGood, "bom.yaml", &c, &err)) << err;
+  EXPECT_EQ(c.camera.device, "/dev/video2");
+  // '#' starts a comment only after a space; inside quotes it is text.
+  ASSERT_TRUE(
+      parse_live_config("camera:\n  device: /dev/v4l/by-id/cam#1   # comment\n"
+                        "  calibration: \"/data/rig #2/cam0.yaml\"\nrecord:\n  path: 'run # 3'\n",
+                        "hash.yaml", &c, &err))
+      << err;
+  EXPECT_EQ(c.camera.device, "/dev/v4l/by-id/cam#1");
+  EXPECT_EQ(c.camera_calibration, "/data/rig #2/cam0.yaml");
+  EXPECT_EQ(c.record_path, "run # 3");
+  // Empty text and an empty section keep the defaults.
+  LiveConfig d;
+  ASSERT_TRUE(parse_live_config("# nothing yet\nrecord:\n", "empty.yaml", &d, &err)) << err;
+  EXPECT_EQ(d.out_dir, "plv_live_out");
+  EXPECT_TRUE(d.record_path.empty());
+
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"camera:\n  width: [752, 480]\n", "bad.yaml:2: camera.width: expected a single value, found a list"},
+      {"camera:\n  width: \"wide\"\n", "bad.yaml:2: camera.width: expected a number in [1, 16384], got 'wide'"},
+      {"camera:\n  width:\n", "bad.yaml:2: camera.width: expected a number in [1, 16384], got ''"},
+      {"run:\n  duration_s: .nan\n", "bad.yaml:2: run.duration_s: expected a number"},
+      {"run:\n  duration_s: inf\n", "bad.yaml:2: run.duration_s: expected a number"},
+      {"cam:\n  width: 5\n", "bad.yaml:1: unknown section 'cam' (camera, imu, record, run)"},
+      {"camera:\n  width: 5\ncamera:\n  height: 4\n", "bad.yaml:3: duplicate key 'camera' (first on line 1)"},
+      {"camera:\n  device: [/dev/video0\n", "bad.yaml:3: a '[' list is not closed with ']'"},
+      {"camera:\n  device: x\x01\n", "bad.yaml:2: control character 0x01"},
+      {"camera:\n  width: 5\n---\nrun:\n  rate_hz: 2\n", "bad.yaml:3: more YAML after the document"},
+      {",", "bad.yaml:1: more YAML after the document"},
+      {"- camera\n", "bad.yaml:1: the file must be a mapping of 'key: value', found a list"},
+  };
+  for (const Case& k : cases) {
+    LiveConfig e;
+    EXPECT_FALSE(parse_live_config(k.text, "bad.yaml", &e, &err)) << k.text;
+    EXPECT_EQ(err.rfind(k.expect, 0), 0U) << "got: " << err << "\nexpected: " << k.expect;
+  }
+
+  const plv::test::TempDir tmp;
+  EXPECT_FALSE(load_live_config(tmp.path(), &c, &err));
+  EXPECT_EQ(err, tmp.path() + ": is a directory, not a YAML file");
+}
+
+TEST(LiveConfig, TruncatedOrByteFlippedFilesGiveCleanErrors) {
+  std::mt19937 rng(11);
+  const std::string good = kGood;
+  int accepted = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string t = good;
+    if (i % 2 == 0) {
+      t.resize(rng() % (good.size() + 1));  // truncation
+    } else {
+      for (int k = 0; k < 3; ++k) t[rng() % t.size()] = static_cast<char>(rng() % 256);  // byte flips
+    }
+    LiveConfig c;
+    std::string err;
+    if (parse_live_config(t, "cut.yaml", &c, &err)) {
+      ++accepted;
+    } else {
+      EXPECT_EQ(err.rfind("cut.yaml", 0), 0U) << err;
+    }
+  }
+  // Truncations at a line end (or in a comment) are valid configs with defaults for the rest.
+  EXPECT_GT(accepted, 0);
+  EXPECT_LT(accepted, 3000);
+}
+
 bool fake_png(const std::string& path, const std::uint8_t* grey, std::uint32_t w, std::uint32_t h, std::string* error) {
   std::ofstream f(path, std::ios::binary);
   f.write(reinterpret_cast<const char*>(grey), static_cast<std::streamsize>(w) * h);
@@ -128,9 +203,9 @@ std::string read_all(const std::string& p) {
 }
 
 TEST(AslRecorder, WritesTheAslLayoutExactly) {
-  char tmpl[] = "/tmp/plv_live_testXXXXXX";
-  ASSERT_NE(mkdtemp(tmpl), nullptr);
-  const std::string root = tmpl;
+  const plv::test::TempDir tmp;
+  const std::string& root = tmp.path();
+  ASSERT_FALSE(root.empty());
   std::string err;
   auto rec = AslRecorder::create(root, fake_png, "", "", &err);
   ASSERT_NE(rec, nullptr) << err;
@@ -164,18 +239,17 @@ TEST(AslRecorder, WritesTheAslLayoutExactly) {
   EXPECT_NE(err.find("exists already"), std::string::npos) << err;
   EXPECT_EQ(AslRecorder::create(root + "/other", fake_png, "/nonexistent/cam.yaml", "", &err), nullptr);
   EXPECT_NE(err.find("cannot open calibration file"), std::string::npos) << err;
-  std::system(("rm -rf " + root).c_str());
 }
 
 TEST(PngWriter, DecodesToTheSamePixels) {
-  char tmpl[] = "/tmp/plv_png_testXXXXXX";
-  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const plv::test::TempDir tmp;
+  ASSERT_FALSE(tmp.path().empty());
   // 400 x 300 = 120 300 raw bytes: two stored deflate blocks.
   const std::uint32_t w = 400, h = 300;
   std::vector<std::uint8_t> img(w * h);
   std::mt19937 rng(3);
   for (auto& p : img) p = static_cast<std::uint8_t>(rng());
-  const std::string path = std::string(tmpl) + "/a.png";
+  const std::string path = tmp.file("a.png");
   std::string err;
   ASSERT_TRUE(write_grey_png(path, img.data(), w, h, &err)) << err;
   const cv::Mat back = cv::imread(path, cv::IMREAD_UNCHANGED);
@@ -186,10 +260,9 @@ TEST(PngWriter, DecodesToTheSamePixels) {
   for (std::uint32_t y = 0; y < h; ++y) {
     for (std::uint32_t x = 0; x < w; ++x) ASSERT_EQ(back.at<std::uint8_t>(y, x), img[y * w + x]) << x << "," << y;
   }
-  EXPECT_FALSE(write_grey_png(std::string(tmpl) + "/no/such/dir.png", img.data(), w, h, &err));
+  EXPECT_FALSE(write_grey_png(tmp.file("no/such/dir.png"), img.data(), w, h, &err));
   EXPECT_NE(err.find("cannot create"), std::string::npos) << err;
   EXPECT_FALSE(write_grey_png(path, img.data(), 0, h, &err));
-  std::system(("rm -rf " + std::string(tmpl)).c_str());
 }
 
 }  // namespace
@@ -203,6 +276,21 @@ TEST(LiveConfig, TheExampleFileParses) {
   EXPECT_FALSE(c.camera_calibration.empty());
   EXPECT_FALSE(c.imu_calibration.empty());
   EXPECT_EQ(c.variant, "plv-iekf");
+  // The file's values (what the earlier hand-written reader gave, compared field by field when the
+  // reader moved to yaml-cpp).
+  EXPECT_EQ(c.camera.device, "/dev/video0");
+  EXPECT_EQ(c.camera.width, 752U);
+  EXPECT_EQ(c.camera.height, 480U);
+  EXPECT_EQ(c.camera.exposure_ns, 5'000'000);
+  EXPECT_EQ(c.camera.n_formats, 3U);  // format: auto
+  EXPECT_EQ(c.can.interface, "can0");
+  EXPECT_FALSE(c.can.fd);
+  EXPECT_EQ(c.can.base_id, 0x100U);
+  EXPECT_EQ(c.camera_calibration, "../shared/data/euroc/V1_01_easy_clip/mav0/cam0/sensor.yaml");
+  EXPECT_TRUE(c.record_path.empty());
+  EXPECT_EQ(c.duration_s, 10.0);
+  EXPECT_EQ(c.rate_hz, 200.0);
+  EXPECT_EQ(c.out_dir, "plv_live_out");
 }
 
 }  // namespace
@@ -276,9 +364,8 @@ class FakeCamera final : public plv::platform::CameraSource {
 };
 
 TEST(RecordOnly, RecordsEverythingTheSourcesDelivered) {
-  const std::string root = ::testing::TempDir() + "plv_record_only_" + std::to_string(getpid());
-  std::string rm = "rm -rf '" + root + "'";
-  ASSERT_EQ(std::system(rm.c_str()), 0);
+  const plv::test::TempDir tmp;
+  const std::string root = tmp.file("rec");  // run_record_only creates it
   plv::live::LiveConfig cfg;
   cfg.record_path = root;
   cfg.duration_s = 1.0;
@@ -311,7 +398,6 @@ TEST(RecordOnly, RecordsEverythingTheSourcesDelivered) {
     ++frames;
   }
   EXPECT_EQ(frames, cam.stats().delivered);
-  ASSERT_EQ(std::system(rm.c_str()), 0);
 }
 
 }  // namespace

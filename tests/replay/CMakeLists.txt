@@ -4,11 +4,11 @@ if(NOT TARGET plv_app_replay)
   return()
 endif()
 plv_add_test(test_replay SOURCES test_replay.cpp LIBS plv_app_replay)
-target_compile_definitions(test_replay PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")
+target_compile_definitions(test_replay PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
 # The threaded runtime with the real engine against run_sequential; counts estimator-thread allocations.
 plv_add_test(test_vio_pipeline SOURCES test_vio_pipeline.cpp LIBS plv_app_replay plv::alloc_counter TIMEOUT 300
              LABELS threads)
-target_compile_definitions(test_vio_pipeline PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")
+target_compile_definitions(test_vio_pipeline PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
 if(TARGET plv_render_core)
   plv_add_test(test_replay_rendered SOURCES test_rendered.cpp LIBS plv_app_replay plv::render)
 endif()
@@ -37,4 +37,4 @@ endif()
 # Issue 13: 30 s of IMU before the first frame (sequential and threaded) on the real engine.
 plv_add_test(test_late_camera_replay SOURCES test_late_camera_replay.cpp LIBS plv_app_replay plv::alloc_counter
              TIMEOUT 300 LABELS threads)
-target_compile_definitions(test_late_camera_replay PRIVATE PLV_EUROC_DIR="${CMAKE_SOURCE_DIR}/../shared/data/euroc")
+target_compile_definitions(test_late_camera_replay PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
