@@ -32,14 +32,14 @@ struct CircleScenario {
     T_I_C.R_I_C << 0, 0, 1, -1, 0, 0, 0, -1, 0;
     T_I_C.p_C_in_I = Vec3(0.05, -0.02, 0.01);
     std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> ang(0.0, 2 * M_PI), h(-1.5, 2.5);
+    std::uniform_real_distribution<double> ang(0.0, 2 * kPi), h(-1.5, 2.5);
     const Vec3 c = center();
     for (int i = 0; i < num_points; ++i) {
       const double a = ang(rng);
       points.push_back(c + Vec3(wall_radius * std::cos(a), wall_radius * std::sin(a), h(rng)));
     }
     for (int i = 0; i < 60; ++i) {
-      const double a = 2 * M_PI * i / 60.0;
+      const double a = 2 * kPi * i / 60.0;
       const Vec3 base = c + Vec3(wall_radius * std::cos(a), wall_radius * std::sin(a), 0.0);
       if (i % 2 == 0) {
         lines.push_back(Segment{base + Vec3(0, 0, -1.2), base + Vec3(0, 0, 2.2)});  // vertical

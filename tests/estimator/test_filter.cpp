@@ -164,7 +164,7 @@ TEST_P(FilterForms, LineWithAWrongVanishingPointIsUsedWithoutIt) {
   const int imu_per_cam = static_cast<int>(std::lround(sc.imu_rate / sc.cam_rate));
   std::vector<PointObservation> obs;
   std::vector<LineObservation> lobs;
-  const Mat3 R_off = so3::Exp(Vec3(10.0 * 3.14159265358979 / 180.0, 0.0, 0.0));
+  const Mat3 R_off = so3::Exp(Vec3(10.0 * kDegToRad, 0.0, 0.0));
   int corrupted = 0;
   for (int k = 0; k <= static_cast<int>(20.0 * sc.imu_rate); ++k) {
     const double t = k / sc.imu_rate;

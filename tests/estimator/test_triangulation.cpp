@@ -74,7 +74,7 @@ TEST(Triangulation, RejectsDegenerateGeometryWithAReason) {
   // Behind the cameras: rays that meet behind them.
   opt = TriangulationOptions{};
   v.make(p_f, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)}, 0.0, 1);
-  for (auto& c : v.clones) c.R_G_C = c.R_G_C * so3::Exp(Vec3(M_PI, 0, 0));  // flip: the point is behind
+  for (auto& c : v.clones) c.R_G_C = c.R_G_C * so3::Exp(Vec3(kPi, 0, 0));  // flip: the point is behind
   for (auto& w : v.views) w.uv = -w.uv;
   EXPECT_EQ(triangulate_point(v.views.data(), 3, opt, p), TriangulationStatus::kBehindCamera);
 }

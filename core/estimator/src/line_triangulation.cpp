@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include "plv/estimator/types.hpp"
 
 namespace plv {
 
@@ -104,7 +105,7 @@ double refine_line(const LineView* views, int n, const LineTriangulationOptions&
     const double rot = delta.head<3>().norm();
     if (rot > 0.1) delta *= 0.1 / rot;
     OrthonormalLine cand = retract_line(LineErrorForm::kGlobal, o, delta);
-    cand.phi = std::clamp(cand.phi, 1e-9, M_PI / 2.0);
+    cand.phi = std::clamp(cand.phi, 1e-9, kPi / 2.0);
     // A rejected or a converged step needs only the candidate's cost. When the Gauss-Newton model
     // predicts that this step converges (decrease 2 delta^T J^T r - delta^T J^T J delta below the
     // stopping test's 1e-10 cost, with a margin of 10, or a negligible step), evaluate the cost

@@ -4,11 +4,12 @@
 #include <cmath>
 
 #include "plv/estimator/so3.hpp"
+#include "plv/estimator/types.hpp"
 
 namespace plv::eval {
 
 namespace {
-constexpr double kRadToDeg = 180.0 / 3.141592653589793238463;
+constexpr double kRadToDeg = 180.0 / kPi;
 }  // namespace
 
 AteResult absolute_trajectory_error(const Association& a, AlignMode mode) {

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include "plv/estimator/types.hpp"
 
 namespace plv::frontend::eval {
 
@@ -32,7 +33,7 @@ bool line_transfer_residual_px(const Eigen::Vector2d& a_s, const Eigen::Vector2d
   const Eigen::Vector3d na = (ca.R_G_C * a_s.homogeneous().cross(a_e.homogeneous())).normalized();
   const Eigen::Vector3d nc = (cc.R_G_C * c_s.homogeneous().cross(c_e.homogeneous())).normalized();
   const Eigen::Vector3d d = na.cross(nc);
-  const double sin_min = std::sin(min_plane_angle_deg * 3.14159265358979323846 / 180.0);
+  const double sin_min = std::sin(min_plane_angle_deg * kPi / 180.0);
   if (d.norm() < sin_min) return false;
   const double ha = na.dot(ca.p_C_in_G), hc = nc.dot(cc.p_C_in_G);
   const Eigen::Vector3d X0 = (ha * nc.cross(d) + hc * d.cross(na)) / d.squaredNorm();
@@ -55,7 +56,7 @@ double line_rotation_residual_px(const Eigen::Vector2d& s1, const Eigen::Vector2
 
 double axis_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double c = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
-  return std::acos(c) * 180.0 / 3.14159265358979323846;
+  return std::acos(c) * 180.0 / kPi;
 }
 
 }  // namespace plv::frontend::eval

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include "plv/estimator/types.hpp"
 
 namespace plv::frontend {
 namespace {
 constexpr unsigned char kUndefined = 0, kFree = 1, kUsed = 2;
-constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 LevelLineDetector::LevelLineDetector(int max_width, int max_height, const LevelLineConfig& cfg)

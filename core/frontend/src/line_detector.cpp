@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include "plv/estimator/types.hpp"
 
 namespace plv::frontend {
 namespace {
@@ -43,7 +44,7 @@ LineDetector::LineDetector(int width, int height, const LineDetectorConfig& cfg)
 int merge_collinear_segments(Segment* segs, int n, const LineDetectorConfig& cfg) {
   if (cfg.merge_gap_px < 0.0 || n < 2) return 0;
   std::sort(segs, segs + n, [](const Segment& a, const Segment& b) { return a.length > b.length; });
-  const double cos_max = std::cos(cfg.merge_angle_deg * 3.14159265358979323846 / 180.0);
+  const double cos_max = std::cos(cfg.merge_angle_deg * kPi / 180.0);
   int merged = 0;
   for (int a = 0; a < n; ++a) {
     Segment& pa = segs[a];

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include "plv/estimator/types.hpp"
 
 namespace plv::frontend {
 namespace {
@@ -36,7 +37,7 @@ bool gates(const Geo& p, const Geo& c, double cos_max, const LineMatcherConfig& 
 }  // namespace
 
 bool line_gates_pass(const Segment& prev, const Segment& cur, const LineMatcherConfig& cfg) {
-  const double cos_max = std::cos(cfg.max_angle_deg * 3.14159265358979323846 / 180.0);
+  const double cos_max = std::cos(cfg.max_angle_deg * kPi / 180.0);
   return gates(geo(prev), geo(cur), cos_max, cfg);
 }
 
@@ -45,7 +46,7 @@ int match_lines(const Segment* prev, const LineDescriptor* prev_desc, int n_prev
                 const bool* prev_skip, const bool* cur_skip) {
   n_prev = std::min(n_prev, kMaxMatchPrev);
   n_cur = std::min(n_cur, kMaxLines);
-  const double cos_max = std::cos(cfg.max_angle_deg * 3.14159265358979323846 / 180.0);
+  const double cos_max = std::cos(cfg.max_angle_deg * kPi / 180.0);
   // Best current candidate for every previous segment (for the mutual check).
   std::array<int, kMaxMatchPrev> best_cur_of_prev;
   std::array<float, kMaxMatchPrev> best_cur_dist;

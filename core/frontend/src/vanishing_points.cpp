@@ -4,11 +4,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include "plv/estimator/types.hpp"
 
 namespace plv::frontend {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Two unit vectors completing v to an orthonormal basis.
 void basis_of(const Eigen::Vector3d& v, Eigen::Vector3d* b1, Eigen::Vector3d* b2) {

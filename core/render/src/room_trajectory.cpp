@@ -4,12 +4,12 @@
 
 #include "plv/sim/axis_rotations.hpp"
 
+#include "plv/estimator/types.hpp"
 #include "plv/sim/rng.hpp"
 
 namespace plv::render {
 namespace {
 
-constexpr double kPi = 3.141592653589793238463;
 constexpr double kTwoPi = 2.0 * kPi;
 
 using sim::rot_x;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include "plv/estimator/types.hpp"
 
 namespace plv::sim {
 
@@ -20,7 +21,7 @@ Extrinsics make_camera_mount(double yaw_rad, double pitch_rad, double roll_rad, 
 }
 
 Extrinsics default_camera_mount() {
-  constexpr double kDeg = 3.141592653589793238463 / 180.0;
+  constexpr double kDeg = kDegToRad;
   return make_camera_mount(15.0 * kDeg, 5.0 * kDeg, 2.0 * kDeg, Vec3(0.10, -0.05, 0.08));
 }
 

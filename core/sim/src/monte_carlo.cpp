@@ -7,6 +7,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include "plv/estimator/types.hpp"
 
 namespace plv::sim {
 
@@ -46,7 +47,7 @@ const VariantResult* StudyResult::find(const std::string& name) const {
 }
 
 VariantResult reduce_runs(const Variant& v, const std::vector<RunTrace>& traces, const std::vector<double>& times_s) {
-  constexpr double kRadToDeg = 180.0 / 3.141592653589793238463;
+  constexpr double kRadToDeg = 180.0 / kPi;
   VariantResult out;
   out.variant = v;
   const std::size_t K = times_s.size();

@@ -2,12 +2,12 @@
 
 #include <cmath>
 
+#include "plv/estimator/types.hpp"
 #include "plv/sim/axis_rotations.hpp"
 
 namespace plv::sim {
 namespace {
 
-constexpr double kPi = 3.141592653589793238463;
 constexpr double kTwoPi = 2.0 * kPi;
 
 }  // namespace

@@ -21,7 +21,7 @@ struct PluckerLine {
 
 struct OrthonormalLine {
   Mat3 U = Mat3::Identity();
-  double phi = M_PI / 4.0;
+  double phi = kPi / 4.0;
 };
 
 /// Which side the line-parameter error multiplies (eq. 31): global U = Exp(dpsi) U^, W = Exp(dphi) W^;

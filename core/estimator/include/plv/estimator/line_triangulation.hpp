@@ -33,7 +33,7 @@ struct LineView {
 };
 
 struct LineTriangulationOptions {
-  double min_plane_angle_rad = 1.0 * M_PI / 180.0;
+  double min_plane_angle_rad = kDegToRad;
   double min_centre_distance_m = 0.1;
   double max_distance_m = 60.0;
   double max_rms_residual = 8.0 / 458.0;  ///< normalised-plane RMS endpoint distance

@@ -41,7 +41,7 @@ inline Vec3 Log(const Mat3& R) {
   const double wn = w.norm();
   const double theta = std::atan2(0.5 * wn, c);
   if (theta < 1e-5) return 0.5 * (1.0 + theta * theta / 6.0) * w;
-  if (M_PI - theta > 1e-3) return (theta / wn) * w;
+  if (kPi - theta > 1e-3) return (theta / wn) * w;
   // Near pi: (R + R^T)/2 - cos(theta) I = (1 - cos(theta)) a a^T; sign of a from w.
   const Mat3 B = 0.5 * (R + R.transpose()) - c * Mat3::Identity();
   int k = 0;

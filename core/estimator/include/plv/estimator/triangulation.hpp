@@ -34,7 +34,7 @@ inline const char* to_string(TriangulationStatus s) {
 }
 
 struct TriangulationOptions {
-  double min_parallax_rad = 0.5 * M_PI / 180.0;
+  double min_parallax_rad = 0.5 * kDegToRad;
   double min_depth_m = 0.1;
   double max_depth_m = 60.0;
   double max_rms_residual = 8.0 / 458.0;  ///< normalised-plane RMS reprojection bound

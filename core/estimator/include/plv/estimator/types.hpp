@@ -25,6 +25,10 @@ using Vec = Eigen::Matrix<double, R, 1>;
 /// CLOCK_MONOTONIC; in replay and simulation the dataset's own time base.
 using TimeNs = std::int64_t;
 
+/// pi, the one spelling of it in core/ (equal to M_PI, which is not standard C++).
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDegToRad = kPi / 180.0;
+
 inline constexpr double kNsToS = 1e-9;
 inline constexpr double ns_to_s(TimeNs t) { return static_cast<double>(t) * kNsToS; }
 inline constexpr TimeNs s_to_ns(double s) { return static_cast<TimeNs>(s * 1e9 + (s >= 0 ? 0.5 : -0.5)); }
