@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "plv/estimator/filter.hpp"
+#include "plv/estimator/filter_impl.hpp"  // the benchmarks instantiate N = 10 and 30, and MsckfUpdate<N>
 
 namespace plv::bench {
 

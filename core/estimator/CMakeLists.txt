@@ -4,7 +4,6 @@ add_library(plv_estimator STATIC
   src/dense_kernels.cpp
   src/imu_propagator.cpp
   src/chi2.cpp
-  src/nullspace.cpp
   src/line_triangulation.cpp
 )
 add_library(plv::estimator ALIAS plv_estimator)

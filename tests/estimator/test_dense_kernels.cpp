@@ -1,14 +1,14 @@
-// Allocation-free kernels against Eigen's reference implementations, and the measurement
-// compression against an explicit Householder QR of the stacked rows.
+// Allocation-free kernels against Eigen's reference implementations. (The measurement compression
+// that uses them is checked in test_msckf_update.cpp.)
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-#include <Eigen/QR>
 #include <random>
+#include <tuple>
+#include <vector>
 
 #include "plv/estimator/linalg/dense_kernels.hpp"
 #include "plv/estimator/linalg/gemm.hpp"
-#include "plv/estimator/msckf_update.hpp"
 
 namespace plv {
 namespace {
@@ -85,54 +85,6 @@ TEST(DenseKernels, PivotedCholeskyFindsTheRank) {
   for (int k = 0; k < r; ++k)
     for (int i = k; i < n; ++i) Hc(k, perm[i]) = A(i, k);
   EXPECT_LT((Hc.transpose() * Hc - A0).norm(), 1e-9 * A0.norm());
-}
-
-// Cholesky-QR compression equals Householder QR compression: same R^T R and R^T r, hence the same
-// EKF update. Checked through MsckfUpdate's own compress() on a random accumulated system.
-TEST(Compression, EqualsHouseholderQrOfTheStackedRows) {
-  constexpr int N = 5;
-  constexpr int kC = 6 * N;
-  const int rows = 70;
-  Eigen::MatrixXd H = random_matrix(rows, kC, 8);
-  H.rightCols(4).setZero();  // a rank-deficient stack, like the gauge directions of real tracks
-  const Eigen::VectorXd r = random_matrix(rows, 1, 9);
-
-  FilterConfig cfg;
-  auto up = std::make_unique<MsckfUpdate<N, 15 + kC>>(cfg);
-  linalg::GemmWorkspace ws;
-  up->begin();
-  std::array<int, N> slots;
-  for (int i = 0; i < N; ++i) slots[i] = i;
-  // In two chunks, as tracks arrive one by one.
-  up->accumulate(slots.data(), N, H.data(), rows, r.data(), 40, ws);
-  up->accumulate(slots.data(), N, H.data() + 40, rows, r.data() + 40, rows - 40, ws);
-  const int rank = up->compress();
-  EXPECT_EQ(rank, kC - 4);
-
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(H);
-  const Eigen::MatrixXd R = qr.matrixQR().topRows(kC).triangularView<Eigen::Upper>();
-  const Eigen::VectorXd qtr = (qr.householderQ().transpose() * r).head(kC);
-  const Eigen::MatrixXd Hc = up->compressed_H().topRows(rank);
-  const Eigen::VectorXd rc = up->compressed_r().head(rank);
-  EXPECT_LT((Hc.transpose() * Hc - R.transpose() * R).norm(), 1e-9 * (R.transpose() * R).norm());
-  EXPECT_LT((Hc.transpose() * rc - R.transpose() * qtr).norm(), 1e-9 * (R.transpose() * qtr).norm());
-
-  // The EKF update with the compressed rows equals the update with every stacked row.
-  constexpr int D = 15 + kC;
-  const Eigen::MatrixXd M = random_matrix(D, D, 10);
-  Eigen::MatrixXd P = 0.01 * (M * M.transpose()) + 1e-3 * Eigen::MatrixXd::Identity(D, D);
-  Eigen::MatrixXd Hfull = Eigen::MatrixXd::Zero(rows, D);
-  Hfull.rightCols(kC) = H;
-  const Eigen::MatrixXd S = Hfull * P * Hfull.transpose() + Eigen::MatrixXd::Identity(rows, rows);
-  const Eigen::MatrixXd K = P * Hfull.transpose() * S.inverse();
-  const Eigen::VectorXd dx_ref = K * r;
-  const Eigen::MatrixXd P_ref = P - K * S * K.transpose();
-  Vec<D> dx;
-  linalg::Buffer<D, D> Pbuf;
-  Pbuf.m() = P;
-  ASSERT_TRUE(up->apply(Pbuf.m(), ws, dx));
-  EXPECT_LT((dx - dx_ref).norm(), 1e-8 * dx_ref.norm());
-  EXPECT_LT((Eigen::MatrixXd(Pbuf.m()) - P_ref).norm(), 1e-8 * P_ref.norm());
 }
 
 }  // namespace

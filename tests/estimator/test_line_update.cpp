@@ -10,7 +10,7 @@
 #include <tuple>
 #include <vector>
 
-#include "plv/estimator/msckf_update.hpp"
+#include "plv/estimator/msckf_update_impl.hpp"  // MsckfUpdate<N, kDim> is instantiated here
 
 namespace plv {
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "jacobian_check.hpp"
-#include "plv/estimator/filter.hpp"
+#include "plv/estimator/filter_impl.hpp"  // Filter<4, 64, 8> is instantiated here
 #include "plv/estimator/zupt_model.hpp"
 #include "plv/estimator/zupt_update.hpp"
 
