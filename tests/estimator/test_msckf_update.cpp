@@ -2,6 +2,11 @@
 // of the stacked rows, in both error forms; the gate rejects an outlier track; the compression of a
 // frame's tracks equals a Householder QR of all their projected rows, and its EKF update the update
 // with every row.
+// GCC 12 at -O3 reports "iteration 2305843009213693951 invokes undefined behavior" inside Eigen's
+// row-major matrix-vector product (BlasUtil.h) once this file's fixed sizes are propagated into it: a
+// false positive of -Waggressive-loop-optimizations (the loop runs to the matrix's column count).
+#pragma GCC diagnostic ignored "-Waggressive-loop-optimizations"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
