@@ -1,13 +1,21 @@
+#pragma once
+// Test reference for the MSCKF update's null-space projection (docs/estimator.md, "Update" step 2):
+// the textbook Householder projection, which forms the projected rows explicitly. The update itself
+// never forms them (it works with the projector I - Q Q^T); the tests compare the two.
+#include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
-#include "plv/estimator/linalg/gemm.hpp"
-#include "plv/estimator/msckf_update.hpp"
+namespace plv::test {
 
-namespace plv {
-
-bool nullspace_project(double* Hf_data, double* Hx_data, int hx_cols, double* r_data, int m, int ld) {
-  linalg::MatMap Hf(Hf_data, m, 3, Eigen::OuterStride<>(ld));
-  linalg::MatMap Hx(Hx_data, m, hx_cols, Eigen::OuterStride<>(ld));
+/// Project the rows of [Hf | Hx | r] (m rows, column-major with leading dimension ld) onto the left
+/// null space of Hf (m x 3) by Householder reflections. Afterwards rows 3..m-1 of Hx and r are the
+/// projected system A^T Hx, A^T r with A orthonormal (A^T Hf = 0). Returns false if Hf is rank
+/// deficient (a reflection's column norm below 1e-12 of Hf's largest column norm).
+inline bool nullspace_project(double* Hf_data, double* Hx_data, int hx_cols, double* r_data, int m, int ld) {
+  using MatMap = Eigen::Map<Eigen::MatrixXd, Eigen::Unaligned, Eigen::OuterStride<>>;
+  MatMap Hf(Hf_data, m, 3, Eigen::OuterStride<>(ld));
+  MatMap Hx(Hx_data, m, hx_cols, Eigen::OuterStride<>(ld));
   Eigen::Map<Eigen::VectorXd> r(r_data, m);
   double scale = 0.0;
   for (int j = 0; j < 3; ++j) scale = std::max(scale, Hf.col(j).norm());
@@ -38,4 +46,4 @@ bool nullspace_project(double* Hf_data, double* Hx_data, int hx_cols, double* r_
   return true;
 }
 
-}  // namespace plv
+}  // namespace plv::test
