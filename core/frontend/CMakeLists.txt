@@ -18,6 +18,7 @@ endif()
 add_library(plv_frontend STATIC
   src/camera_model.cpp
   src/camera_yaml.cpp
+  src/kalibr_camchain.cpp
   src/undistort.cpp
   src/point_tracker.cpp
   src/level_line_detector.cpp

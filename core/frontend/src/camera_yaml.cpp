@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <string>
 
+#include "plv/frontend/kalibr_camchain.hpp"
 #include "plv/yaml/yaml_file.hpp"
 
 namespace plv::frontend {
@@ -192,6 +193,12 @@ bool parse_camera_yaml(std::string_view text, std::string_view name, CameraModel
   if (!plv::yaml::parse_document(text, name, &root, &err)) {
     if (error) *error = err;
     return false;
+  }
+  // Kalibr's camchain-imucam.yaml (a mapping of cameras cam0, cam1, ...): its camera cam0.
+  try {
+    if (root.IsMap() && root["cam0"].IsDefined()) return parse_kalibr_camchain(text, name, "cam0", out, error);
+  } catch (const std::exception&) {
+    // not a camchain: read as a sensor.yaml below, which reports what is wrong
   }
   Failure fail;
   CameraModel cam;

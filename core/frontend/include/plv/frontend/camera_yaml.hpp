@@ -6,7 +6,8 @@
 // characters, no duplicate keys); other keys are ignored. Checked: resolution two integers in
 // 1..65536, intrinsics 4 finite numbers with fu, fv > 0, distortion_coefficients 4 finite numbers,
 // T_BS.data 16 finite numbers forming a rigid transform. Every error names the file, the line and
-// the reason ("EOF" for a missing key); no input makes it crash or throw.
+// the reason ("EOF" for a missing key); no input makes it crash or throw. A Kalibr camchain-imucam.yaml
+// (top-level key cam0) is read too, its camera cam0 (kalibr_camchain.hpp).
 #include <string>
 #include <string_view>
 
