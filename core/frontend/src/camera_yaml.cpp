@@ -26,31 +26,9 @@ class Reader {
   int line(const std::string& key) const { return line_of_value(map_, key); }
 
   // A list of exactly n finite numbers; `path` names the key in messages ("intrinsics", "T_BS.data").
+  // A list of exactly n finite numbers; `path` names the key in messages ("intrinsics", "T_BS.data").
   bool numbers(const std::string& key, const std::string& path, std::size_t n, double* out, Failure* fail) const {
-    const YAML::Node v = map_[key];
-    if (!v.IsDefined()) {
-      *fail = {0, "missing key '" + path + "'"};
-      return false;
-    }
-    if (!v.IsSequence()) {
-      *fail = {line_of_value(map_, key),
-               "'" + path + "' must be a [list] of " + std::to_string(n) + " numbers, found " + describe(v)};
-      return false;
-    }
-    if (v.size() != n) {
-      *fail = {line_of(v),
-               "'" + path + "' must have " + std::to_string(n) + " values, has " + std::to_string(v.size())};
-      return false;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const YAML::Node item = v[i];
-      if (!item.IsScalar() || !plv::yaml::to_finite_double(item.Scalar(), &out[i])) {
-        *fail = {line_of(item),
-                 "'" + path + "' value " + std::to_string(i + 1) + " (" + describe(item) + ") is not a finite number"};
-        return false;
-      }
-    }
-    return true;
+    return plv::yaml::finite_numbers(map_[key], line_of_value(map_, key), path, n, out, &fail->line, &fail->reason);
   }
 
   bool scalar(const std::string& key, std::string* out, Failure* fail) const {

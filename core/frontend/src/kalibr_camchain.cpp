@@ -22,23 +22,7 @@ struct Failure {
 
 /// n finite numbers from a YAML list node; `path` names it in messages.
 bool numbers(const YAML::Node& v, int key_line, const std::string& path, std::size_t n, double* out, Failure* fail) {
-  if (!v.IsDefined()) {
-    *fail = {0, "missing key '" + path + "'"};
-    return false;
-  }
-  if (!v.IsSequence() || v.size() != n) {
-    *fail = {key_line, "'" + path + "' must be a list of " + std::to_string(n) + " numbers, found " + describe(v)};
-    return false;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const YAML::Node item = v[i];
-    if (!item.IsScalar() || !plv::yaml::to_finite_double(item.Scalar(), &out[i])) {
-      *fail = {line_of(item),
-               "'" + path + "' value " + std::to_string(i + 1) + " (" + describe(item) + ") is not a finite number"};
-      return false;
-    }
-  }
-  return true;
+  return plv::yaml::finite_numbers(v, key_line, path, n, out, &fail->line, &fail->reason);
 }
 
 bool scalar(const YAML::Node& map, const std::string& key, const std::string& path, std::string* out, Failure* fail) {

@@ -260,4 +260,32 @@ bool to_int(const std::string& text, int* value) {
   return true;
 }
 
+bool finite_numbers(const YAML::Node& v, int key_line, const std::string& path, std::size_t n, double* out, int* line,
+                    std::string* reason) {
+  if (!v.IsDefined()) {
+    *line = 0;
+    *reason = "missing key '" + path + "'";
+    return false;
+  }
+  if (!v.IsSequence()) {
+    *line = key_line;
+    *reason = "'" + path + "' must be a [list] of " + std::to_string(n) + " numbers, found " + describe(v);
+    return false;
+  }
+  if (v.size() != n) {
+    *line = line_of(v);
+    *reason = "'" + path + "' must have " + std::to_string(n) + " values, has " + std::to_string(v.size());
+    return false;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const YAML::Node item = v[i];
+    if (!item.IsScalar() || !to_finite_double(item.Scalar(), &out[i])) {
+      *line = line_of(item);
+      *reason = "'" + path + "' value " + std::to_string(i + 1) + " (" + describe(item) + ") is not a finite number";
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace plv::yaml

@@ -52,6 +52,13 @@ bool check_mapping(const YAML::Node& map, std::string_view path, std::string_vie
 /// ".inf"/".nan", "inf", "nan", out of range.
 bool to_finite_double(const std::string& text, double* value);
 
+/// A list of exactly n finite numbers (to_finite_double each) from `v`, the value of a key whose line is
+/// `key_line`; `path` names it in messages ("intrinsics", "cam0.T_cam_imu row 1"). On failure returns
+/// false with *line (0 when the key is missing) and *reason ("missing key 'x'", "'x' must be a [list] of
+/// 4 numbers, found ...", "'x' must have 4 values, has 3", "'x' value 2 ('a') is not a finite number").
+bool finite_numbers(const YAML::Node& v, int key_line, const std::string& path, std::size_t n, double* out, int* line,
+                    std::string* reason);
+
 /// The scalar's text as an int (decimal, optional '-'); false for anything else.
 bool to_int(const std::string& text, int* value);
 
