@@ -71,6 +71,7 @@ class Filter {
 
   /// True after initialize(); before it, frames are rejected (FrameReject::kNotInitialized).
   bool initialized() const { return initialized_; }
+  /// The configuration given to the constructor.
   const FilterConfig& config() const { return cfg_; }
   /// The IMU state at the state time imu().t_ns (the last frame or propagate_to() time).
   const ImuState& imu() const { return x_; }
@@ -102,6 +103,7 @@ class Filter {
 
   /// Clone in slot s, 0 <= s < N (meaningful only if slot_used(s)).
   const CameraClone& clone(int s) const { return clones_[s]; }
+  /// Whether slot s (0 <= s < N) holds a clone of the window.
   bool slot_used(int s) const { return slot_used_[s]; }
 
   /// Queue one IMU sample (IMU frame, time of the plv clock). Rejected samples (non-finite, beyond
@@ -150,6 +152,7 @@ class Filter {
   /// config().chi2_probability; every outcome is counted (zupt_stats()).
   ZuptResult zero_velocity_update(const ZuptMeasurement& z);
 
+  /// Outcomes of zero_velocity_update() since construction.
   const ZuptStats& zupt_stats() const { return zupt_stats_; }
 
  private:
