@@ -78,6 +78,21 @@ TEST_P(FilterForms, RejectsBadImuSamplesAndKeepsAValidState) {
   EXPECT_TRUE(f->imu_covariance().allFinite());
 }
 
+TEST_P(FilterForms, SamplesBeforeInitializationAreBoundedAndCounted) {
+  const test::CircleScenario sc;
+  auto f = std::make_unique<RobotFilter>(sc.config(GetParam()));
+  constexpr int kBefore = RobotFilter::kImuBuffer + 476;
+  for (int i = 0; i < kBefore; ++i) EXPECT_TRUE(f->add_imu(sc.imu(0.005 * i, nullptr)));
+  EXPECT_EQ(f->stats().imu_rejected[static_cast<int>(ImuReject::kBufferFull)], 476u);
+  EXPECT_EQ(f->stats().imu_accepted, static_cast<std::uint64_t>(kBefore));
+  // initialize() discards them; the filter then runs from the new state as usual.
+  const double t0 = 0.005 * kBefore;
+  f->initialize(sc.truth(t0), test::CircleScenario::initial_covariance());
+  for (int i = 0; i <= 20; ++i) EXPECT_TRUE(f->add_imu(sc.imu(t0 + 0.005 * i, nullptr)));
+  f->propagate_to(s_to_ns(t0 + 0.1));
+  EXPECT_LT((f->imu().p_I_in_G - sc.truth(t0 + 0.1).p_I_in_G).norm(), 1e-3);
+}
+
 TEST_P(FilterForms, RejectsBadFramesAndObservations) {
   const test::CircleScenario sc;
   auto f = std::make_unique<RobotFilter>(sc.config(GetParam()));

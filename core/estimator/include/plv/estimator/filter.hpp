@@ -110,7 +110,8 @@ class Filter {
   /// Queue one IMU sample (IMU frame, time of the plv clock). Rejected samples (non-finite, beyond
   /// the plausibility bounds of imu.hpp, not after the previous one, too old, or after a gap above
   /// FilterConfig::max_imu_gap_ns) are counted by reason (stats().imu_rejected) and ignored: returns
-  /// false. Samples may arrive before initialize(); initialize() discards them.
+  /// false. Samples may arrive before initialize(); initialize() discards them, and past kImuBuffer of
+  /// them the oldest is forgotten, counted as ImuReject::kBufferFull.
   bool add_imu(const ImuSample& s) {
     const ImuReject why = check_imu(s);
     if (why != ImuReject::kCount) {
@@ -119,8 +120,16 @@ class Filter {
       return false;
     }
     if (imu_count_ == kImuBuffer) {
-      // Bounded memory: propagate through the older half now.
-      propagate_to(imu_buf_[(imu_head_ + kImuBuffer / 2) % kImuBuffer].t_ns);
+      if (initialized_) {
+        // Bounded memory: propagate through the older half now.
+        propagate_to(imu_buf_[(imu_head_ + kImuBuffer / 2) % kImuBuffer].t_ns);
+      } else {
+        // Before initialize() nothing consumes the queue (and initialize() discards it): the oldest
+        // sample makes room, counted, so the ring never holds more than its capacity.
+        imu_head_ = (imu_head_ + 1) % kImuBuffer;
+        --imu_count_;
+        ++stats_.imu_rejected[static_cast<int>(ImuReject::kBufferFull)];
+      }
     }
     imu_buf_[(imu_head_ + imu_count_) % kImuBuffer] = s;
     ++imu_count_;
