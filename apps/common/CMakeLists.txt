@@ -35,10 +35,10 @@ find_package(nlohmann_json REQUIRED)
 # plv_app_rt (plv::app_rt): what the threaded programs (plv_latency, plv_live) share: the real-time
 # process and thread setup (rt_policy), the latency report (table, latency.csv, summary.json,
 # latency.png), the JSON writer. Platform only, so it builds wherever plv_live does.
-add_library(plv_app_rt STATIC src/rt_policy.cpp src/latency_report.cpp src/json_output.cpp)
+add_library(plv_app_rt STATIC src/rt_policy.cpp src/latency_report.cpp src/json_output.cpp src/health_output.cpp)
 add_library(plv::app_rt ALIAS plv_app_rt)
 target_include_directories(plv_app_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(plv_app_rt PUBLIC plv::platform nlohmann_json::nlohmann_json)
+target_link_libraries(plv_app_rt PUBLIC plv::platform plv::health nlohmann_json::nlohmann_json)
 if(TARGET plv_plot)
   target_link_libraries(plv_app_rt PRIVATE plv_plot)
   target_compile_definitions(plv_app_rt PRIVATE PLV_HAVE_PLOT=1)

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "plv/app/cli.hpp"
+#include "plv/app/health_output.hpp"
 #include "plv/app/load_sequence.hpp"
 #include "plv/app/replay_report.hpp"
 #include "plv/app/replay_runner.hpp"
@@ -89,6 +90,7 @@ int main(int argc, char** argv) {
   if (have_gt && !r.est.empty()) m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
   std::string err;
   bool io_ok = plv::eval::write_tum(out + "/trajectory.tum", r.est, &err) &&
+               plv::app::write_health_csv(out + "/health.csv", r.pose_health, &err) &&
                plv::replay::write_timing_csv(out + "/timing.csv", r.timing, &err) &&
                plv::replay::write_summary_json(out + "/summary.json", info, r, have_gt ? &m : nullptr, &err);
   if (!io_ok) std::fprintf(stderr, "plv_replay: %s\n", err.c_str());
@@ -98,10 +100,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "plv_replay: trajectory.png: %s\n", err.c_str());
   }
   plv::replay::print_summary(info, r, have_gt ? &m : nullptr);
-  std::printf("  outputs in %s/ (trajectory.tum, timing.csv, summary.json%s)\n", out.c_str(),
+  std::printf("  outputs in %s/ (trajectory.tum, health.csv, timing.csv, summary.json%s)\n", out.c_str(),
               have_gt && m.ok ? ", trajectory.png" : "");
   if (!r.ok) {
     std::fprintf(stderr, "plv_replay: %s\n", r.message.c_str());
+    return 1;
+  }
+  if (!plv::replay::run_ok(r)) {
+    std::fprintf(
+        stderr, "plv_replay: run not ok: %s\n",
+        r.health.final_state == plv::health::HealthState::kLost ? "the estimate ended lost" : "a refusal was recorded");
     return 1;
   }
   return io_ok ? 0 : 1;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "plv/app/health_output.hpp"
 #include "plv/app/json_output.hpp"
 
 #ifdef PLV_HAVE_PLOT
@@ -86,7 +87,7 @@ bool write_summary_json(const std::string& path, const RunInfo& info, const Repl
   j["variant"] = info.variant;
   j["init"] = info.init;
   j["realtime"] = info.realtime;
-  j["ok"] = r.ok;
+  j["ok"] = run_ok(r);  // set again (same value) by add_health_json below
   j["message"] = r.message;
   j["frames"] = r.est.size();
   j["frames_dropped"] = r.frames_dropped;
@@ -112,6 +113,9 @@ bool write_summary_json(const std::string& path, const RunInfo& info, const Repl
   j["zupt_applied"] = r.zupt_applied;
   j["zupt_chi2"] = r.zupt_chi2;
   j["zupt_failures"] = r.zupt_failures;
+  j["frames_unusable"] = r.frames_unusable;
+  j["frames_frozen"] = r.frames_frozen;
+  plv::app::add_health_json(j, r.findings, r.health, r.ok);
   return plv::app::write_json_file(path, j, error);
 }
 
@@ -186,6 +190,8 @@ void print_summary(const RunInfo& info, const ReplayResult& r, const TrajectoryM
   std::printf("    front end              %-8.2f %-8.2f %-8.2f %-8.2f\n", fe.mean, fe.p50, fe.p99, fe.max);
   std::printf("    back end               %-8.2f %-8.2f %-8.2f %-8.2f\n", be.mean, be.p50, be.p99, be.max);
   for (const std::string& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+  plv::app::print_health(stdout, r.findings, r.health);
+  if (!run_ok(r)) std::printf("  run not ok%s\n", r.ok ? " (see the health findings above)" : "");
 }
 
 }  // namespace plv::replay

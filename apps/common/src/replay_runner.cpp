@@ -44,6 +44,11 @@ ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine&
   r.zupt_applied = c.zupt_applied;
   r.zupt_chi2 = c.zupt_chi2;
   r.zupt_failures = c.zupt_failures;
+  r.frames_unusable = c.frames_unusable;
+  r.frames_frozen = c.frames_frozen;
+  engine.merge_findings(&r.findings);
+  r.health = engine.health_summary();
+  r.pose_health = engine.pose_health();
   r.warnings = seq.log.messages;
   if (camera.stats().dropped > 0) r.warnings.emplace_back(camera.last_error());
   if (c.poses_not_recorded > 0) {
@@ -80,6 +85,8 @@ ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine&
   }
   return r;
 }
+
+bool run_ok(const ReplayResult& r) { return r.ok && plv::health::run_ok(r.findings, r.health); }
 
 ReplayResult run_replay(const EurocSequence& seq, const ReplayOptions& opt,
                         const std::function<void(std::size_t, std::size_t, const plv::eval::Trajectory&)>& progress) {

@@ -41,6 +41,7 @@ const char* to_string(Code c) {
     case Code::kCalibImuBodyTransform: return "calib_imu_body_transform";
     case Code::kHealthDegraded: return "health_degraded";
     case Code::kHealthLost: return "health_lost";
+    case Code::kImuBufferOverflow: return "imu_buffer_overflow";
     case Code::kCount: break;
   }
   return "unknown";

@@ -98,12 +98,15 @@ class Engine final : public VioEngine {
         fe_bias_(opt.init == InitMethod::kGroundTruth ? opt.ground_truth.frontend_gyro_bias : Vec3::Zero()),
         fe_(std::make_unique<plv::frontend::Frontend>(calib.cam, frontend_config(v))),
         fe_imu_(std::make_unique<SampleFifo<kFifo>>()),
+        fe_health_(std::make_unique<FrontendHealth>(calib.cam)),
         filter_(std::make_unique<FilterT>(filter_config(calib, v))),
         since_(std::make_unique<SampleFifo<kFifo>>()),
         cur_(std::make_unique<PendingFrame>()),
         prev_points_(std::make_unique<std::array<plv::frontend::PointFeature, plv::frontend::kMaxPoints>>()),
         init_(std::make_unique<plv::init::StaticInitializer>()),
-        still_(std::make_unique<plv::init::StandstillDetector>(zupt_standstill_config())) {
+        pre_init_imu_(std::make_unique<SampleFifo<kFifo>>()),
+        still_(std::make_unique<plv::init::StandstillDetector>(zupt_standstill_config())),
+        health_(std::make_unique<EstimatorHealth>(opt.health, opt.max_frames)) {
     traj_.reserve(opt.max_frames);
     fe_times_.reserve(opt.max_frames);
     be_times_.reserve(opt.max_frames);
@@ -113,6 +116,14 @@ class Engine final : public VioEngine {
   void frontend_imu(const plv::platform::ImuSample& s) override { fe_imu_->push(to_estimator(s)); }
 
   void frontend_frame(const plv::platform::ImageMeta& meta, const std::uint8_t* pixels, FramePacket* out) override {
+    fe_health_->note_imu_forgotten(fe_imu_->forgotten(), meta.stamp_ns);
+    plv::frontend::ImageFlags flags;
+    if (!fe_health_->check_frame(meta.stamp_ns, pixels, meta.width, meta.height, meta.stride, &flags)) {
+      // Refused before OpenCV: an empty packet; the gyro prior keeps spanning from the last processed frame.
+      out->clear(meta.stamp_ns);
+      out->image = flags;
+      return;
+    }
     Eigen::Matrix3d R_cur_prev;
     const bool have_prior = gyro_prior(meta.stamp_ns, &R_cur_prev);
     // The front end only reads the image (cv::Mat wants a non-const pointer).
@@ -120,6 +131,7 @@ class Engine final : public VioEngine {
                        const_cast<std::uint8_t*>(pixels),
                        meta.stride);  // NOLINT(cppcoreguidelines-pro-type-const-cast)
     fe_->process(meta.stamp_ns, gray, have_prior ? &R_cur_prev : nullptr, out);
+    out->image = flags;
     const plv::frontend::StageTimes& ft = fe_->times();
     if (fe_times_.size() < fe_times_.capacity()) {
       fe_times_.push_back(FrontendTime{meta.stamp_ns, ft.points_ms, ft.lines_ms, ft.vps_ms, ft.total_ms});
@@ -136,7 +148,7 @@ class Engine final : public VioEngine {
       since_->push(s);
     } else {
       init_->add_imu(s);
-      pre_init_imu_.push_back(s);
+      pre_init_imu_->push(s);
     }
   }
 
@@ -146,20 +158,36 @@ class Engine final : public VioEngine {
     f.t_ns = pkt.t_ns;
     f.num_points = plv::frontend::to_point_observations(pkt, f.points.data(), plv::frontend::kMaxPoints);
     f.num_lines = plv::frontend::to_line_observations(pkt, f.lines.data(), plv::frontend::kMaxLines);
-    const double disparity = have_prev_ ? median_disparity_px(prev_points_->data(), num_prev_points_, pkt)
-                                        : std::numeric_limits<double>::quiet_NaN();
-    std::copy(pkt.points.begin(), pkt.points.begin() + pkt.num_points, prev_points_->begin());
-    num_prev_points_ = pkt.num_points;
-    have_prev_ = true;
+    // A refused or frozen image has no information about motion: its observations are not used and its
+    // disparity counts as motion (no standstill is detected from a frozen camera).
+    const bool vision_ok = pkt.image.usable && !pkt.image.frozen;
+    if (!pkt.image.usable) ++counters_.frames_unusable;
+    if (pkt.image.frozen) ++counters_.frames_frozen;
+    const double disparity = have_prev_ && vision_ok ? median_disparity_px(prev_points_->data(), num_prev_points_, pkt)
+                                                     : std::numeric_limits<double>::quiet_NaN();
+    if (pkt.image.usable) {
+      std::copy(pkt.points.begin(), pkt.points.begin() + pkt.num_points, prev_points_->begin());
+      num_prev_points_ = pkt.num_points;
+      have_prev_ = true;
+    }
     still_->add_frame(pkt.t_ns, disparity);
     if (filter_->initialized()) {
-      add_frame(f);
-    } else {
+      if (vision_ok) {
+        add_frame(f);
+      } else {
+        propagate_frame(f.t_ns, pkt.image);
+      }
+    } else if (vision_ok) {
       try_initialize(f, disparity);
+    } else {
+      ++counters_.frames_before_init;
     }
     if (filter_->initialized()) {
       trim_since();
       started_ = true;
+      health_->note_imu_forgotten("estimator IMU buffer", since_->forgotten(), &since_seen_, pkt.t_ns);
+    } else {
+      trim_pre_init(pkt.t_ns);
     }
     if (be_times_.size() < be_times_.capacity()) be_times_.push_back(BackendTime{pkt.t_ns, ms_since(t0)});
   }
@@ -202,6 +230,13 @@ class Engine final : public VioEngine {
   const std::vector<FrontendTime>& frontend_times() const override { return fe_times_; }
   const std::vector<BackendTime>& backend_times() const override { return be_times_; }
   bool started() const override { return started_; }
+  const std::vector<PoseHealth>& pose_health() const override { return health_->poses(); }
+  plv::health::HealthState health_state() const override { return health_->state(); }
+  plv::health::HealthSummary health_summary() const override { return health_->summary(); }
+  void merge_findings(plv::health::Registry* into) const override {
+    into->merge(fe_health_->registry());
+    into->merge(health_->registry());
+  }
 
   EngineCounters counters() const override {
     EngineCounters c = counters_;
@@ -223,6 +258,7 @@ class Engine final : public VioEngine {
     c.zupt_chi2 = filter_->zupt_stats().chi2;
     c.zupt_failures = filter_->zupt_stats().failures + filter_->zupt_stats().bad_input;
     c.lines_chi2 = s.lines_chi2;
+    c.imu_pre_init_discarded = pre_init_discarded_ + pre_init_imu_->forgotten();
     for (auto n : s.lines_geometry) c.lines_geometry += n;
     return c;
   }
@@ -273,9 +309,9 @@ class Engine final : public VioEngine {
   /// A zero-velocity update at t when the standstill detector says the platform is at rest
   /// (docs/replay.md, "Zero-velocity update"): velocity rows, and gyro rows with the mean reading over
   /// the samples since the previous frame given to the filter (independent of the previous update's).
-  void zero_velocity_update(std::int64_t t) {
+  bool zero_velocity_update(std::int64_t t) {
     const plv::init::StandstillResult st = still_->test(t);
-    if (st.status != plv::init::StandstillStatus::kStill) return;
+    if (st.status != plv::init::StandstillStatus::kStill) return false;
     ++counters_.zupt_still_frames;
     filter_->propagate_to(t);
     ZuptMeasurement z;
@@ -298,34 +334,69 @@ class Engine final : public VioEngine {
           filter_->config().imu_noise.gyro_noise_density / std::sqrt(ns_to_s(t - last_filter_frame_t_));
       z.sigma_gyro_rad_s = std::max(white, std::sqrt(var.maxCoeff() / n));
     }
-    filter_->zero_velocity_update(z);
+    return filter_->zero_velocity_update(z).status == ZuptStatus::kApplied;
   }
 
   void add_frame(const PendingFrame& f) {
-    zero_velocity_update(f.t_ns);
-    filter_->add_frame(f.t_ns, f.points.data(), f.num_points, f.lines.data(), f.num_lines);
+    FrameFacts facts;
+    facts.zupt_applied = zero_velocity_update(f.t_ns);
+    const FrameReport rep = filter_->add_frame(f.t_ns, f.points.data(), f.num_points, f.lines.data(), f.num_lines);
     last_filter_frame_t_ = f.t_ns;
-    const ImuState& x = filter_->imu();
-    plv::eval::StampedPose p;
-    p.t_ns = f.t_ns;
-    p.R_W_I = x.R_G_I;
-    p.p_I_in_W = x.p_I_in_G;
-    record(p);
+    filter_pose(f.t_ns, rep, facts);
   }
 
-  void record(const plv::eval::StampedPose& p) {
+  /// A frame whose image is not usable or frozen: the filter only propagates to it (IMU only).
+  void propagate_frame(std::int64_t t, const plv::frontend::ImageFlags& img) {
+    filter_->propagate_to(t);
+    FrameFacts facts;
+    facts.imu_only = true;
+    facts.camera_frozen = img.frozen;
+    filter_pose(t, FrameReport{}, facts);
+  }
+
+  /// Records the filter's pose at t and its health state.
+  void filter_pose(std::int64_t t, const FrameReport& rep, FrameFacts facts) {
+    const ImuState& x = filter_->imu();
+    const std::uint64_t gaps = filter_->stats().imu_rejected[static_cast<int>(ImuReject::kGap)];
+    facts.gap_bridged = gaps > gaps_seen_;
+    gaps_seen_ = gaps;
+    plv::eval::StampedPose p;
+    p.t_ns = t;
+    p.R_W_I = x.R_G_I;
+    p.p_I_in_W = x.p_I_in_G;
+    health_->on_filter_pose(frame_health_input(t, rep, facts, x, filter_->imu_covariance()), record(p));
+  }
+
+  /// Keeps the pose (true) unless max_frames are recorded already (counted: never a reallocation).
+  bool record(const plv::eval::StampedPose& p) {
     if (traj_.size() < traj_.capacity()) {
       traj_.push_back(p);
-    } else {
-      ++counters_.poses_not_recorded;  // more frames than max_frames: never a reallocation
+      return true;
     }
+    ++counters_.poses_not_recorded;
+    return false;
+  }
+
+  /// Before initialization: the start needs the newest sample at or before the start frame (no earlier
+  /// than this one) and every later one; older samples are discarded. Samples the buffer forgot after
+  /// the first frame are a finding (more than kFifo samples between two frames).
+  void trim_pre_init(std::int64_t t) {
+    while (pre_init_imu_->size() > 1 && pre_init_imu_->at(1).t_ns <= t) {
+      pre_init_imu_->pop_front();
+      ++pre_init_discarded_;
+    }
+    if (!pre_init_frame_seen_) {
+      pre_init_frame_seen_ = true;
+      pre_init_seen_ = pre_init_imu_->forgotten();
+    }
+    health_->note_imu_forgotten("pre-initialization IMU buffer", pre_init_imu_->forgotten(), &pre_init_seen_, t);
   }
 
   void hold_pose(std::int64_t t, const Mat3& R) {
     plv::eval::StampedPose p;
     p.t_ns = t;
     p.R_W_I = R;
-    record(p);
+    if (record(p)) health_->on_held_pose(t);
     ++counters_.frames_static_hold;
   }
 
@@ -372,16 +443,17 @@ class Engine final : public VioEngine {
     counters_.t_init_ns = x0.t_ns;
     filter_->initialize(x0, P0);
     // The newest sample at or before t0 (propagation's left end), then every later one.
-    std::size_t first = 0;
-    for (std::size_t i = 0; i < pre_init_imu_.size(); ++i) {
-      if (pre_init_imu_[i].t_ns <= x0.t_ns) first = i;
+    const SampleFifo<kFifo>& pre = *pre_init_imu_;
+    int first = 0;
+    for (int i = 0; i < pre.size(); ++i) {
+      if (pre.at(i).t_ns <= x0.t_ns) first = i;
     }
-    for (std::size_t i = first; i < pre_init_imu_.size(); ++i) {
-      filter_->add_imu(pre_init_imu_[i]);
-      since_->push(pre_init_imu_[i]);
+    for (int i = first; i < pre.size(); ++i) {
+      filter_->add_imu(pre.at(i));
+      since_->push(pre.at(i));
     }
-    pre_init_imu_.clear();
-    pre_init_imu_.shrink_to_fit();
+    pre_init_discarded_ += static_cast<std::uint64_t>(first);
+    while (pre_init_imu_->size() > 0) pre_init_imu_->pop_front();
     init_reason_.clear();
   }
 
@@ -392,6 +464,7 @@ class Engine final : public VioEngine {
   Vec3 fe_bias_;
   std::unique_ptr<plv::frontend::Frontend> fe_;
   std::unique_ptr<SampleFifo<kFifo>> fe_imu_;
+  std::unique_ptr<FrontendHealth> fe_health_;  ///< image checks, front-end findings
   std::int64_t fe_prev_t_ = 0;
   std::vector<FrontendTime> fe_times_;
   // Estimator half (estimator thread only).
@@ -402,10 +475,16 @@ class Engine final : public VioEngine {
   int num_prev_points_ = 0;
   bool have_prev_ = false;
   std::unique_ptr<plv::init::StaticInitializer> init_;
-  std::vector<plv::ImuSample> pre_init_imu_;
+  std::unique_ptr<SampleFifo<kFifo>> pre_init_imu_;  ///< samples before the start (trimmed per frame)
+  std::uint64_t pre_init_discarded_ = 0;
+  std::uint64_t pre_init_seen_ = 0;
+  bool pre_init_frame_seen_ = false;
   std::vector<std::unique_ptr<PendingFrame>> buffered_;
   std::unique_ptr<plv::init::StandstillDetector> still_;  ///< drives the zero-velocity updates
   std::int64_t last_filter_frame_t_ = 0;
+  std::unique_ptr<EstimatorHealth> health_;  ///< health monitor, per-pose states, estimator findings
+  std::uint64_t since_seen_ = 0;             ///< since_->forgotten() already reported
+  std::uint64_t gaps_seen_ = 0;              ///< the filter's IMU gap rejections at the last pose
   std::string init_reason_;
   EngineCounters counters_;
   plv::eval::Trajectory traj_;

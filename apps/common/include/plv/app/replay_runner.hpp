@@ -16,6 +16,9 @@
 #include "plv/app/replay_sources.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/eval/trajectory.hpp"
+#include "plv/health/health_monitor.hpp"
+#include "plv/health/pose_health.hpp"
+#include "plv/health/registry.hpp"
 #include "plv/platform/sensor_source.hpp"
 #include "plv/vio/engine.hpp"
 
@@ -46,6 +49,14 @@ struct ReplayResult {
   std::uint64_t imu_dropped = 0;         ///< IMU rows dropped by the reader + samples the filter rejected
   std::int64_t t_init_ns = 0;
   std::vector<std::string> warnings;  ///< drop reasons (file:line) from the reader and the sources
+  /// The run's findings (docs/health.md): collect_result() merges the engine's into it. Load-time checks
+  /// (calibration, streams) record into a Registry of their own and merge() it here (before or after the
+  /// run: the writers list refusals first either way); summary.json's "warnings" and "ok" come from it.
+  plv::health::Registry findings;
+  plv::health::HealthSummary health;                 ///< the engine's health monitor over the run
+  std::vector<plv::health::PoseHealth> pose_health;  ///< per pose of est (health.csv)
+  std::uint64_t frames_unusable = 0;                 ///< frames the image checks refused
+  std::uint64_t frames_frozen = 0;                   ///< frozen-camera frames (observations not used)
   // Filter counters over the run.
   std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
   std::uint64_t tracks_too_short = 0, tracks_chi2 = 0, tracks_geometry = 0, lines_chi2 = 0, lines_geometry = 0;
@@ -55,6 +66,9 @@ struct ReplayResult {
   /// Zero-velocity updates: frames found at rest, and the updates applied / refused by the gate / failed.
   std::uint64_t zupt_still_frames = 0, zupt_applied = 0, zupt_chi2 = 0, zupt_failures = 0;
 };
+
+/// summary.json's "ok": r.ok and plv::health::run_ok(r.findings, r.health).
+bool run_ok(const ReplayResult& r);
 
 /// Run the replay. progress(frames_done, frames_total, est_so_far) is called after each frame.
 ReplayResult run_replay(

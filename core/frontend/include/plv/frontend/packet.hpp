@@ -34,8 +34,19 @@ struct VanishingPoint {
   std::array<std::uint64_t, kMaxLines> line_ids{};  ///< track ids of its lines
 };
 
+/// The image checks' verdict on the frame (core/health ImageMonitor, run by the engine's front-end half
+/// before the front end; docs/health.md "Images"). usable = false: the frame never reached the front end
+/// (the packet holds no features) and must not be used.
+struct ImageFlags {
+  bool usable = true;
+  bool frozen = false;
+  bool black = false;
+  bool saturated = false;
+};
+
 struct FramePacket {
   std::int64_t t_ns = 0;
+  ImageFlags image;
   int num_points = 0;
   std::array<PointFeature, kMaxPoints> points;
   int num_lines = 0;
@@ -45,6 +56,7 @@ struct FramePacket {
 
   void clear(std::int64_t t) {
     t_ns = t;
+    image = ImageFlags{};
     num_points = num_lines = num_vps = 0;
   }
 };

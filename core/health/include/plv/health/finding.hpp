@@ -53,6 +53,8 @@ enum class Code : std::uint8_t {
   // Health (health_monitor.hpp): a run entering degraded / lost, by reason
   kHealthDegraded,
   kHealthLost,
+  // Engine (core/vio engine_health.hpp)
+  kImuBufferOverflow,  ///< an engine IMU buffer was full: the oldest samples were forgotten
   kCount
 };
 

@@ -27,8 +27,11 @@
 #include "plv/estimator/state.hpp"
 #include "plv/eval/trajectory.hpp"
 #include "plv/frontend/packet.hpp"
+#include "plv/health/health_monitor.hpp"
+#include "plv/health/registry.hpp"
 #include "plv/platform/engine.hpp"
 #include "plv/vio/calibration.hpp"
+#include "plv/vio/engine_health.hpp"
 
 namespace plv::vio {
 
@@ -52,8 +55,9 @@ struct GroundTruth {
 struct EngineOptions {
   std::string variant = "plv-iekf";  ///< a name variant_from_name() knows (variant.hpp)
   InitMethod init = InitMethod::kStatic;
-  std::size_t max_frames = 0;  ///< trajectory and timing records preallocated (more: counted, not kept)
-  GroundTruth ground_truth;    ///< needed (state_at set) for kGroundTruth only
+  std::size_t max_frames = 0;        ///< trajectory and timing records preallocated (more: counted, not kept)
+  GroundTruth ground_truth;          ///< needed (state_at set) for kGroundTruth only
+  plv::health::HealthConfig health;  ///< the health monitor's platform bounds (docs/health.md "Health")
 };
 
 /// The front end's cost of one frame [ms] (front-end thread).
@@ -84,6 +88,11 @@ struct EngineCounters {
   std::uint64_t lines_vp_dropped = 0;   ///< line tracks used without their VP rows (those failed the gate)
   std::uint64_t zupt_still_frames = 0;  ///< frames the standstill detector found at rest
   std::uint64_t zupt_applied = 0, zupt_chi2 = 0, zupt_failures = 0;  ///< zero-velocity updates by outcome
+  /// Pre-initialization IMU samples no longer needed (older than the newest one at or before the latest
+  /// frame) or beyond the buffer before the first frame: the start needs none of them (info, no finding).
+  std::uint64_t imu_pre_init_discarded = 0;
+  std::uint64_t frames_unusable = 0;  ///< frames the image checks refused (never given to the front end)
+  std::uint64_t frames_frozen = 0;    ///< frozen-camera frames (their observations not used)
 };
 
 class VioEngine : public plv::platform::Engine<plv::frontend::FramePacket> {
@@ -96,6 +105,15 @@ class VioEngine : public plv::platform::Engine<plv::frontend::FramePacket> {
   /// True once the estimator half has finished its start-up: the filter has processed its first frame.
   /// From then on the estimator half does not allocate (tests/replay/test_vio_pipeline.cpp).
   virtual bool started() const = 0;
+  /// The health state of every recorded pose (same order and stamps as trajectory()).
+  virtual const std::vector<PoseHealth>& pose_health() const = 0;
+  /// The current health state (estimator thread, or after the run): dynamic initialization / recovery
+  /// reads it to decide a reset.
+  virtual plv::health::HealthState health_state() const = 0;
+  virtual plv::health::HealthSummary health_summary() const = 0;
+  /// Adds the engine's findings (front-end and estimator halves) to *into. After the run only (the
+  /// halves' registries belong to their threads while it runs).
+  virtual void merge_findings(plv::health::Registry* into) const = 0;
 };
 
 /// The engine for calib (copied) and opt; nullptr for an unknown variant or a kGroundTruth start without
