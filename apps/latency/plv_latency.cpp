@@ -32,6 +32,7 @@
 #include "plv/app/cli.hpp"
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
+#include "plv/app/health_output.hpp"
 #include "plv/app/latency_report.hpp"
 #include "plv/app/load_sequence.hpp"
 #include "plv/app/replay_runner.hpp"
@@ -195,26 +196,38 @@ int main(int argc, char** argv) {
   run.allocations_hook_malloc = plv::platform::alloc_counter::hooks_malloc();
   run.frames_total = total;
   const plv::replay::ReplayResult res = plv::replay::collect_result(seq, *engine, camera, imu);
+  const bool camera_failed = pipeline->stats().camera_end == plv::platform::SourceStatus::kError;
+  run.findings = &res.findings;
+  run.health = &res.health;
+  run.other_ok = res.ok && !camera_failed;
   if (!seq.gt.empty() && res.est.size() > 2) {
     const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(res.est, seq.gt_poses);
     if (m.ok) run.ate_se3_m = m.ate_se3.position_rmse_m;
   }
 
   plv::latency::print_table(stdout, run);
+  plv::app::print_health(stdout, res.findings, res.health);
   std::string err;
   bool ok = plv::latency::write_latency_csv(out + "/latency.csv", run, &err) &&
+            plv::app::write_health_csv(out + "/health.csv", res.pose_health, &err) &&
             plv::latency::write_summary_json(out + "/summary.json", run, &err);
   if (!ok) std::fprintf(stderr, "plv_latency: %s\n", err.c_str());
   if (!plv::latency::write_latency_png(out + "/latency.png", run, &err)) {
     std::fprintf(stderr, "plv_latency: latency.png: %s\n", err.c_str());
   }
-  std::printf("  outputs in %s/ (latency.csv, summary.json, latency.png)\n", out.c_str());
+  std::printf("  outputs in %s/ (latency.csv, health.csv, summary.json, latency.png)\n", out.c_str());
   if (!res.ok) {
     std::fprintf(stderr, "plv_latency: %s\n", res.message.c_str());
     return 1;
   }
-  if (pipeline->stats().camera_end == plv::platform::SourceStatus::kError) {
+  if (camera_failed) {
     std::fprintf(stderr, "plv_latency: camera: %s\n", camera.last_error());
+    return 1;
+  }
+  if (!plv::app::run_verdict(res.findings, res.health, true)) {
+    std::fprintf(stderr, "plv_latency: run not ok: %s\n",
+                 res.health.final_state == plv::health::HealthState::kLost ? "the estimate ended lost"
+                                                                           : "a refusal was recorded");
     return 1;
   }
   return ok ? 0 : 1;

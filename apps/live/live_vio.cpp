@@ -11,6 +11,7 @@
 
 #include "asl_recorder.hpp"
 #include "plv/app/euroc_vio.hpp"
+#include "plv/app/health_output.hpp"
 #include "plv/app/latency_report.hpp"
 #include "plv/app/rt_policy.hpp"
 #include "plv/eval/tum_io.hpp"
@@ -216,6 +217,8 @@ struct LiveSystem::Impl {
   double load_before[3] = {-1, -1, -1}, load_after[3] = {-1, -1, -1};
   double run_s = 0;
   bool ran = false;
+  std::unique_ptr<plv::health::Registry> findings = std::make_unique<plv::health::Registry>();
+  bool run_ok = false;
 
   Impl(const LiveOptions& o, const vio::Calibration& c, plv::platform::ImuSource& i, plv::platform::CameraSource& cam)
       : opt(o), calib(c), imu(i), camera(cam), watched_imu(i), watched_camera(cam) {}
@@ -459,10 +462,21 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
   run.jitter_interval_ns = m.jitter_interval_ns;
   run.allocations_note = "not counted in plv_live (plv_latency counts them)";
   run.frames_total = m.pipeline->stats().frames_read;
+  const vio::EngineCounters ec = m.engine->counters();
+  m.engine->merge_findings(m.findings.get());
+  const plv::health::HealthSummary health = m.engine->health_summary();
+  const bool sources_ok =
+      m.pipeline->stats().imu_end != SourceStatus::kError && m.pipeline->stats().camera_end != SourceStatus::kError;
+  run.findings = m.findings.get();
+  run.health = &health;
+  run.other_ok = sources_ok && (ec.filter_started || ec.frames_static_hold > 0);
+  m.run_ok = plv::app::run_verdict(*m.findings, health, run.other_ok);
   plv::latency::print_table(out, run);
+  plv::app::print_health(out, *m.findings, health);
 
   const std::string& dir = m.opt.out_dir;
   if (!plv::eval::write_tum(dir + "/trajectory.tum", m.engine->trajectory(), &err)) fail(err);
+  if (!plv::app::write_health_csv(dir + "/health.csv", m.engine->pose_health(), &err)) fail(err);
   if (!plv::latency::write_latency_csv(dir + "/latency.csv", run, &err)) fail(err);
   if (!plv::latency::write_summary_json(dir + "/summary.json", run, &err)) fail(err);
   if (!plv::latency::write_latency_png(dir + "/latency.png", run, &err)) {
@@ -511,7 +525,8 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
                  m.rec.imu_dropped + m.rec.frames_dropped == 0 ? " (replays this run exactly)"
                                                                : " (the replay will differ from this run)");
   }
-  std::fprintf(out, "  outputs in %s/ (poses.tum, trajectory.tum, latency.csv, summary.json)\n", dir.c_str());
+  std::fprintf(out, "  outputs in %s/ (poses.tum, trajectory.tum, health.csv, latency.csv, summary.json)\n",
+               dir.c_str());
   if (st.imu_end == SourceStatus::kError) fail(std::string("IMU: ") + m.imu.last_error());
   if (st.camera_end == SourceStatus::kError) fail(std::string("camera: ") + m.camera.last_error());
   return ok;
@@ -520,6 +535,8 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
 const platform::PipelineStats& LiveSystem::stats() const { return impl_->pipeline->stats(); }
 const vio::VioEngine& LiveSystem::engine() const { return *impl_->engine; }
 const RecordCounters& LiveSystem::record() const { return impl_->rec; }
+plv::health::Registry& LiveSystem::findings() { return *impl_->findings; }
+bool LiveSystem::run_ok() const { return impl_->run_ok; }
 std::uint64_t LiveSystem::poses_streamed() const { return impl_->poses_streamed; }
 
 }  // namespace plv::live

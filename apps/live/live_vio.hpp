@@ -9,6 +9,7 @@
 //   poses.tum       the published pose stream (IMU pose predicted to the newest sample), sampled every
 //                   5 ms by the monitoring thread and written while the run goes on
 //   trajectory.tum  the filter's estimate per processed frame (what plv_replay writes)
+//   health.csv      the health state of each trajectory.tum pose (t_ns, state, reason)
 //   latency.csv, summary.json (and latency.png where plots are built): plv_latency's latency report
 //
 // Recording (LiveOptions::record_path): an ASL folder of exactly what the estimator processed. The
@@ -25,6 +26,7 @@
 #include <string>
 
 #include "plv/frontend/camera_model.hpp"
+#include "plv/health/registry.hpp"
 #include "plv/platform/pipeline.hpp"
 #include "plv/platform/sensor_source.hpp"
 #include "plv/vio/calibration.hpp"
@@ -97,6 +99,12 @@ class LiveSystem {
   const vio::VioEngine& engine() const;
   const RecordCounters& record() const;
   std::uint64_t poses_streamed() const;
+  /// Findings recorded outside the engine (the live stream / calibration monitors: record into a
+  /// registry of their own thread and merge() it here before finish()). finish() adds the engine's and
+  /// writes them all to summary.json and the console.
+  plv::health::Registry& findings();
+  /// After finish(): summary.json's "ok" (an estimate exists, no source failed, no refusal, not lost).
+  bool run_ok() const;
 
  private:
   struct Impl;

@@ -74,6 +74,10 @@ int run_estimator(const plv::live::LiveConfig& cfg, const plv::vio::Calibration&
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
+  if (!sys->run_ok()) {
+    std::fprintf(stderr, "plv_live: run not ok (summary.json \"ok\": false; see the health findings above)\n");
+    return 1;
+  }
   return 0;
 }
 #endif

@@ -9,6 +9,15 @@ target_compile_definitions(test_replay PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/
 plv_add_test(test_vio_pipeline SOURCES test_vio_pipeline.cpp LIBS plv_app_replay plv::alloc_counter TIMEOUT 300
              LABELS threads)
 target_compile_definitions(test_vio_pipeline PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
+# The engine's health wiring and its outputs: clean clips ok, frozen camera, forced divergence, tiny images;
+# runs plv_replay for the exit status and the files.
+if(TARGET plv_replay)
+  plv_add_test(test_replay_health SOURCES test_replay_health.cpp LIBS plv_app_replay plv::alloc_counter TIMEOUT 600
+               LABELS threads)
+  target_compile_definitions(test_replay_health PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc"
+                                                        PLV_REPLAY_EXE="$<TARGET_FILE:plv_replay>")
+  add_dependencies(test_replay_health plv_replay)
+endif()
 if(TARGET plv_render_core)
   plv_add_test(test_replay_rendered SOURCES test_rendered.cpp LIBS plv_app_replay plv::render)
 endif()

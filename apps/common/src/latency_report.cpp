@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "plv/app/health_output.hpp"
 #include "plv/app/json_output.hpp"
 
 #ifdef PLV_HAVE_PLOT
@@ -225,6 +226,7 @@ bool write_summary_json(const std::string& path, const LatencyRun& r, std::strin
   j["allocation_counter"] = r.allocations_hook_malloc ? "operator new + malloc, estimator thread, after start-up"
                                                       : "operator new, estimator thread, after start-up";
   j["ate_se3_m"] = r.ate_se3_m >= 0 ? json_number(r.ate_se3_m) : Json(nullptr);
+  if (r.findings != nullptr && r.health != nullptr) plv::app::add_health_json(j, *r.findings, *r.health, r.other_ok);
   return plv::app::write_json_file(path, j, error);
 }
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "plv/health/health_monitor.hpp"
+#include "plv/health/registry.hpp"
 #include "plv/platform/histogram.hpp"
 #include "plv/platform/pipeline.hpp"
 #include "plv/platform/rt_setup.hpp"
@@ -36,6 +38,11 @@ struct LatencyRun {
   bool allocations_hook_malloc = false;
   double ate_se3_m = -1.0;  ///< -1: not evaluated
   std::uint64_t frames_total = 0;
+  /// The run's findings (load-time checks and the engine's, merged) and the engine's health summary:
+  /// both set, summary.json gets "ok", "warnings" and "health" (apps/common health_output.hpp).
+  const plv::health::Registry* findings = nullptr;
+  const plv::health::HealthSummary* health = nullptr;
+  bool other_ok = true;  ///< the program's own verdict (an estimate exists, the sources did not fail)
 };
 
 /// Stage a frame's latency is mostly spent in ("camera", "queue", "frontend", "wait", "backend",
