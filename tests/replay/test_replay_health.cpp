@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "../common/temp_dir.hpp"
+#include "common/temp_dir.hpp"
 #include "plv/app/alloc_counting_engine.hpp"
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
