@@ -269,6 +269,7 @@ TEST(ReplayHealth, TinyImageIsRefusedBeforeTheFrontEnd) {
   meta.stamp_ns = seq.images[3].t_ns;
   EXPECT_NO_THROW(engine->frontend_frame(meta, nullptr, pkt.get()));
   EXPECT_FALSE(pkt->image.usable);
+  EXPECT_NO_THROW(engine->estimator_frame(*pkt));
   plv::health::Registry reg;
   engine->merge_findings(&reg);
   EXPECT_TRUE(reg.has_refusal());
