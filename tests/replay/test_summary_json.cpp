@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "plv/app/health_output.hpp"
 #include "plv/app/json_output.hpp"
 #include "plv/app/replay_report.hpp"
 
@@ -100,7 +101,11 @@ TEST(ReplaySummaryJson, KeysInOrderStringsEscapedNullsWithoutGroundTruth) {
                                          "zupt_still_frames",
                                          "zupt_applied",
                                          "zupt_chi2",
-                                         "zupt_failures"};
+                                         "zupt_failures",
+                                         "frames_unusable",
+                                         "frames_frozen",
+                                         "warnings",
+                                         "health"};
   std::vector<std::string> got;
   for (const auto& [k, v] : j.items()) got.push_back(k);
   EXPECT_EQ(got, keys);
@@ -122,6 +127,92 @@ TEST(ReplaySummaryJson, KeysInOrderStringsEscapedNullsWithoutGroundTruth) {
   EXPECT_TRUE(j["rpe"].is_array() && j["rpe"].empty());
   EXPECT_EQ(j["frame_ms"]["max"], 1.0);
   EXPECT_EQ(j["frontend_ms"]["mean"], 0.0);
+}
+
+TEST(ReplaySummaryJson, WarningsHealthAndOkFromTheFindings) {
+  const Scratch s;
+  plv::replay::RunInfo info;
+  plv::replay::ReplayResult r;
+  r.ok = true;
+  std::string err;
+  const fs::path path = s.dir / "summary.json";
+  // A clean run: ok, no warning, health ok.
+  ASSERT_TRUE(plv::replay::write_summary_json(path.string(), info, r, nullptr, &err)) << err;
+  nlohmann::ordered_json j = read_json(path);
+  EXPECT_EQ(j["ok"], true);
+  EXPECT_TRUE(j["warnings"].is_array() && j["warnings"].empty());
+  EXPECT_EQ(j["health"]["final"], "ok");
+  EXPECT_TRUE(j["health"]["first_lost_t_s"].is_null());
+
+  // A warning three times: ok stays true, one entry with its count and time range.
+  for (int i = 0; i < 3; ++i) {
+    r.findings.record(plv::health::Code::kCameraFrozen, plv::health::Severity::kWarning, "camera",
+                      1'000'000'000 + i * 50'000'000, "frame %d frozen", i);
+  }
+  r.health.final_state = plv::health::HealthState::kDegraded;
+  r.health.degraded_s = 0.15;
+  ASSERT_TRUE(plv::replay::write_summary_json(path.string(), info, r, nullptr, &err)) << err;
+  j = read_json(path);
+  EXPECT_EQ(j["ok"], true);
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_EQ(j["warnings"][0]["code"], "camera_frozen");
+  EXPECT_EQ(j["warnings"][0]["severity"], "warning");
+  EXPECT_EQ(j["warnings"][0]["source"], "camera");
+  EXPECT_EQ(j["warnings"][0]["message"], "frame 0 frozen");
+  EXPECT_EQ(j["warnings"][0]["count"], 3);
+  EXPECT_EQ(j["warnings"][0]["first_t_s"], 1.0);
+  EXPECT_EQ(j["warnings"][0]["last_t_s"], 1.1);
+  EXPECT_EQ(j["health"]["final"], "degraded");
+  EXPECT_EQ(j["health"]["degraded_s"], 0.15);
+
+  // A refusal (without a time): ok false, listed first, null times.
+  r.findings.record(plv::health::Code::kCalibFocal, plv::health::Severity::kRefusal, "cam0/sensor.yaml",
+                    plv::health::kNoTime, "fx %g", 1e-300);
+  ASSERT_TRUE(plv::replay::write_summary_json(path.string(), info, r, nullptr, &err)) << err;
+  j = read_json(path);
+  EXPECT_EQ(j["ok"], false);
+  ASSERT_EQ(j["warnings"].size(), 2u);
+  EXPECT_EQ(j["warnings"][0]["severity"], "refusal");
+  EXPECT_TRUE(j["warnings"][0]["first_t_s"].is_null());
+
+  // Lost without a refusal: ok false, the first lost time.
+  r.findings.clear();
+  r.health.final_state = plv::health::HealthState::kLost;
+  r.health.ever_lost = true;
+  r.health.first_lost_t_ns = 2'500'000'000;
+  r.health.lost_s = 1.5;
+  ASSERT_TRUE(plv::replay::write_summary_json(path.string(), info, r, nullptr, &err)) << err;
+  j = read_json(path);
+  EXPECT_EQ(j["ok"], false);
+  EXPECT_EQ(j["health"]["final"], "lost");
+  EXPECT_EQ(j["health"]["first_lost_t_s"], 2.5);
+  EXPECT_EQ(j["health"]["lost_s"], 1.5);
+  EXPECT_FALSE(plv::replay::run_ok(r));
+}
+
+TEST(HealthCsv, OneRowPerPoseWithStateAndReasons) {
+  const Scratch s;
+  std::vector<plv::health::PoseHealth> p(3);
+  p[0].t_ns = 1;
+  p[1].t_ns = 2;
+  p[1].state = plv::health::HealthState::kDegraded;
+  p[1].reason = plv::health::HealthReason::kCameraFrozen;
+  p[1].reasons = plv::health::bit(plv::health::HealthReason::kCameraFrozen) |
+                 plv::health::bit(plv::health::HealthReason::kImuOnly);
+  p[2].t_ns = 3;
+  p[2].state = plv::health::HealthState::kLost;
+  p[2].reason = plv::health::HealthReason::kSpeedImplausible;
+  p[2].reasons = plv::health::bit(plv::health::HealthReason::kSpeedImplausible);
+  const fs::path path = s.dir / "health.csv";
+  std::string err;
+  ASSERT_TRUE(plv::app::write_health_csv(path.string(), p, &err)) << err;
+  std::ifstream in(path);
+  std::string text, line;
+  while (std::getline(in, line)) text += line + "\n";
+  EXPECT_EQ(text, std::string("t_ns,state,reason\n1,ok,\n2,degraded,camera_frozen|imu_only\n3,lost,") +
+                      plv::health::to_string(plv::health::HealthReason::kSpeedImplausible) + "\n");
+  EXPECT_FALSE(plv::app::write_health_csv((s.dir / "no" / "such" / "health.csv").string(), p, &err));
+  EXPECT_NE(err.find("health.csv"), std::string::npos) << err;
 }
 
 TEST(ReplaySummaryJson, UnwritablePathIsANamedError) {
