@@ -55,9 +55,10 @@ if(NOT TARGET plv_vio OR NOT PLV_HAVE_EUROC_REPLAY)
   return()
 endif()
 add_library(plv_app_replay STATIC src/euroc_vio.cpp src/euroc_replay.cpp src/replay_runner.cpp src/load_sequence.cpp
+                                  src/calibration_loader.cpp src/sequence_checks.cpp
                                   src/trajectory_metrics.cpp src/replay_report.cpp)
 add_library(plv::app_replay ALIAS plv_app_replay)
-target_link_libraries(plv_app_replay PUBLIC plv_app_rt plv::vio plv::drivers_euroc plv::eval plv::platform)
+target_link_libraries(plv_app_replay PUBLIC plv_app_rt plv::vio plv::drivers_euroc plv::eval plv::platform plv::health)
 if(TARGET plv_plot)
   target_link_libraries(plv_app_replay PRIVATE plv_plot)
   target_compile_definitions(plv_app_replay PRIVATE PLV_HAVE_PLOT=1)

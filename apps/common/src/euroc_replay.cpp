@@ -22,10 +22,12 @@ EurocReplay::EurocReplay(const EurocSequence& s, std::size_t frames, bool paced_
     : seq(s),
       paced(paced_),
       pacer(paced_),
-      imu_src(s, &pacer, 0),
-      cam_src(s, &pacer, 0),
+      imu_src(s, &pacer, s.log.dropped_in(s.mav0_dir + "/imu0/data.csv")),
+      cam_src(s, &pacer, s.log.dropped_in(s.mav0_dir + "/cam0/data.csv")),
       camera(cam_src, frames, min_timeout_ns),
-      imu(imu_src, min_timeout_ns, last_frame_stamp(s, frames)) {}
+      imu(imu_src, min_timeout_ns, last_frame_stamp(s, frames)) {
+  camera.set_wait_counter(cam_src.pacing_wait_ns());
+}
 
 plv::TimeNs EurocReplay::anchor_pacer() {
   if (!paced || seq.imu.empty() || seq.images.empty()) return 0;

@@ -1,7 +1,10 @@
 #include "plv/app/load_sequence.hpp"
 
 #include <cstdio>
+#include <memory>
 
+#include "plv/app/sequence_checks.hpp"
+#include "plv/health/report.hpp"
 #include "plv/vio/variant.hpp"
 
 namespace plv::replay {
@@ -20,7 +23,7 @@ bool check_run_options(const char* program, const std::string& variant, const st
 }
 
 bool load_sequence(const char* program, const std::string& dataset, bool init_given, std::string* init,
-                   plv::drivers::euroc::EurocSequence* seq) {
+                   plv::drivers::euroc::EurocSequence* seq, plv::health::Registry* findings) {
   std::string err;
   if (!seq->load(dataset, &err)) {
     std::fprintf(stderr, "%s: %s\n", program, err.c_str());
@@ -29,6 +32,19 @@ bool load_sequence(const char* program, const std::string& dataset, bool init_gi
   if (!init_given && seq->gt.empty()) *init = "static";
   if (*init == "gt" && seq->gt.empty()) {
     std::fprintf(stderr, "%s: --init gt needs state_groundtruth_estimate0/data.csv in %s\n", program, dataset.c_str());
+    return false;
+  }
+  std::unique_ptr<plv::health::Registry> local;
+  if (findings == nullptr) {
+    local = std::make_unique<plv::health::Registry>();
+    findings = local.get();
+  }
+  const bool ok = check_sequence(*seq, *findings);
+  const std::string text = plv::health::format_console(*findings, kLoadConsoleLines);
+  if (!text.empty()) std::fprintf(stderr, "%s: load-time checks of %s:\n%s", program, dataset.c_str(), text.c_str());
+  if (!ok) {
+    std::fprintf(stderr, "%s: %llu refusal(s) at load time: the run does not start\n", program,
+                 static_cast<unsigned long long>(findings->refusals()));
     return false;
   }
   return true;

@@ -57,10 +57,10 @@ bool write_timing_csv(const std::string& path, const std::vector<FrameTiming>& t
     if (error) *error = "cannot write " + path;
     return false;
   }
-  std::fprintf(f, "t_ns,decode_ms,points_ms,lines_ms,vps_ms,frontend_ms,backend_ms,total_ms\n");
+  std::fprintf(f, "t_ns,decode_ms,points_ms,lines_ms,vps_ms,frontend_ms,backend_ms,total_ms,wait_ms\n");
   for (const FrameTiming& x : t) {
-    std::fprintf(f, "%lld,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", static_cast<long long>(x.t_ns), x.decode_ms,
-                 x.points_ms, x.lines_ms, x.vps_ms, x.frontend_ms, x.backend_ms, x.total_ms);
+    std::fprintf(f, "%lld,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", static_cast<long long>(x.t_ns), x.decode_ms,
+                 x.points_ms, x.lines_ms, x.vps_ms, x.frontend_ms, x.backend_ms, x.total_ms, x.wait_ms);
   }
   return std::fclose(f) == 0;
 }
@@ -185,7 +185,16 @@ void print_summary(const RunInfo& info, const ReplayResult& r, const TrajectoryM
   std::printf("    total (decode+fe+be)   %-8.2f %-8.2f %-8.2f %-8.2f\n", fr.mean, fr.p50, fr.p99, fr.max);
   std::printf("    front end              %-8.2f %-8.2f %-8.2f %-8.2f\n", fe.mean, fe.p50, fe.p99, fe.max);
   std::printf("    back end               %-8.2f %-8.2f %-8.2f %-8.2f\n", be.mean, be.p50, be.p99, be.max);
+  if (info.realtime) {
+    const Stat wt = stat_of(column(r.timing, [](const FrameTiming& x) { return x.wait_ms; }));
+    std::printf("    wait for release       %-8.2f %-8.2f %-8.2f %-8.2f (pacing, not in total)\n", wt.mean, wt.p50,
+                wt.p99, wt.max);
+  }
   for (const std::string& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+  if (r.warnings_left_out > 0) {
+    std::printf("  ... and %llu more reader warnings not listed (every dropped row is counted above)\n",
+                static_cast<unsigned long long>(r.warnings_left_out));
+  }
 }
 
 }  // namespace plv::replay

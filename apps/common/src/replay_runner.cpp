@@ -45,6 +45,7 @@ ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine&
   r.zupt_chi2 = c.zupt_chi2;
   r.zupt_failures = c.zupt_failures;
   r.warnings = seq.log.messages;
+  r.warnings_left_out = seq.log.left_out;
   if (camera.stats().dropped > 0) r.warnings.emplace_back(camera.last_error());
   if (c.poses_not_recorded > 0) {
     r.warnings.emplace_back(std::to_string(c.poses_not_recorded) + " poses beyond the preallocated records");
@@ -61,7 +62,10 @@ ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine&
     while (i < dec.size() && dec[i].t_ns < p.t_ns) ++i;
     while (j < fe.size() && fe[j].t_ns < p.t_ns) ++j;
     while (k < be.size() && be[k].t_ns < p.t_ns) ++k;
-    if (i < dec.size() && dec[i].t_ns == p.t_ns) t.decode_ms = dec[i].decode_ms;
+    if (i < dec.size() && dec[i].t_ns == p.t_ns) {
+      t.decode_ms = dec[i].decode_ms;
+      t.wait_ms = dec[i].wait_ms;
+    }
     if (j < fe.size() && fe[j].t_ns == p.t_ns) {
       t.points_ms = fe[j].points_ms;
       t.lines_ms = fe[j].lines_ms;

@@ -23,6 +23,7 @@ const char* to_string(Code c) {
     case Code::kImuStartsAfterCamera: return "imu_starts_after_camera";
     case Code::kImuEndsBeforeCamera: return "imu_ends_before_camera";
     case Code::kClockDomain: return "clock_domain";
+    case Code::kRowsDropped: return "rows_dropped";
     case Code::kImageBuffer: return "image_buffer";
     case Code::kImageSizeMismatch: return "image_size_mismatch";
     case Code::kImageTooSmall: return "image_too_small";

@@ -105,7 +105,8 @@ bool read_image_list(const std::string& cam0_dir, std::vector<ImageEntry>* out, 
       log->missing_frames += static_cast<std::uint64_t>(std::max<std::int64_t>(missing, 1));
       log->gap(path, (*out)[i].line,
                "gap of " + std::to_string(d / 1'000'000) + " ms before this frame (about " +
-                   std::to_string(std::max<std::int64_t>(missing, 1)) + " missing frames)");
+                   std::to_string(std::max<std::int64_t>(missing, 1)) + " missing frames)",
+               "camera gap");
     }
   }
   return true;
@@ -164,7 +165,8 @@ bool read_imu(const std::string& csv_path, double rate_hz, std::vector<ImuRow>* 
   for (std::size_t i = 1; log && period > 0 && i < out->size(); ++i) {
     const std::int64_t d = (*out)[i].t_ns - (*out)[i - 1].t_ns;
     if (2 * d > 5 * period) {
-      log->gap(csv_path, (*out)[i].line, "IMU gap of " + std::to_string(d / 1'000'000) + " ms before this sample");
+      log->gap(csv_path, (*out)[i].line, "IMU gap of " + std::to_string(d / 1'000'000) + " ms before this sample",
+               "IMU gap");
     }
   }
   return true;

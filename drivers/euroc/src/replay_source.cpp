@@ -110,11 +110,19 @@ EurocCameraSource::Decode EurocCameraSource::decode(std::size_t k, plv::platform
   return Decode::kOk;
 }
 
+bool EurocCameraSource::wait_due(std::int64_t stamp_ns, std::int64_t timeout_ns) {
+  if (!pacer_->realtime()) return true;
+  const std::int64_t t0 = plv::platform::now_ns();
+  const bool due = pacer_->wait_until_due(stamp_ns, timeout_ns);
+  wait_ns_ += plv::platform::now_ns() - t0;
+  return due;
+}
+
 SourceStatus EurocCameraSource::read(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
                                      plv::TimeNs timeout_ns) {
   if (pacer_->realtime() && decode_ahead_) return read_decoded_ahead(dst, meta, timeout_ns);
   while (next_ < seq_.images.size()) {  // wait for the release time, then decode
-    if (!pacer_->wait_until_due(seq_.images[next_].t_ns, timeout_ns)) return SourceStatus::kTimeout;
+    if (!wait_due(seq_.images[next_].t_ns, timeout_ns)) return SourceStatus::kTimeout;
     const Decode d = decode(next_, dst, meta);
     if (d == Decode::kDropped) {
       ++next_;
@@ -143,7 +151,7 @@ SourceStatus EurocCameraSource::read_decoded_ahead(plv::platform::ImageBuffer ds
     ahead_dst_ = dst.data;
     ahead_capacity_ = dst.capacity;
   }
-  if (!pacer_->wait_until_due(ahead_meta_.stamp_ns, timeout_ns)) return SourceStatus::kTimeout;
+  if (!wait_due(ahead_meta_.stamp_ns, timeout_ns)) return SourceStatus::kTimeout;
   *meta = ahead_meta_;
   ahead_dst_ = nullptr;
   last_index_ = next_++;

@@ -28,11 +28,14 @@ struct ReplayOptions {
   int max_frames = 0;  ///< 0: all
 };
 
-/// Per-frame cost [ms] (wall clock): decode = the camera source's read (PNG decode), front end, back end
-/// = the estimator_frame call (adapter, initialization, filter update).
+/// Per-frame cost [ms] (wall clock): decode = the camera source's read (PNG decode) without the wait for
+/// the frame's release time, front end, back end = the estimator_frame call (adapter, initialization,
+/// filter update); total = decode + front end + back end. wait = the realtime replay's pacing wait (0
+/// in fast mode), not a cost: it is kept out of total.
 struct FrameTiming {
   std::int64_t t_ns = 0;
   double decode_ms = 0, points_ms = 0, lines_ms = 0, vps_ms = 0, frontend_ms = 0, backend_ms = 0, total_ms = 0;
+  double wait_ms = 0;
 };
 
 struct ReplayResult {
@@ -40,12 +43,14 @@ struct ReplayResult {
   std::string message;        ///< why not ok, or a note (e.g. where static initialization happened)
   plv::eval::Trajectory est;  ///< IMU pose per processed frame, in the filter's G
   std::vector<FrameTiming> timing;
-  std::uint64_t frames_read = 0;         ///< frames the camera source delivered
-  std::uint64_t frames_dropped = 0;      ///< camera-source drops (bad PNG) + missing frames (gaps in data.csv)
+  std::uint64_t frames_read = 0;  ///< frames the camera source delivered
+  /// camera-source drops (bad PNG, rows of cam0/data.csv the reader rejected) + missing frames (gaps)
+  std::uint64_t frames_dropped = 0;
   std::uint64_t frames_before_init = 0;  ///< read but not given to the filter (before initialization)
-  std::uint64_t imu_dropped = 0;         ///< IMU rows dropped by the reader + samples the filter rejected
+  std::uint64_t imu_dropped = 0;         ///< rows of imu0/data.csv the reader rejected + samples the filter rejected
   std::int64_t t_init_ns = 0;
-  std::vector<std::string> warnings;  ///< drop reasons (file:line) from the reader and the sources
+  std::vector<std::string> warnings;    ///< drop reasons (file:line) from the reader and the sources
+  std::uint64_t warnings_left_out = 0;  ///< reader reasons beyond ReadLog::kMaxMessages (counted, not kept)
   // Filter counters over the run.
   std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
   std::uint64_t tracks_too_short = 0, tracks_chi2 = 0, tracks_geometry = 0, lines_chi2 = 0, lines_geometry = 0;

@@ -18,9 +18,12 @@
 
 namespace plv::replay {
 
+/// A delivered frame's read: decode_ms is the read's wall time without the pacing wait (with the calls
+/// that timed out before it), wait_ms the wait for the release time (realtime replay; 0 in fast mode).
 struct DecodeTime {
   std::int64_t t_ns = 0;
   double decode_ms = 0;
+  double wait_ms = 0;
 };
 
 class LimitedCamera final : public plv::platform::CameraSource {
@@ -34,14 +37,22 @@ class LimitedCamera final : public plv::platform::CameraSource {
                                    plv::TimeNs timeout_ns) override {
     if (delivered_ >= max_frames_) return plv::platform::SourceStatus::kEnd;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t w0 = wait_ns_ ? *wait_ns_ : 0;
     const plv::platform::SourceStatus st = inner_.read(dst, meta, std::max(timeout_ns, min_timeout_ns_));
+    pending_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    pending_wait_ms_ += static_cast<double>((wait_ns_ ? *wait_ns_ : 0) - w0) * 1e-6;
     if (st == plv::platform::SourceStatus::kOk) {
       ++delivered_;
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      if (times_.size() < times_.capacity()) times_.push_back(DecodeTime{meta->stamp_ns, ms});
+      if (times_.size() < times_.capacity()) {
+        times_.push_back(DecodeTime{meta->stamp_ns, std::max(pending_ms_ - pending_wait_ms_, 0.0), pending_wait_ms_});
+      }
     }
+    if (st != plv::platform::SourceStatus::kTimeout) pending_ms_ = pending_wait_ms_ = 0.0;
     return st;
   }
+  /// The inner source's cumulative pacing wait [ns] (EurocCameraSource::pacing_wait_ns), read on the
+  /// reading thread; null: the inner source does not wait.
+  void set_wait_counter(const std::int64_t* wait_ns) { wait_ns_ = wait_ns; }
   plv::platform::SourceStats stats() const override { return inner_.stats(); }
   const char* last_error() const override { return inner_.last_error(); }
   std::size_t delivered() const { return delivered_; }
@@ -54,6 +65,8 @@ class LimitedCamera final : public plv::platform::CameraSource {
   plv::TimeNs min_timeout_ns_;
   std::size_t delivered_ = 0;
   std::vector<DecodeTime> times_;
+  const std::int64_t* wait_ns_ = nullptr;
+  double pending_ms_ = 0.0, pending_wait_ms_ = 0.0;  ///< since the last delivered frame (timed-out calls)
 };
 
 class ReplayImu final : public plv::platform::ImuSource {

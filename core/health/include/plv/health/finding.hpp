@@ -33,6 +33,7 @@ enum class Code : std::uint8_t {
   kImuStartsAfterCamera,  ///< frames before the first IMU sample (they cannot be propagated)
   kImuEndsBeforeCamera,   ///< frames after the last IMU sample
   kClockDomain,           ///< IMU and camera stamps do not overlap: different clocks
+  kRowsDropped,           ///< rows a file reader dropped (malformed, non-finite, out of order), per file and reason
   kImageBuffer,           ///< null data, stride < row bytes, unsupported pixel size
   kImageSizeMismatch,     ///< image size differs from the calibration's resolution
   kImageTooSmall,         ///< below the tracker's minimum

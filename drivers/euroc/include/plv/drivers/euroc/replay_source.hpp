@@ -74,9 +74,14 @@ class EurocCameraSource final : public plv::platform::CameraSource {
   /// waiting for its release; false decodes after the release. Set before the first read.
   void set_decode_ahead(bool on) { decode_ahead_ = on; }
   bool decode_ahead() const { return decode_ahead_; }
+  /// Wall time read() has spent in the pacer's wait for release times, cumulative [ns] (0 in fast mode).
+  /// The reading thread's own counter: a caller timing read() subtracts it to get the decode alone.
+  const std::int64_t* pacing_wait_ns() const { return &wait_ns_; }
 
  private:
   enum class Decode { kOk, kDropped, kError };
+  /// pacer_->wait_until_due, timed into wait_ns_.
+  bool wait_due(std::int64_t stamp_ns, std::int64_t timeout_ns);
   /// Decodes seq.images[k] into dst; a drop or error is counted and named in last_error_.
   Decode decode(std::size_t k, plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta);
   plv::platform::SourceStatus read_decoded_ahead(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
@@ -92,6 +97,7 @@ class EurocCameraSource final : public plv::platform::CameraSource {
   plv::platform::ImageMeta ahead_meta_;
   plv::platform::SourceStats stats_;
   std::string last_error_;
+  std::int64_t wait_ns_ = 0;
 };
 
 }  // namespace plv::drivers::euroc
