@@ -20,6 +20,7 @@
 // Writes latency.csv (per frame), summary.json, latency.png to --out (default plv_latency_out) and
 // prints the latency table.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -197,7 +198,10 @@ int main(int argc, char** argv) {
   const plv::replay::ReplayResult res = plv::replay::collect_result(seq, *engine, camera, imu);
   if (!seq.gt.empty() && res.est.size() > 2) {
     const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(res.est, seq.gt_poses);
-    if (m.ok) run.ate_se3_m = m.ate_se3.position_rmse_m;
+    if (m.ok) {
+      run.ate_se3_m = m.ate_se3.position_rmse_m;
+      run.ate_poses = static_cast<std::uint64_t>(std::max(m.pairs, 0));
+    }
   }
 
   plv::latency::print_table(stdout, run);

@@ -10,11 +10,13 @@
 #include <thread>
 
 #include "asl_recorder.hpp"
+#include "plv/app/calibration_loader.hpp"
 #include "plv/app/euroc_vio.hpp"
 #include "plv/app/latency_report.hpp"
 #include "plv/app/rt_policy.hpp"
 #include "plv/eval/tum_io.hpp"
 #include "plv/frontend/camera_yaml.hpp"
+#include "plv/health/report.hpp"
 #include "plv/platform/buffer_pool.hpp"
 #include "plv/platform/jitter.hpp"
 #include "plv/platform/spsc_ring.hpp"
@@ -150,8 +152,6 @@ class WatchedCamera final : public plv::platform::CameraSource {
   plv::platform::CameraSource& inner_;
 };
 
-bool is_identity(const Eigen::Matrix4d& T) { return (T - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() < 1e-9; }
-
 void print_source(std::FILE* out, const char* name, const plv::platform::SourceStats& s, const char* last) {
   std::fprintf(out, "  %-7s %llu delivered, %llu dropped, %llu errors; last message: %s\n", name,
                static_cast<unsigned long long>(s.delivered), static_cast<unsigned long long>(s.dropped),
@@ -168,23 +168,17 @@ bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_y
         "configuration; --record-only records without them";
     return false;
   }
-  frontend::CameraModel cam;
-  drivers::euroc::ImuCalibration imu;
-  if (!frontend::load_camera_yaml(cam_yaml, &cam, error) || !drivers::euroc::load_imu_yaml(imu_yaml, &imu, error)) {
+  // The one loader and checks of every program (plv/app/calibration_loader.hpp): the same refusals, the
+  // IMU's T_BS included, as plv_replay and plv_latency.
+  auto reg = std::make_unique<health::Registry>();
+  vio::Calibration c;
+  if (!replay::load_calibration(cam_yaml, imu_yaml, &c, *reg, error)) {
+    if (reg->size() > 0) *error = health::format_console(*reg) + *error;
     return false;
   }
-  if (!is_identity(imu.T_B_S)) {
-    *error = imu_yaml +
-             ": T_BS is not the identity; plv takes the body frame to be the IMU frame, so give the camera's "
-             "T_BS relative to the IMU and the IMU's as the identity";
-    return false;
-  }
-  if (!(imu.gyro_noise_density > 0 && imu.gyro_random_walk > 0 && imu.accel_noise_density > 0 &&
-        imu.accel_random_walk > 0)) {
-    *error = imu_yaml + ": the estimator needs positive gyroscope/accelerometer noise densities and random walks";
-    return false;
-  }
-  *calib = replay::calibration_of(cam, imu);
+  const std::string warnings = health::format_console(*reg);
+  if (!warnings.empty()) std::fprintf(stderr, "plv_live: calibration checks:\n%s", warnings.c_str());
+  *calib = c;
   return true;
 }
 

@@ -60,7 +60,8 @@ bool load(const char* name, EurocSequence* seq) {
   return true;
 }
 
-/// The replay sources as plv_latency wires them (plv::replay::EurocReplay): paced in real time, the first `frames` frames.
+/// The replay sources as plv_latency wires them (plv::replay::EurocReplay): paced in real time, the first `frames`
+/// frames.
 struct ReplayFeed {
   ReplayFeed(const EurocSequence& seq, std::size_t frames)
       : src(seq, frames, true, 0), camera(src.camera), imu(src.imu), stamp_to_mono_ns(src.anchor_pacer()) {}
@@ -402,7 +403,9 @@ TEST(LiveVio, CalibrationErrorsNameTheProblem) {
   std::string moved = text;
   moved.replace(at, 20, "[1.0, 0.0, 0.0, 0.05,");  // the IMU 5 cm off the body origin
   EXPECT_FALSE(plv::live::load_live_calibration(cam, write_file(dir + "/moved.yaml", moved), &calib, &err));
-  EXPECT_NE(err.find("T_BS is not the identity"), std::string::npos) << err;
+  // The shared calibration loader's refusal (plv/app/calibration_loader.hpp), as in plv_replay.
+  EXPECT_NE(err.find("refusal [calib_imu_body_transform]"), std::string::npos) << err;
+  EXPECT_NE(err.find("T_BS is not identity"), std::string::npos) << err;
 }
 
 }  // namespace

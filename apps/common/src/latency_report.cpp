@@ -1,5 +1,7 @@
 #include "plv/app/latency_report.hpp"
 
+#include "plv/app/accuracy_coverage.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -134,7 +136,16 @@ void print_table(std::FILE* out, const LatencyRun& r) {
     std::fprintf(out, "  estimator-thread allocations after start-up: %ld (%s)\n", r.estimator_allocations,
                  r.allocations_hook_malloc ? "operator new and malloc" : "operator new only");
   }
-  if (r.ate_se3_m >= 0) std::fprintf(out, "  ATE RMSE (SE3 aligned) of this run: %.4f m\n", r.ate_se3_m);
+  if (r.ate_se3_m >= 0) {
+    const std::size_t poses = static_cast<std::size_t>(r.ate_poses), frames = static_cast<std::size_t>(r.frames_total);
+    std::fprintf(out, "  ATE RMSE (SE3 aligned) over %zu poses of %zu frames: %.4f m\n", poses, frames, r.ate_se3_m);
+    if (!plv::replay::accuracy_meaningful(poses, frames)) {
+      std::fprintf(out,
+                   "  warning: the ATE covers fewer than %zu poses or under %.0f %% of the frames: it does not "
+                   "describe the run\n",
+                   plv::replay::kMinAccuracyPoses, 100.0 * plv::replay::kMinAccuracyFraction);
+    }
+  }
   if (!r.paced) return;
   // Worst frames, attributed to the stage they spent most time in.
   std::vector<FrameTiming> w = r.frames;
@@ -225,6 +236,9 @@ bool write_summary_json(const std::string& path, const LatencyRun& r, std::strin
   j["allocation_counter"] = r.allocations_hook_malloc ? "operator new + malloc, estimator thread, after start-up"
                                                       : "operator new, estimator thread, after start-up";
   j["ate_se3_m"] = r.ate_se3_m >= 0 ? json_number(r.ate_se3_m) : Json(nullptr);
+  j["ate_poses"] = r.ate_poses;
+  j["ate_meaningful"] = r.ate_se3_m >= 0 && plv::replay::accuracy_meaningful(static_cast<std::size_t>(r.ate_poses),
+                                                                             static_cast<std::size_t>(r.frames_total));
   return plv::app::write_json_file(path, j, error);
 }
 

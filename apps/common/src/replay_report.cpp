@@ -1,5 +1,7 @@
 #include "plv/app/replay_report.hpp"
 
+#include "plv/app/accuracy_coverage.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -174,6 +176,16 @@ void print_summary(const RunInfo& info, const ReplayResult& r, const TrajectoryM
                 static_cast<unsigned long long>(r.frames_static_hold));
   }
   if (m) {
+    const std::size_t poses = static_cast<std::size_t>(std::max(m->pairs, 0));
+    const std::size_t frames = static_cast<std::size_t>(r.frames_read);
+    std::printf("  accuracy below over      %zu poses of %zu frames read (%.0f %%)\n", poses, frames,
+                frames > 0 ? 100.0 * static_cast<double>(poses) / static_cast<double>(frames) : 0.0);
+    if (!accuracy_meaningful(poses, frames)) {
+      std::printf(
+          "  warning: the accuracy figures cover fewer than %zu poses or under %.0f %% of the frames: they "
+          "do not describe the run\n",
+          kMinAccuracyPoses, 100.0 * kMinAccuracyFraction);
+    }
     print_metrics(*m);
   } else {
     std::printf("  (no ground truth: no accuracy figures)\n");

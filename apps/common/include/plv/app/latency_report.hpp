@@ -34,7 +34,8 @@ struct LatencyRun {
   long estimator_allocations = -1;         ///< -1: start-up never ended
   const char* allocations_note = nullptr;  ///< set: allocations were not counted, and why
   bool allocations_hook_malloc = false;
-  double ate_se3_m = -1.0;  ///< -1: not evaluated
+  double ate_se3_m = -1.0;      ///< -1: not evaluated
+  std::uint64_t ate_poses = 0;  ///< poses ate_se3_m covers (docs/replay.md "Accuracy figures")
   std::uint64_t frames_total = 0;
 };
 
