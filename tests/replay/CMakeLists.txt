@@ -38,3 +38,12 @@ endif()
 plv_add_test(test_late_camera_replay SOURCES test_late_camera_replay.cpp LIBS plv_app_replay plv::alloc_counter
              TIMEOUT 300 LABELS threads)
 target_compile_definitions(test_late_camera_replay PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
+
+# Issue 13: load-time stream and calibration checks, the load step and plv_replay as a process, on cases
+# built from the shared clips in per-test temporary folders.
+if(TARGET plv_replay)
+  plv_add_test(test_load_checks SOURCES test_load_checks.cpp LIBS plv_app_replay TIMEOUT 300)
+  target_compile_definitions(test_load_checks PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc"
+                                                      PLV_REPLAY_BIN="$<TARGET_FILE:plv_replay>")
+  add_dependencies(test_load_checks plv_replay)
+endif()
