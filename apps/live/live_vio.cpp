@@ -16,7 +16,10 @@
 #include "plv/app/rt_policy.hpp"
 #include "plv/eval/tum_io.hpp"
 #include "plv/frontend/camera_yaml.hpp"
+#include "plv/health/coverage.hpp"
+#include "plv/health/imu_monitor.hpp"
 #include "plv/health/report.hpp"
+#include "plv/health/stamp_monitor.hpp"
 #include "plv/platform/buffer_pool.hpp"
 #include "plv/platform/jitter.hpp"
 #include "plv/platform/spsc_ring.hpp"
@@ -125,31 +128,66 @@ class WatchedImu final : public plv::platform::ImuSource {
   SourceStatus read(plv::platform::ImuSample* out, TimeNs timeout_ns) override {
     const SourceStatus st = inner_.read(out, timeout_ns);
     watch.note(st);
+    if (st == SourceStatus::kOk) {
+      // The live stream checks (docs/health.md), on the IMU thread: fixed-size, allocation-free.
+      plv::ImuSample s;
+      s.t_ns = out->stamp_ns;
+      for (int i = 0; i < 3; ++i) {
+        s.gyro_rad_s[i] = out->gyro_rad_s[static_cast<std::size_t>(i)];
+        s.accel_m_s2[i] = out->accel_m_s2[static_cast<std::size_t>(i)];
+      }
+      monitor.feed(s, samples_++);
+      newest.store(out->stamp_ns, std::memory_order_release);
+    }
     return st;
   }
   plv::platform::SourceStats stats() const override { return inner_.stats(); }
   const char* last_error() const override { return inner_.last_error(); }
   EndWatch watch;
+  std::unique_ptr<health::Registry> reg = std::make_unique<health::Registry>();  ///< the IMU thread's
+  health::ImuMonitor monitor{health::ImuCheckConfig{}, reg.get(), "live imu"};
+  std::atomic<TimeNs> newest{INT64_MIN};  ///< the newest sample's stamp, for the camera thread's coverage
 
  private:
   plv::platform::ImuSource& inner_;
+  long samples_ = 0;
 };
 
 class WatchedCamera final : public plv::platform::CameraSource {
  public:
-  explicit WatchedCamera(plv::platform::CameraSource& inner) : inner_(inner) {}
+  WatchedCamera(plv::platform::CameraSource& inner, const WatchedImu& imu) : inner_(inner), imu_(imu) {}
   std::size_t max_image_bytes() const override { return inner_.max_image_bytes(); }
   SourceStatus read(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta, TimeNs timeout_ns) override {
     const SourceStatus st = inner_.read(dst, meta, timeout_ns);
     watch.note(st);
+    if (st == SourceStatus::kOk) {
+      // Live stamp and coverage checks on the camera thread, against the IMU thread's newest stamp.
+      stamps.feed(meta->stamp_ns, frames_++);
+      // An IMU that ended (kEnd, reported by the run as "the IMU ended") is not another clock: its
+      // stamps stop, so frames after its end are not compared.
+      const TimeNs t_imu = imu_.newest.load(std::memory_order_acquire);
+      if (t_imu != INT64_MIN) coverage.on_imu(t_imu);
+      if (imu_.watch.state() == 0) coverage.on_frame(meta->stamp_ns);
+    }
     return st;
+  }
+  /// After the pipeline stopped: the monitors' end-of-stream rules.
+  void finish() {
+    stamps.finish();
+    coverage.finish();
   }
   plv::platform::SourceStats stats() const override { return inner_.stats(); }
   const char* last_error() const override { return inner_.last_error(); }
   EndWatch watch;
+  std::unique_ptr<health::Registry> reg = std::make_unique<health::Registry>();  ///< the camera thread's
+  health::StampMonitor stamps{health::camera_stamp_config(0.0), health::camera_stamp_codes(), reg.get(), "live camera"};
+  health::CoverageMonitor coverage{health::CoverageMonitor::Mode::kLive, health::CoverageConfig{}, reg.get(),
+                                   "live imu", "live camera"};
 
  private:
   plv::platform::CameraSource& inner_;
+  const WatchedImu& imu_;
+  long frames_ = 0;
 };
 
 void print_source(std::FILE* out, const char* name, const plv::platform::SourceStats& s, const char* last) {
@@ -198,6 +236,8 @@ struct LiveSystem::Impl {
   std::unique_ptr<RecordingTee> tee;
   WatchedImu watched_imu;
   WatchedCamera watched_camera;
+  /// The live stream checks' findings (IMU and camera threads merged after the run).
+  std::unique_ptr<health::Registry> findings = std::make_unique<health::Registry>();
   std::unique_ptr<plv::platform::Pipeline<FramePacket>> pipeline;
   std::unique_ptr<AslRecorder> recorder;
   RecordCounters rec;
@@ -212,7 +252,7 @@ struct LiveSystem::Impl {
   bool ran = false;
 
   Impl(const LiveOptions& o, const vio::Calibration& c, plv::platform::ImuSource& i, plv::platform::CameraSource& cam)
-      : opt(o), calib(c), imu(i), camera(cam), watched_imu(i), watched_camera(cam) {}
+      : opt(o), calib(c), imu(i), camera(cam), watched_imu(i), watched_camera(cam, watched_imu) {}
   ~Impl() {
     if (poses != nullptr) std::fclose(poses);
   }
@@ -417,7 +457,14 @@ void LiveSystem::run(const std::atomic<bool>& stop) {
   plv::latency::load_average(m.load_after);
   m.rec.imu_dropped += m.tee->imu_drops();
   m.rec.frames_dropped += m.tee->frame_drops();
+  // The threads are joined: finish the live monitors and merge their registries into the run's.
+  m.watched_imu.monitor.finish();
+  m.watched_camera.finish();
+  m.findings->merge(*m.watched_imu.reg);
+  m.findings->merge(*m.watched_camera.reg);
 }
+
+const health::Registry& LiveSystem::findings() const { return *impl_->findings; }
 
 bool LiveSystem::finish(std::FILE* out, std::string* error) {
   Impl& m = *impl_;
@@ -433,6 +480,9 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
   std::string err;
   if (m.recorder && !m.recorder->finish(&err)) fail(err);
   if (!m.rec.error.empty()) fail("recording: " + m.rec.error);
+  const std::string findings = health::format_console(*m.findings);
+  if (!findings.empty()) std::fprintf(stderr, "plv_live: live stream checks:\n%s", findings.c_str());
+  if (m.findings->has_refusal()) fail("the live stream checks refused the run (refusals above)");
 
   plv::latency::LatencyRun run;
   run.program = "plv_live";

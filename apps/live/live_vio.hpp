@@ -25,6 +25,7 @@
 #include <string>
 
 #include "plv/frontend/camera_model.hpp"
+#include "plv/health/registry.hpp"
 #include "plv/platform/pipeline.hpp"
 #include "plv/platform/sensor_source.hpp"
 #include "plv/vio/calibration.hpp"
@@ -90,8 +91,12 @@ class LiveSystem {
   void run(const std::atomic<bool>& stop);
 
   /// Writes trajectory.tum, latency.csv, summary.json (latency.png) and prints the latency table and the
-  /// per-source summary to `out`. False with *error when an output, the recording or a source failed.
+  /// per-source summary to `out`, and the live stream checks' findings on stderr. False with *error when
+  /// an output, the recording or a source failed, or a live stream check refused.
   bool finish(std::FILE* out, std::string* error);
+  /// The live stream checks' findings (ImuMonitor on the IMU thread; StampMonitor and live
+  /// CoverageMonitor on the camera thread), merged when run() returns: for summary.json.
+  const health::Registry& findings() const;
 
   const platform::PipelineStats& stats() const;
   const vio::VioEngine& engine() const;
