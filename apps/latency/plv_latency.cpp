@@ -102,7 +102,9 @@ int main(int argc, char** argv) {
   }
   const bool init_given = init_opt->count() > 0;
   plv::drivers::euroc::EurocSequence seq;
-  if (!plv::replay::load_sequence("plv_latency", dataset, init_given, &init, &seq)) return 1;
+  // The load-time checks' findings (docs/replay.md "Refusals at load"): kept for the summary writer.
+  auto load_findings = std::make_unique<plv::health::Registry>();
+  if (!plv::replay::load_sequence("plv_latency", dataset, init_given, &init, &seq, load_findings.get())) return 1;
   if (seq.images.empty() || seq.imu.empty()) {
     std::fprintf(stderr, "plv_latency: %s has no images or no IMU\n", dataset.c_str());
     return 1;

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,9 @@ int main(int argc, char** argv) {
   const bool init_given = init_opt->count() > 0;
 
   plv::drivers::euroc::EurocSequence seq;
-  if (!plv::replay::load_sequence("plv_replay", dataset, init_given, &init, &seq)) return 1;
+  // The load-time checks' findings (docs/replay.md "Refusals at load"): kept for the summary writer.
+  auto load_findings = std::make_unique<plv::health::Registry>();
+  if (!plv::replay::load_sequence("plv_replay", dataset, init_given, &init, &seq, load_findings.get())) return 1;
   opt.init = plv::replay::init_method(init);
 
   const bool tty = isatty(STDERR_FILENO) != 0;
