@@ -53,6 +53,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   for (const std::string& m : log.messages) std::fprintf(stderr, "plv_eval: warning: %s\n", m.c_str());
+  if (log.left_out > 0) {
+    std::fprintf(stderr, "plv_eval: warning: ... and %llu more dropped rows (%llu in all)\n",
+                 static_cast<unsigned long long>(log.left_out), static_cast<unsigned long long>(log.dropped_rows));
+  }
   const plv::replay::TrajectoryMetrics m =
       plv::replay::evaluate_trajectory(est, plv::drivers::euroc::to_trajectory(gt));
   std::printf("plv_eval: %s against %s\n", est_path.c_str(), gt_path.c_str());
