@@ -367,13 +367,13 @@ TEST(PngSize, GarbageAndTruncatedHeadersAreErrorsNotCrashes) {
 
 // ---- The program: plv_replay refuses before the run, with the message on stderr and exit status 1.
 
-struct Run {
+struct ProgramRun {
   int status = -1;
   std::string err, out;
 };
 
-Run run_replay(const plv::test::TempDir& tmp, const std::string& dataset, const std::string& extra) {
-  Run r;
+ProgramRun run_replay(const plv::test::TempDir& tmp, const std::string& dataset, const std::string& extra) {
+  ProgramRun r;
   const std::string out = tmp.file("out"), so = tmp.file("stdout.txt"), se = tmp.file("stderr.txt");
   const std::string cmd = std::string("timeout 120 '") + PLV_REPLAY_BIN + "' --dataset '" + dataset + "' --out '" +
                           out + "' " + extra + " > '" + so + "' 2> '" + se + "'";
@@ -389,7 +389,7 @@ TEST(PlvReplayRefuses, ImuOnAnotherClockWithRealtimeExitsAtOnce) {
   const plv::test::TempDir tmp;
   Edits e;
   e.imu_csv = shift_imu_clock();
-  const Run r = run_replay(tmp, make_clip(tmp, kMh05, e), "--realtime");
+  const ProgramRun r = run_replay(tmp, make_clip(tmp, kMh05, e), "--realtime");
   EXPECT_EQ(r.status, 1) << r.err;  // 124 would be the timeout: the old hang
   EXPECT_NE(r.err.find("refusal [clock_domain]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("the run does not start"), std::string::npos) << r.err;
@@ -401,7 +401,7 @@ TEST(PlvReplayRefuses, ImuBodyTransformAsPlvLiveDoes) {
   const plv::test::TempDir tmp;
   Edits e;
   e.imu_yaml = move_imu_body();
-  const Run r = run_replay(tmp, make_clip(tmp, kMh05, e), "");
+  const ProgramRun r = run_replay(tmp, make_clip(tmp, kMh05, e), "");
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("refusal [calib_imu_body_transform]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("T_BS is not identity"), std::string::npos) << r.err;
@@ -412,7 +412,7 @@ TEST(PlvReplayRefuses, GyroInDegreesPerSecond) {
   const plv::test::TempDir tmp;
   Edits e;
   e.imu_csv = scale_imu(1, 57.29577951308232);
-  const Run r = run_replay(tmp, make_clip(tmp, kMh05, e), "");
+  const ProgramRun r = run_replay(tmp, make_clip(tmp, kMh05, e), "");
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("refusal [gyro_units]"), std::string::npos) << r.err;
 }
@@ -425,7 +425,7 @@ TEST(PlvReplayWarns, ImuEndingEarlyRunsWithTheWarningOnStderr) {
   e.imu_csv = [&](const std::string& t) {
     return map_rows(t, [&](std::vector<std::string>& f) { return std::stoll(f[0]) <= cut; });
   };
-  const Run r = run_replay(tmp, make_clip(tmp, "V1_01_easy_clip", e), "--max-frames 30");
+  const ProgramRun r = run_replay(tmp, make_clip(tmp, "V1_01_easy_clip", e), "--max-frames 30");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("warning [imu_ends_before_camera]"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("refusal"), std::string::npos) << r.err;
@@ -437,7 +437,7 @@ TEST(PlvReplayWarns, ImuEndingEarlyRunsWithTheWarningOnStderr) {
 TEST(PlvReplayClean, NoFindingOnTheCleanClip) {
   REQUIRE_CLIPS();
   const plv::test::TempDir tmp;
-  const Run r = run_replay(tmp, kEuroc + "/V1_01_easy_clip", "--max-frames 30");
+  const ProgramRun r = run_replay(tmp, kEuroc + "/V1_01_easy_clip", "--max-frames 30");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err.find("load-time checks"), std::string::npos) << r.err;
 }
