@@ -124,7 +124,9 @@ class EndWatch {
 /// the run; a sensor that ended lets the other drain for a moment, then stops it).
 class WatchedImu final : public plv::platform::ImuSource {
  public:
-  explicit WatchedImu(plv::platform::ImuSource& inner) : inner_(inner) {}
+  /// rate_hz: the IMU calibration's declared rate (the live rate check compares the stamps with it).
+  WatchedImu(plv::platform::ImuSource& inner, double rate_hz)
+      : monitor(imu_check_config(rate_hz), reg.get(), "live imu"), inner_(inner) {}
   SourceStatus read(plv::platform::ImuSample* out, TimeNs timeout_ns) override {
     const SourceStatus st = inner_.read(out, timeout_ns);
     watch.note(st);
@@ -145,10 +147,15 @@ class WatchedImu final : public plv::platform::ImuSource {
   const char* last_error() const override { return inner_.last_error(); }
   EndWatch watch;
   std::unique_ptr<health::Registry> reg = std::make_unique<health::Registry>();  ///< the IMU thread's
-  health::ImuMonitor monitor{health::ImuCheckConfig{}, reg.get(), "live imu"};
+  health::ImuMonitor monitor;
   std::atomic<TimeNs> newest{INT64_MIN};  ///< the newest sample's stamp, for the camera thread's coverage
 
  private:
+  static health::ImuCheckConfig imu_check_config(double rate_hz) {
+    health::ImuCheckConfig c;
+    c.stamps.rate_hz = rate_hz;
+    return c;
+  }
   plv::platform::ImuSource& inner_;
   long samples_ = 0;
 };
@@ -252,7 +259,7 @@ struct LiveSystem::Impl {
   bool ran = false;
 
   Impl(const LiveOptions& o, const vio::Calibration& c, plv::platform::ImuSource& i, plv::platform::CameraSource& cam)
-      : opt(o), calib(c), imu(i), camera(cam), watched_imu(i), watched_camera(cam, watched_imu) {}
+      : opt(o), calib(c), imu(i), camera(cam), watched_imu(i, c.imu_rate_hz), watched_camera(cam, watched_imu) {}
   ~Impl() {
     if (poses != nullptr) std::fclose(poses);
   }
