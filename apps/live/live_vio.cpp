@@ -139,6 +139,7 @@ class WatchedImu final : public plv::platform::ImuSource {
         s.accel_m_s2[i] = out->accel_m_s2[static_cast<std::size_t>(i)];
       }
       monitor.feed(s, samples_++);
+      if (samples_ == 1) first.store(out->stamp_ns, std::memory_order_release);
       newest.store(out->stamp_ns, std::memory_order_release);
     }
     return st;
@@ -148,6 +149,7 @@ class WatchedImu final : public plv::platform::ImuSource {
   EndWatch watch;
   std::unique_ptr<health::Registry> reg = std::make_unique<health::Registry>();  ///< the IMU thread's
   health::ImuMonitor monitor;
+  std::atomic<TimeNs> first{INT64_MIN};   ///< the first sample's stamp, for the camera thread's coverage
   std::atomic<TimeNs> newest{INT64_MIN};  ///< the newest sample's stamp, for the camera thread's coverage
 
  private:
@@ -168,18 +170,20 @@ class WatchedCamera final : public plv::platform::CameraSource {
     const SourceStatus st = inner_.read(dst, meta, timeout_ns);
     watch.note(st);
     if (st == SourceStatus::kOk) {
-      // Live stamp and coverage checks on the camera thread, against the IMU thread's newest stamp.
+      // Live stamp and coverage checks on the camera thread. A frame is judged for coverage when the
+      // next one arrives (one frame period later, far more than the threads' delivery skew), so a frame
+      // released together with its IMU samples is not taken for one the IMU never reached.
       stamps.feed(meta->stamp_ns, frames_++);
-      // An IMU that ended (kEnd, reported by the run as "the IMU ended") is not another clock: its
-      // stamps stop, so frames after its end are not compared.
-      const TimeNs t_imu = imu_.newest.load(std::memory_order_acquire);
-      if (t_imu != INT64_MIN) coverage.on_imu(t_imu);
-      if (imu_.watch.state() == 0) coverage.on_frame(meta->stamp_ns);
+      if (pending_) judge(pending_t_);
+      pending_t_ = meta->stamp_ns;
+      pending_ = true;
     }
     return st;
   }
-  /// After the pipeline stopped: the monitors' end-of-stream rules.
+  /// After the pipeline stopped: the last frame, then the monitors' end-of-stream rules.
   void finish() {
+    if (pending_) judge(pending_t_);
+    pending_ = false;
     stamps.finish();
     coverage.finish();
   }
@@ -193,8 +197,23 @@ class WatchedCamera final : public plv::platform::CameraSource {
 
  private:
   plv::platform::CameraSource& inner_;
+  /// Coverage of frame t against the IMU thread's first and newest stamps. An IMU that ended (kEnd,
+  /// which the run reports and stops on) is not another clock: frames after its last sample are left out.
+  void judge(TimeNs t) {
+    const TimeNs first = imu_.first.load(std::memory_order_acquire);
+    const TimeNs newest = imu_.newest.load(std::memory_order_acquire);
+    if (first != INT64_MIN) {
+      coverage.on_imu(first);
+      coverage.on_imu(newest);
+    }
+    if (imu_.watch.state() != 0 && first != INT64_MIN && t > newest) return;
+    coverage.on_frame(t);
+  }
+
   const WatchedImu& imu_;
   long frames_ = 0;
+  bool pending_ = false;  ///< a frame read but not yet judged for coverage
+  TimeNs pending_t_ = 0;
 };
 
 void print_source(std::FILE* out, const char* name, const plv::platform::SourceStats& s, const char* last) {
