@@ -33,6 +33,7 @@
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/trajectory_metrics.hpp"
 #include "plv/eval/tum_io.hpp"
+#include "plv/health/report.hpp"
 #if defined(PLV_HAVE_RENDER)
 #include "plv/render/sequence.hpp"
 #endif
@@ -363,6 +364,44 @@ TEST(LiveVio, AnEndedSensorStopsTheRunAfterTheGrace) {
 std::string write_file(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
   return path;
+}
+
+/// The replay IMU with its stamps on another clock (+1e6 s), released at the real samples' times.
+class OtherClockImu final : public plv::platform::ImuSource {
+ public:
+  explicit OtherClockImu(plv::platform::ImuSource& inner) : inner_(inner) {}
+  plv::platform::SourceStatus read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) override {
+    const plv::platform::SourceStatus st = inner_.read(out, timeout_ns);
+    if (st == plv::platform::SourceStatus::kOk) out->stamp_ns += 1'000'000 * plv::platform::kNsPerS;
+    return st;
+  }
+  plv::platform::SourceStats stats() const override { return inner_.stats(); }
+  const char* last_error() const override { return inner_.last_error(); }
+
+ private:
+  plv::platform::ImuSource& inner_;
+};
+
+// Issue 13: the live stream checks (docs/health.md "Where each check runs") refuse an IMU on another
+// clock; the clean feeds of the other tests give no finding (their finish() would fail on a refusal).
+TEST(LiveVio, AnImuOnAnotherClockIsRefusedByTheLiveChecks) {
+  EurocSequence seq;
+  if (!load("V1_01_easy_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  const plv::test::TempDir tmp;  // removed however the test ends
+  ReplayFeed feed(seq, 30);
+  OtherClockImu imu(feed.imu);
+  plv::live::LiveOptions opt = options(seq, tmp.file("clock_out"), "");
+  opt.stamp_to_mono_ns = feed.stamp_to_mono_ns;
+  std::string err;
+  auto sys = plv::live::LiveSystem::create(plv::replay::calibration_of(seq), imu, feed.camera, opt, &err);
+  ASSERT_TRUE(sys) << err;
+  const std::atomic<bool> stop{false};
+  sys->run(stop);
+  EXPECT_FALSE(sys->finish(stdout, &err));
+  EXPECT_NE(err.find("live stream checks refused"), std::string::npos) << err;
+  const plv::health::Finding* f = sys->findings().find(plv::health::Code::kClockDomain);
+  ASSERT_NE(f, nullptr) << plv::health::format_console(sys->findings());
+  EXPECT_EQ(f->severity, plv::health::Severity::kRefusal);
 }
 
 TEST(LiveVio, CalibrationErrorsNameTheProblem) {
