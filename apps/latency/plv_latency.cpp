@@ -20,6 +20,7 @@
 // Writes latency.csv (per frame), summary.json, latency.png to --out (default plv_latency_out) and
 // prints the latency table.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -102,7 +103,9 @@ int main(int argc, char** argv) {
   }
   const bool init_given = init_opt->count() > 0;
   plv::drivers::euroc::EurocSequence seq;
-  if (!plv::replay::load_sequence("plv_latency", dataset, init_given, &init, &seq)) return 1;
+  // The load-time checks' findings (docs/replay.md "Refusals at load"): kept for the summary writer.
+  auto load_findings = std::make_unique<plv::health::Registry>();
+  if (!plv::replay::load_sequence("plv_latency", dataset, init_given, &init, &seq, load_findings.get())) return 1;
   if (seq.images.empty() || seq.imu.empty()) {
     std::fprintf(stderr, "plv_latency: %s has no images or no IMU\n", dataset.c_str());
     return 1;
@@ -202,7 +205,10 @@ int main(int argc, char** argv) {
   run.other_ok = res.ok && !camera_failed;
   if (!seq.gt.empty() && res.est.size() > 2) {
     const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(res.est, seq.gt_poses);
-    if (m.ok) run.ate_se3_m = m.ate_se3.position_rmse_m;
+    if (m.ok) {
+      run.ate_se3_m = m.ate_se3.position_rmse_m;
+      run.ate_poses = static_cast<std::uint64_t>(std::max(m.pairs, 0));
+    }
   }
 
   plv::latency::print_table(stdout, run);

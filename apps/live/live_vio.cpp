@@ -10,12 +10,17 @@
 #include <thread>
 
 #include "asl_recorder.hpp"
+#include "plv/app/calibration_loader.hpp"
 #include "plv/app/euroc_vio.hpp"
 #include "plv/app/health_output.hpp"
 #include "plv/app/latency_report.hpp"
 #include "plv/app/rt_policy.hpp"
 #include "plv/eval/tum_io.hpp"
 #include "plv/frontend/camera_yaml.hpp"
+#include "plv/health/coverage.hpp"
+#include "plv/health/imu_monitor.hpp"
+#include "plv/health/report.hpp"
+#include "plv/health/stamp_monitor.hpp"
 #include "plv/platform/buffer_pool.hpp"
 #include "plv/platform/jitter.hpp"
 #include "plv/platform/spsc_ring.hpp"
@@ -120,38 +125,97 @@ class EndWatch {
 /// the run; a sensor that ended lets the other drain for a moment, then stops it).
 class WatchedImu final : public plv::platform::ImuSource {
  public:
-  explicit WatchedImu(plv::platform::ImuSource& inner) : inner_(inner) {}
+  /// rate_hz: the IMU calibration's declared rate (the live rate check compares the stamps with it).
+  WatchedImu(plv::platform::ImuSource& inner, double rate_hz)
+      : monitor(imu_check_config(rate_hz), reg.get(), "live imu"), inner_(inner) {}
   SourceStatus read(plv::platform::ImuSample* out, TimeNs timeout_ns) override {
     const SourceStatus st = inner_.read(out, timeout_ns);
     watch.note(st);
+    if (st == SourceStatus::kOk) {
+      // The live stream checks (docs/health.md), on the IMU thread: fixed-size, allocation-free.
+      plv::ImuSample s;
+      s.t_ns = out->stamp_ns;
+      for (int i = 0; i < 3; ++i) {
+        s.gyro_rad_s[i] = out->gyro_rad_s[static_cast<std::size_t>(i)];
+        s.accel_m_s2[i] = out->accel_m_s2[static_cast<std::size_t>(i)];
+      }
+      monitor.feed(s, samples_++);
+      if (samples_ == 1) first.store(out->stamp_ns, std::memory_order_release);
+      newest.store(out->stamp_ns, std::memory_order_release);
+    }
     return st;
   }
   plv::platform::SourceStats stats() const override { return inner_.stats(); }
   const char* last_error() const override { return inner_.last_error(); }
   EndWatch watch;
+  std::unique_ptr<health::Registry> reg = std::make_unique<health::Registry>();  ///< the IMU thread's
+  health::ImuMonitor monitor;
+  std::atomic<TimeNs> first{INT64_MIN};   ///< the first sample's stamp, for the camera thread's coverage
+  std::atomic<TimeNs> newest{INT64_MIN};  ///< the newest sample's stamp, for the camera thread's coverage
 
  private:
+  static health::ImuCheckConfig imu_check_config(double rate_hz) {
+    health::ImuCheckConfig c;
+    c.stamps.rate_hz = rate_hz;
+    return c;
+  }
   plv::platform::ImuSource& inner_;
+  long samples_ = 0;
 };
 
 class WatchedCamera final : public plv::platform::CameraSource {
  public:
-  explicit WatchedCamera(plv::platform::CameraSource& inner) : inner_(inner) {}
+  WatchedCamera(plv::platform::CameraSource& inner, const WatchedImu& imu) : inner_(inner), imu_(imu) {}
   std::size_t max_image_bytes() const override { return inner_.max_image_bytes(); }
   SourceStatus read(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta, TimeNs timeout_ns) override {
     const SourceStatus st = inner_.read(dst, meta, timeout_ns);
     watch.note(st);
+    if (st == SourceStatus::kOk) {
+      // Live stamp and coverage checks on the camera thread. A frame is judged for coverage when the
+      // next one arrives (one frame period later, far more than the threads' delivery skew), so a frame
+      // released together with its IMU samples is not taken for one the IMU never reached.
+      stamps.feed(meta->stamp_ns, frames_++);
+      if (pending_) judge(pending_t_);
+      pending_t_ = meta->stamp_ns;
+      pending_ = true;
+    }
     return st;
+  }
+  /// After the pipeline stopped: the last frame, then the monitors' end-of-stream rules.
+  void finish() {
+    if (pending_) judge(pending_t_);
+    pending_ = false;
+    stamps.finish();
+    coverage.finish();
   }
   plv::platform::SourceStats stats() const override { return inner_.stats(); }
   const char* last_error() const override { return inner_.last_error(); }
   EndWatch watch;
+  std::unique_ptr<health::Registry> reg = std::make_unique<health::Registry>();  ///< the camera thread's
+  health::StampMonitor stamps{health::camera_stamp_config(0.0), health::camera_stamp_codes(), reg.get(), "live camera"};
+  health::CoverageMonitor coverage{health::CoverageMonitor::Mode::kLive, health::CoverageConfig{}, reg.get(),
+                                   "live imu", "live camera"};
 
  private:
   plv::platform::CameraSource& inner_;
-};
+  /// Coverage of frame t against the IMU thread's first and newest stamps. An IMU that ended (kEnd,
+  /// which the run reports and stops on) is not another clock: frames after its last sample are left out.
+  void judge(TimeNs t) {
+    const TimeNs first = imu_.first.load(std::memory_order_acquire);
+    const TimeNs newest = imu_.newest.load(std::memory_order_acquire);
+    if (first != INT64_MIN) {
+      coverage.on_imu(first);
+      coverage.on_imu(newest);
+    }
+    if (imu_.watch.state() != 0 && first != INT64_MIN && t > newest) return;
+    coverage.on_frame(t);
+  }
 
-bool is_identity(const Eigen::Matrix4d& T) { return (T - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() < 1e-9; }
+  const WatchedImu& imu_;
+  long frames_ = 0;
+  bool pending_ = false;  ///< a frame read but not yet judged for coverage
+  TimeNs pending_t_ = 0;
+};
 
 void print_source(std::FILE* out, const char* name, const plv::platform::SourceStats& s, const char* last) {
   std::fprintf(out, "  %-7s %llu delivered, %llu dropped, %llu errors; last message: %s\n", name,
@@ -169,23 +233,17 @@ bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_y
         "configuration; --record-only records without them";
     return false;
   }
-  frontend::CameraModel cam;
-  drivers::euroc::ImuCalibration imu;
-  if (!frontend::load_camera_yaml(cam_yaml, &cam, error) || !drivers::euroc::load_imu_yaml(imu_yaml, &imu, error)) {
+  // The one loader and checks of every program (plv/app/calibration_loader.hpp): the same refusals, the
+  // IMU's T_BS included, as plv_replay and plv_latency.
+  auto reg = std::make_unique<health::Registry>();
+  vio::Calibration c;
+  if (!replay::load_calibration(cam_yaml, imu_yaml, &c, *reg, error)) {
+    if (reg->size() > 0) *error = health::format_console(*reg) + *error;
     return false;
   }
-  if (!is_identity(imu.T_B_S)) {
-    *error = imu_yaml +
-             ": T_BS is not the identity; plv takes the body frame to be the IMU frame, so give the camera's "
-             "T_BS relative to the IMU and the IMU's as the identity";
-    return false;
-  }
-  if (!(imu.gyro_noise_density > 0 && imu.gyro_random_walk > 0 && imu.accel_noise_density > 0 &&
-        imu.accel_random_walk > 0)) {
-    *error = imu_yaml + ": the estimator needs positive gyroscope/accelerometer noise densities and random walks";
-    return false;
-  }
-  *calib = replay::calibration_of(cam, imu);
+  const std::string warnings = health::format_console(*reg);
+  if (!warnings.empty()) std::fprintf(stderr, "plv_live: calibration checks:\n%s", warnings.c_str());
+  *calib = c;
   return true;
 }
 
@@ -205,6 +263,8 @@ struct LiveSystem::Impl {
   std::unique_ptr<RecordingTee> tee;
   WatchedImu watched_imu;
   WatchedCamera watched_camera;
+  /// The live stream checks' findings (IMU and camera threads merged after the run).
+  std::unique_ptr<health::Registry> findings = std::make_unique<health::Registry>();
   std::unique_ptr<plv::platform::Pipeline<FramePacket>> pipeline;
   std::unique_ptr<AslRecorder> recorder;
   RecordCounters rec;
@@ -221,7 +281,7 @@ struct LiveSystem::Impl {
   bool run_ok = false;
 
   Impl(const LiveOptions& o, const vio::Calibration& c, plv::platform::ImuSource& i, plv::platform::CameraSource& cam)
-      : opt(o), calib(c), imu(i), camera(cam), watched_imu(i), watched_camera(cam) {}
+      : opt(o), calib(c), imu(i), camera(cam), watched_imu(i, c.imu_rate_hz), watched_camera(cam, watched_imu) {}
   ~Impl() {
     if (poses != nullptr) std::fclose(poses);
   }
@@ -426,7 +486,14 @@ void LiveSystem::run(const std::atomic<bool>& stop) {
   plv::latency::load_average(m.load_after);
   m.rec.imu_dropped += m.tee->imu_drops();
   m.rec.frames_dropped += m.tee->frame_drops();
+  // The threads are joined: finish the live monitors and merge their registries into the run's.
+  m.watched_imu.monitor.finish();
+  m.watched_camera.finish();
+  m.findings->merge(*m.watched_imu.reg);
+  m.findings->merge(*m.watched_camera.reg);
 }
+
+const health::Registry& LiveSystem::findings() const { return *impl_->findings; }
 
 bool LiveSystem::finish(std::FILE* out, std::string* error) {
   Impl& m = *impl_;
@@ -442,6 +509,9 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
   std::string err;
   if (m.recorder && !m.recorder->finish(&err)) fail(err);
   if (!m.rec.error.empty()) fail("recording: " + m.rec.error);
+  const std::string findings = health::format_console(*m.findings);
+  if (!findings.empty()) std::fprintf(stderr, "plv_live: live stream checks:\n%s", findings.c_str());
+  if (m.findings->has_refusal()) fail("the live stream checks refused the run (refusals above)");
 
   plv::latency::LatencyRun run;
   run.program = "plv_live";
