@@ -71,7 +71,8 @@ case "$cmd" in
   setup) setup ;;
   demo)
     # The bundled default: a rendered 30 s sequence (plv_render, seed 1; rendered once, then reused),
-    # replayed through drivers -> front end -> PLV-IEKF with static initialization; prints the summary.
+    # replayed through drivers -> front end -> PLV-IEKF with automatic initialization (static at rest,
+    # dynamic while moving: docs/init.md); prints the summary.
     # Extra arguments go to plv_replay (e.g. --variant iekf, --realtime).
     setup
     cmake --preset host >/dev/null
@@ -84,7 +85,7 @@ case "$cmd" in
     else
       echo "demo: reusing $seq_dir (rendered before; delete it to render again)"
     fi
-    ./build/host/apps/plv_replay --dataset "$seq_dir" --variant plv-iekf --init static --out out/replay/default "$@"
+    ./build/host/apps/plv_replay --dataset "$seq_dir" --variant plv-iekf --init auto --out out/replay/default "$@"
     ;;
   sim)
     # The paper's simulation study (measurement-level Monte Carlo), options passed to plv_sim.

@@ -35,7 +35,7 @@ find_package(nlohmann_json REQUIRED)
 # plv_app_rt (plv::app_rt): what the threaded programs (plv_latency, plv_live) share: the real-time
 # process and thread setup (rt_policy), the latency report (table, latency.csv, summary.json,
 # latency.png), the JSON writer. Platform only, so it builds wherever plv_live does.
-add_library(plv_app_rt STATIC src/rt_policy.cpp src/latency_report.cpp src/json_output.cpp)
+add_library(plv_app_rt STATIC src/rt_policy.cpp src/latency_report.cpp src/json_output.cpp src/init_summary.cpp)
 add_library(plv::app_rt ALIAS plv_app_rt)
 target_include_directories(plv_app_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(plv_app_rt PUBLIC plv::platform nlohmann_json::nlohmann_json)
@@ -55,7 +55,7 @@ if(NOT TARGET plv_vio OR NOT PLV_HAVE_EUROC_REPLAY)
   return()
 endif()
 add_library(plv_app_replay STATIC src/euroc_vio.cpp src/euroc_replay.cpp src/replay_runner.cpp src/load_sequence.cpp
-                                  src/trajectory_metrics.cpp src/replay_report.cpp)
+                                  src/trajectory_metrics.cpp src/replay_report.cpp src/init_report.cpp)
 add_library(plv::app_replay ALIAS plv_app_replay)
 target_link_libraries(plv_app_replay PUBLIC plv_app_rt plv::vio plv::drivers_euroc plv::eval plv::platform)
 if(TARGET plv_plot)

@@ -1,6 +1,6 @@
 // plv_latency: worst-case latency of the whole threaded system on a dataset (docs/platform.md).
 //
-//   plv_latency --dataset DIR [--variant V] [--init gt|static] [--max-frames N] [--fast] [--stress N]
+//   plv_latency --dataset DIR [--variant V] [--init auto|static|dynamic|gt] [--max-frames N] [--fast] [--stress N]
 //               [--rt] [--pin] [--rate-hz R] [--jitter-interval-us U] [--decode-at-release] [--out DIR]
 //
 // Replays the sequence paced in real time (or --fast: as fast as possible with backpressure) through
@@ -53,7 +53,7 @@ void print_thread_report(const char* name, const plv::platform::ThreadReport& r)
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dataset, variant = "plv-iekf", init = "gt", out = "plv_latency_out";
+  std::string dataset, variant = "plv-iekf", init = "auto", out = "plv_latency_out";
   bool fast = false, rt = false, pin = false, decode_at_release = false, predecode = false;
   int max_frames = 0, stress = 0;
   double rate_hz = 200.0, jitter_interval_us = 1000.0;
@@ -67,10 +67,9 @@ int main(int argc, char** argv) {
   app.add_option("--variant", variant, "filter variant (as plv_replay)")
       ->check(CLI::IsMember(plv::vio::variant_names()))
       ->capture_default_str();
-  CLI::Option* init_opt = app.add_option("--init", init,
-                                         "initialization: gt or static (default gt; static when the folder has no "
-                                         "ground truth)")
-                              ->check(CLI::IsMember({"gt", "static"}));
+  CLI::Option* init_opt = app.add_option("--init", init, "initialization: auto, static, dynamic or gt (as plv_replay)")
+                              ->check(CLI::IsMember(plv::replay::init_names()))
+                              ->capture_default_str();
   app.add_option("--max-frames", max_frames, "process only the first N frames (0: all)")
       ->check(plv::app::count_range())
       ->capture_default_str();
@@ -195,6 +194,7 @@ int main(int argc, char** argv) {
   run.allocations_hook_malloc = plv::platform::alloc_counter::hooks_malloc();
   run.frames_total = total;
   const plv::replay::ReplayResult res = plv::replay::collect_result(seq, *engine, camera, imu);
+  run.init_summary = res.init;
   if (!seq.gt.empty() && res.est.size() > 2) {
     const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(res.est, seq.gt_poses);
     if (m.ok) run.ate_se3_m = m.ate_se3.position_rmse_m;

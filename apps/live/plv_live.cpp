@@ -2,10 +2,10 @@
 // -- configured by a YAML file with Kalibr/EuRoC calibration files (docs/drivers.md, "plv_live").
 //
 //   plv_live CONFIG.yaml [--record DIR] [--record-only] [--duration S] [--out DIR] [--variant V]
-//            [--rate-hz R] [--rt] [--pin] [--no-jitter]
+//            [--init auto|static|dynamic] [--rate-hz R] [--rt] [--pin] [--no-jitter]
 //
-// Default: platform::Pipeline with the VIO engine (core/vio, wired in live_vio.hpp), static initialization (keep the
-// robot at rest at start), pose stream and per-frame trajectory (TUM) and plv_latency's latency report in
+// Default: platform::Pipeline with the VIO engine (core/vio, wired in live_vio.hpp), --init auto (static
+// at rest, dynamic while moving), pose stream and per-frame trajectory (TUM) and plv_latency's latency report in
 // --out; --record DIR also writes an ASL folder of what the estimator processed, which plv_replay
 // replays to the same trajectory. --record-only: the sensors to the ASL folder without the estimator
 // (record_only.hpp; the only mode of the static QEMU guest build and of builds without apps/replay).
@@ -35,7 +35,7 @@ void on_signal(int /*sig*/) { g_stop.store(true); }
 
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
 int run_estimator(const plv::live::LiveConfig& cfg, const plv::vio::Calibration& calib, plv::live::LiveSources& src,
-                  bool rt, bool pin, bool jitter) {
+                  bool rt, bool pin, bool jitter, plv::vio::InitMethod init) {
   std::string err;
   if (!plv::live::check_image_size(calib.cam, src.camera->width(), src.camera->height(), &err)) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
@@ -43,7 +43,7 @@ int run_estimator(const plv::live::LiveConfig& cfg, const plv::vio::Calibration&
   }
   plv::live::LiveOptions opt;
   opt.variant = cfg.variant;
-  opt.init = plv::vio::InitMethod::kStatic;
+  opt.init = init;
   opt.rate_hz = cfg.rate_hz;
   opt.duration_s = cfg.duration_s;
   // Per-frame records for the whole run (at the granted frame rate, 25 % margin), at most 200 000 frames
@@ -66,8 +66,11 @@ int run_estimator(const plv::live::LiveConfig& cfg, const plv::vio::Calibration&
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
-  std::printf("plv_live: %s, variant %s, static initialization: keep the robot at rest until the estimate starts\n",
-              opt.label.c_str(), opt.variant.c_str());
+  std::printf("plv_live: %s, variant %s, %s initialization%s\n", opt.label.c_str(), opt.variant.c_str(),
+              plv::vio::to_string(init),
+              init == plv::vio::InitMethod::kStatic    ? ": keep the robot at rest until the estimate starts"
+              : init == plv::vio::InitMethod::kDynamic ? ": move the robot (translation and acceleration) to start"
+                                                       : ": at rest or moving (docs/init.md)");
   std::fflush(stdout);
   sys->run(g_stop);
   if (!sys->finish(stdout, &err)) {
@@ -81,7 +84,7 @@ int run_estimator(const plv::live::LiveConfig& cfg, const plv::vio::Calibration&
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config_path, record, out, variant;
+  std::string config_path, record, out, variant, init = "auto";
   double duration_s = 0, rate_hz = 0;
   bool record_only = false, rt = false, pin = false, no_jitter = false;
   CLI::App app{
@@ -103,6 +106,10 @@ int main(int argc, char** argv) {
 #else
   (void)variant_opt;
 #endif
+  app.add_option("--init", init,
+                 "initialization (docs/init.md): auto = static when at rest, dynamic while moving; static; dynamic")
+      ->check(CLI::IsMember({"auto", "static", "dynamic"}))
+      ->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz] (>= 1; default: the YAML's run.rate_hz)")
       ->check(plv::app::real_bound(1.0, false));
   app.add_flag("--rt", rt, "SCHED_FIFO priorities, mlockall and a heap prefault as plv_latency --rt");
@@ -157,10 +164,16 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
-  if (!record_only) return run_estimator(cfg, calib, src, rt, pin, jitter);
+  if (!record_only) {
+    const plv::vio::InitMethod im = init == "static"    ? plv::vio::InitMethod::kStatic
+                                    : init == "dynamic" ? plv::vio::InitMethod::kDynamic
+                                                        : plv::vio::InitMethod::kAuto;
+    return run_estimator(cfg, calib, src, rt, pin, jitter, im);
+  }
 #else
   (void)rt;
   (void)pin;
+  (void)init;
   (void)jitter;
 #endif
   return plv::live::run_record_only(cfg, *src.imu, *src.camera, g_stop);

@@ -1,8 +1,8 @@
 // plv_replay: replay an ASL / EuRoC sequence through the drivers -> front end -> filter path and score it
 // against the ground truth.
 //
-//   plv_replay --dataset DIR [--variant plv-iekf|pl-iekf|iekf|plv-msckf|msckf] [--init static|gt]
-//              [--realtime] [--out DIR] [--max-frames N]
+//   plv_replay --dataset DIR [--variant plv-iekf|pl-iekf|iekf|plv-msckf|msckf] [--init auto|static|dynamic|gt]
+//              [--start S] [--realtime] [--out DIR] [--max-frames N]
 //
 // Writes to --out (default plv_replay_out): trajectory.tum, timing.csv, summary.json, trajectory.png, and
 // prints the summary table. Progress (frames, rate, running drift) goes to stderr on a terminal only.
@@ -25,7 +25,8 @@
 
 int main(int argc, char** argv) {
   plv::replay::ReplayOptions opt;
-  std::string dataset, out = "plv_replay_out", init = "gt";
+  std::string dataset, out = "plv_replay_out", init = "auto";
+  double start_s = 0.0;
   CLI::App app{
       "plv_replay: replay an ASL / EuRoC sequence through the drivers -> front end -> filter path and score it "
       "against the ground truth. Writes trajectory.tum, timing.csv, summary.json and trajectory.png to --out and "
@@ -39,9 +40,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI::Option* init_opt =
       app.add_option("--init", init,
-                     "initialization: gt = ground-truth state at the first frame inside the ground truth, static = "
-                     "standstill detection (default gt; static when the folder has no ground truth)")
-          ->check(CLI::IsMember({"gt", "static"}));
+                     "initialization (docs/init.md): auto = static when the standstill test passes, dynamic while it "
+                     "fails, whichever succeeds first; static = standstill detection; dynamic = from a window of "
+                     "motion; gt = ground-truth state at the first frame inside the ground truth")
+          ->check(CLI::IsMember(plv::replay::init_names()))
+          ->capture_default_str();
+  app.add_option("--start", start_s,
+                 "skip the frames of the first S seconds and the IMU before the first frame kept (start anywhere)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--realtime", opt.realtime,
                "pace the replay at the sensors' stamps in real time (default: as fast as possible)");
   app.add_option("--out", out, "output folder, created if missing")->capture_default_str();
@@ -53,6 +60,7 @@ int main(int argc, char** argv) {
 
   plv::drivers::euroc::EurocSequence seq;
   if (!plv::replay::load_sequence("plv_replay", dataset, init_given, &init, &seq)) return 1;
+  if (!plv::replay::apply_start("plv_replay", start_s, &seq)) return 1;
   opt.init = plv::replay::init_method(init);
 
   const bool tty = isatty(STDERR_FILENO) != 0;

@@ -16,7 +16,7 @@ if(NOT TARGET plv_frontend)
   return()
 endif()
 # engine.cpp is the only translation unit that uses plv::Filter<kRobotWindow> (instantiated in plv::filter).
-add_library(plv_vio STATIC src/vio_config.cpp src/engine.cpp)
+add_library(plv_vio STATIC src/vio_config.cpp src/engine.cpp src/initialization.cpp)
 add_library(plv::vio ALIAS plv_vio)
 target_link_libraries(plv_vio PUBLIC plv_vio_config plv::frontend plv::filter plv::init plv::eval plv::platform)
 plv_set_warnings(plv_vio)

@@ -33,6 +33,15 @@ if(TARGET plv_replay AND TARGET plv_latency)
   set_tests_properties(plv_latency_cli_refuses_rate_zero PROPERTIES PASS_REGULAR_EXPRESSION "Run with --help")
   add_test(NAME plv_replay_cli_help COMMAND $<TARGET_FILE:plv_replay> --help)
   set_tests_properties(plv_replay_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "--max-frames.*=0")
+  # --start is plv_replay's; --init defaults to auto in both (gt is never the default).
+  set(_start_cases "start_negative\;--start\;-1" "start_text\;--start\;abc")
+  foreach(_case IN LISTS _start_cases)
+    list(POP_FRONT _case _name)
+    add_test(NAME plv_replay_cli_refuses_${_name} COMMAND $<TARGET_FILE:plv_replay> --dataset ${CMAKE_CURRENT_SOURCE_DIR} ${_case})
+    set_tests_properties(plv_replay_cli_refuses_${_name} PROPERTIES PASS_REGULAR_EXPRESSION "Run with --help")
+  endforeach()
+  add_test(NAME plv_replay_cli_help_init_auto COMMAND $<TARGET_FILE:plv_replay> --help)
+  set_tests_properties(plv_replay_cli_help_init_auto PROPERTIES PASS_REGULAR_EXPRESSION "--init.*=auto")
 endif()
 # Issue 13: 30 s of IMU before the first frame (sequential and threaded) on the real engine.
 plv_add_test(test_late_camera_replay SOURCES test_late_camera_replay.cpp LIBS plv_app_replay plv::alloc_counter

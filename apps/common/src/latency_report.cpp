@@ -188,7 +188,9 @@ bool write_summary_json(const std::string& path, const LatencyRun& r, std::strin
   Json j;
   j["dataset"] = r.dataset;
   j["variant"] = r.variant;
-  j["init"] = r.init;
+  plv::app::InitSummary init = r.init_summary;
+  if (init.requested.empty()) init.requested = r.init;
+  j["init"] = plv::app::init_summary_json(init);
   j["camera_decode"] = r.live_camera ? "live"
                        : !r.paced    ? "in read (fast)"
                                      : (r.decode_ahead ? "ahead of release" : "at release");

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "plv/app/init_summary.hpp"
 #include "plv/app/json_output.hpp"
 
 #ifdef PLV_HAVE_PLOT
@@ -84,7 +85,7 @@ bool write_summary_json(const std::string& path, const RunInfo& info, const Repl
   Json j;
   j["dataset"] = info.dataset;
   j["variant"] = info.variant;
-  j["init"] = info.init;
+  j["init"] = plv::app::init_summary_json(r.init);
   j["realtime"] = info.realtime;
   j["ok"] = r.ok;
   j["message"] = r.message;
@@ -169,6 +170,16 @@ void print_summary(const RunInfo& info, const ReplayResult& r, const TrajectoryM
       static_cast<unsigned long long>(r.tracks_too_short), static_cast<unsigned long long>(r.tracks_chi2),
       static_cast<unsigned long long>(r.tracks_geometry), static_cast<unsigned long long>(r.lines_chi2),
       static_cast<unsigned long long>(r.lines_geometry));
+  if (r.init.mode.empty()) {
+    std::printf("  initialization           never (%llu attempts)\n", static_cast<unsigned long long>(r.init.attempts));
+  } else {
+    std::printf("  initialization           %s at %.2f s after the first frame (%llu attempts)\n", r.init.mode.c_str(),
+                r.init.t_s, static_cast<unsigned long long>(r.init.attempts));
+  }
+  if (r.init.have_errors) {
+    std::printf("  at initialization        gravity %.2f deg, velocity %.3f m/s, scale %+.1f %% (vs ground truth)\n",
+                r.init.gravity_error_deg, r.init.speed_error_m_s, r.init.scale_error_pct);
+  }
   if (r.frames_static_hold > 0) {
     std::printf("  standstill               %llu window frames output at the static estimate before the filter\n",
                 static_cast<unsigned long long>(r.frames_static_hold));

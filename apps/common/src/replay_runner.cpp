@@ -4,6 +4,7 @@
 
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
+#include "plv/app/init_report.hpp"
 #include "plv/platform/sequential.hpp"
 #include "plv/vio/variant.hpp"
 
@@ -29,6 +30,7 @@ ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine&
   r.frames_static_hold = c.frames_static_hold;
   r.imu_dropped = imu.stats().dropped + c.imu_rejected;
   r.t_init_ns = c.t_init_ns;
+  r.init = summarize_init(c, seq);
   r.tracks_used = c.tracks_used;
   r.lines_used = c.lines_used;
   r.vp_rows = c.vp_rows;
@@ -75,8 +77,9 @@ ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine&
   r.ok = true;
   if (!c.filter_started && c.frames_static_hold == 0) {
     r.ok = false;
-    r.message = c.init == plv::vio::InitMethod::kStatic ? "static initialization never succeeded: " + c.init_reason
-                                                        : "no frame inside the ground truth to initialize from";
+    r.message = c.init == plv::vio::InitMethod::kGroundTruth
+                    ? "no frame inside the ground truth to initialize from"
+                    : std::string(plv::vio::to_string(c.init)) + " initialization never succeeded: " + c.init_reason;
   }
   return r;
 }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <opencv2/core.hpp>
 
+#include "initialization.hpp"
 #include "plv/estimator/filter.hpp"
 #include "plv/estimator/imu_propagator.hpp"
 #include "plv/estimator/so3.hpp"
@@ -104,6 +105,9 @@ class Engine final : public VioEngine {
         prev_points_(std::make_unique<std::array<plv::frontend::PointFeature, plv::frontend::kMaxPoints>>()),
         init_(std::make_unique<plv::init::StaticInitializer>()),
         still_(std::make_unique<plv::init::StandstillDetector>(zupt_standstill_config())) {
+    if (opt.init == InitMethod::kDynamic || opt.init == InitMethod::kAuto) {
+      dyn_ = std::make_unique<DynamicStart>(filter_->config());
+    }
     traj_.reserve(opt.max_frames);
     fe_times_.reserve(opt.max_frames);
     be_times_.reserve(opt.max_frames);
@@ -136,12 +140,14 @@ class Engine final : public VioEngine {
       since_->push(s);
     } else {
       init_->add_imu(s);
+      if (dyn_) dyn_->add_imu(s);
       pre_init_imu_.push_back(s);
     }
   }
 
   void estimator_frame(const FramePacket& pkt) override {
     const auto t0 = SteadyClock::now();
+    if (counters_.t_first_frame_ns == 0) counters_.t_first_frame_ns = pkt.t_ns;
     PendingFrame& f = *cur_;
     f.t_ns = pkt.t_ns;
     f.num_points = plv::frontend::to_point_observations(pkt, f.points.data(), plv::frontend::kMaxPoints);
@@ -206,6 +212,8 @@ class Engine final : public VioEngine {
   EngineCounters counters() const override {
     EngineCounters c = counters_;
     c.init = init_mode_;
+    c.init_attempts = init_counts_.attempts();
+    c.init_refusals = init_counts_.refusals();
     const FilterStats& s = filter_->stats();
     c.imu_rejected = s.imu_rejected_total();
     c.filter_started = filter_->initialized();
@@ -335,21 +343,34 @@ class Engine final : public VioEngine {
     if (init_mode_ == InitMethod::kGroundTruth) {
       ImuState x0;
       if (!ground_truth_(frame.t_ns, &x0)) {
+        init_counts_.attempt();
+        init_counts_.refusal("frame outside the ground truth");
         ++counters_.frames_before_init;
         init_reason_ = "frame outside the ground truth";
         return;
       }
       x0.t_ns = frame.t_ns;
+      init_counts_.attempt();
+      counters_.init_started_by = InitMethod::kGroundTruth;
       // Ground truth is good but not perfect: the estimated biases and the Vicon-camera time alignment.
       start_filter(x0, plv::init::groundtruth_prior(0.01, 0.05, 1e-3, 0.005, 0.05));
       add_frame(frame);
+      return;
+    }
+    if (init_mode_ == InitMethod::kDynamic) {
+      try_dynamic(frame);
       return;
     }
     init_->add_frame(frame.t_ns, disparity);
     buffered_.push_back(std::make_unique<PendingFrame>(frame));
     const std::int64_t t_now = frame.t_ns;
     const plv::init::StaticInitResult r = init_->try_initialize(t_now);
+    if (r.status != plv::init::StaticInitStatus::kNotEnoughData) {
+      init_counts_.attempt();
+      if (r.status != plv::init::StaticInitStatus::kOk) init_counts_.refusal(plv::init::to_string(r.status));
+    }
     if (r.status == plv::init::StaticInitStatus::kOk) {
+      counters_.init_started_by = InitMethod::kStatic;
       // At rest (IMU and images): the window's frames before t_now are output at the static estimate
       // (zero velocity, position at the origin, attitude and gyro bias from the window); the filter starts
       // from it at t_now and runs on, with zero-velocity updates while the standstill lasts.
@@ -366,6 +387,47 @@ class Engine final : public VioEngine {
       ++counters_.frames_before_init;
     }
     init_reason_ = plv::init::to_string(r.status);
+    // Auto: the standstill test failed (moving, or gravity off at rest): the dynamic initializer tries.
+    // While the standstill window is not covered yet neither can decide (static has the shorter window).
+    if (init_mode_ == InitMethod::kAuto && r.status != plv::init::StaticInitStatus::kNotEnoughData) {
+      if (try_dynamic(frame)) {
+        counters_.frames_before_init += buffered_.size() - 1;  // the static window's frames: not output
+        buffered_.clear();
+      }
+    } else if (init_mode_ == InitMethod::kAuto) {
+      dyn_->add_frame(frame.t_ns, frame.points.data(), frame.num_points);
+    }
+  }
+
+  /// Feeds the frame to the dynamic initializer and tries a start at it; on success the filter starts at
+  /// this frame (the window's earlier frames are not output). Otherwise the frame is not given to the filter.
+  bool try_dynamic(const PendingFrame& frame) {
+    dyn_->add_frame(frame.t_ns, frame.points.data(), frame.num_points);
+    plv::init::DynamicInitResult& r = *dyn_result_;
+    if (!dyn_->try_start(frame.t_ns, &init_counts_, &r)) {
+      if (init_mode_ == InitMethod::kDynamic) {
+        ++counters_.frames_before_init;
+        init_reason_ = plv::init::to_string(r.status);
+      }
+      return false;
+    }
+    DynamicStartInfo& d = counters_.dynamic_start;
+    d.valid = true;
+    d.t_ns = frame.t_ns;
+    d.t_first_ns = r.t_first_ns;
+    d.R_G_I = r.x0.R_G_I;
+    d.v_I_in_G = r.x0.v_I_in_G;
+    d.p_I_first_in_G = r.p_I_first_in_G;
+    d.sigma_tilt_rad = r.diag.sigma_tilt_rad;
+    d.sigma_velocity_m_s = r.diag.sigma_velocity_m_s;
+    d.scale_linear = r.diag.scale;
+    d.tracks = r.diag.tracks;
+    counters_.init_started_by = InitMethod::kDynamic;
+    ImuState x0 = r.x0;
+    x0.t_ns = frame.t_ns;
+    start_filter(x0, r.P0);
+    add_frame(frame);
+    return true;
   }
 
   void start_filter(const ImuState& x0, const Mat<15, 15>& P0) {
@@ -405,6 +467,9 @@ class Engine final : public VioEngine {
   std::vector<plv::ImuSample> pre_init_imu_;
   std::vector<std::unique_ptr<PendingFrame>> buffered_;
   std::unique_ptr<plv::init::StandstillDetector> still_;  ///< drives the zero-velocity updates
+  std::unique_ptr<DynamicStart> dyn_;                     ///< kDynamic / kAuto only
+  std::unique_ptr<plv::init::DynamicInitResult> dyn_result_ = std::make_unique<plv::init::DynamicInitResult>();
+  InitCounts init_counts_;
   std::int64_t last_filter_frame_t_ = 0;
   std::string init_reason_;
   EngineCounters counters_;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "plv/app/init_summary.hpp"
 #include "plv/platform/histogram.hpp"
 #include "plv/platform/pipeline.hpp"
 #include "plv/platform/rt_setup.hpp"
@@ -16,6 +17,7 @@ namespace plv::latency {
 struct LatencyRun {
   std::string program = "plv_latency";  ///< names the table
   std::string dataset, variant, init;
+  plv::app::InitSummary init_summary;  ///< summary.json "init" (requested defaults to init)
   bool paced = true;
   /// Paced replay camera: true decodes each PNG ahead of its release time (the camera stage is the
   /// release + hand-over, as with a live camera); false (--decode-at-release) decodes after it.

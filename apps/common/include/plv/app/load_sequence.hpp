@@ -3,6 +3,7 @@
 // folder and settle the initialization mode against what it contains. Errors go to stderr, prefixed with
 // the program.
 #include <string>
+#include <vector>
 
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/vio/engine.hpp"
@@ -10,17 +11,28 @@
 namespace plv::replay {
 
 /// The --variant and --init checks (for callers without a validating command line): false (message
-/// printed) for a variant run_replay does not know or an --init other than static or gt.
+/// printed) for a variant run_replay does not know or an --init other than static, gt, dynamic or auto.
 bool check_run_options(const char* program, const std::string& variant, const std::string& init);
 
-/// The engine's mode for a checked --init value ("gt" or "static").
+/// The engine's mode for a checked --init value ("gt", "static", "dynamic" or "auto").
 inline plv::vio::InitMethod init_method(const std::string& init) {
-  return init == "gt" ? plv::vio::InitMethod::kGroundTruth : plv::vio::InitMethod::kStatic;
+  if (init == "gt") return plv::vio::InitMethod::kGroundTruth;
+  if (init == "dynamic") return plv::vio::InitMethod::kDynamic;
+  if (init == "auto") return plv::vio::InitMethod::kAuto;
+  return plv::vio::InitMethod::kStatic;
 }
 
-/// Loads `dataset` into *seq. *init is "gt" or "static"; without an explicit --init (init_given false)
-/// a folder without ground truth falls back to "static". False (message printed) on a load failure or
-/// on --init gt without a ground truth.
+/// The --init values, for the command lines' IsMember checks.
+inline std::vector<std::string> init_names() { return {"auto", "static", "dynamic", "gt"}; }
+
+/// --start S: drops the frames in the first S seconds (from the first frame) and the IMU samples before
+/// the first frame kept, so the run starts at S as if the recording began there. The ground truth is kept
+/// (scoring). False (message printed) when S leaves no frame.
+bool apply_start(const char* program, double start_s, plv::drivers::euroc::EurocSequence* seq);
+
+/// Loads `dataset` into *seq. *init is one of init_names(); without an explicit --init (init_given false)
+/// a default of "gt" falls back to "auto" on a folder without ground truth (gt is never a silent default). False
+/// (message printed) on a load failure or on --init gt without a ground truth.
 bool load_sequence(const char* program, const std::string& dataset, bool init_given, std::string* init,
                    plv::drivers::euroc::EurocSequence* seq);
 

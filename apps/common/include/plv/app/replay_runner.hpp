@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "plv/app/euroc_replay.hpp"
+#include "plv/app/init_summary.hpp"
 #include "plv/app/replay_sources.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/eval/trajectory.hpp"
@@ -45,6 +46,7 @@ struct ReplayResult {
   std::uint64_t frames_before_init = 0;  ///< read but not given to the filter (before initialization)
   std::uint64_t imu_dropped = 0;         ///< IMU rows dropped by the reader + samples the filter rejected
   std::int64_t t_init_ns = 0;
+  plv::app::InitSummary init;         ///< summary.json "init": who started the filter, when, attempts, refusals
   std::vector<std::string> warnings;  ///< drop reasons (file:line) from the reader and the sources
   // Filter counters over the run.
   std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;

@@ -21,6 +21,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plv/estimator/robot_window.hpp"
@@ -32,12 +33,34 @@
 
 namespace plv::vio {
 
-/// How the filter is started: from a detected standstill (static initialization, core/init), or from a
-/// ground-truth state at the first frame that has one (datasets only).
-enum class InitMethod { kStatic, kGroundTruth };
+/// How the filter is started (docs/init.md, "In the engine"): from a detected standstill (static
+/// initialization, core/init), from a ground-truth state at the first frame that has one (datasets only),
+/// from a window of motion (dynamic initialization, core/init), or automatically: static when the
+/// standstill test passes, dynamic while it fails, whichever succeeds first.
+enum class InitMethod { kStatic, kGroundTruth, kDynamic, kAuto };
 
-/// "static" / "gt" (the command lines' --init values).
-inline const char* to_string(InitMethod m) { return m == InitMethod::kGroundTruth ? "gt" : "static"; }
+/// "static" / "gt" / "dynamic" / "auto" (the command lines' --init values).
+inline const char* to_string(InitMethod m) {
+  switch (m) {
+    case InitMethod::kGroundTruth: return "gt";
+    case InitMethod::kDynamic: return "dynamic";
+    case InitMethod::kAuto: return "auto";
+    case InitMethod::kStatic: break;
+  }
+  return "static";
+}
+
+/// A dynamic start's state at the initialization instant (for comparisons with a ground truth).
+struct DynamicStartInfo {
+  bool valid = false;
+  std::int64_t t_ns = 0;        ///< the window's newest frame (the filter's first)
+  std::int64_t t_first_ns = 0;  ///< the window's first frame
+  Mat3 R_G_I = Mat3::Identity();
+  Vec3 v_I_in_G = Vec3::Zero();
+  Vec3 p_I_first_in_G = Vec3::Zero();  ///< IMU position at the first frame (the newest at 0)
+  double sigma_tilt_rad = 0, sigma_velocity_m_s = 0, scale_linear = 0;
+  int tracks = 0;
+};
 
 /// The ground truth a kGroundTruth start needs, from the caller (the replay: the dataset's
 /// state_groundtruth_estimate0). state_at(t, &x) fills the IMU state at t (R_G_I, p_I_in_G, v_I_in_G, b_g,
@@ -72,6 +95,11 @@ struct BackendTime {
 /// Filter and initialization counters (valid once the run is over).
 struct EngineCounters {
   InitMethod init = InitMethod::kGroundTruth;
+  InitMethod init_started_by = InitMethod::kGroundTruth;             ///< kStatic, kDynamic or kGroundTruth once started
+  std::int64_t t_first_frame_ns = 0;                                 ///< the first frame the estimator half received
+  std::uint64_t init_attempts = 0;                                   ///< initializer tries (static, dynamic or gt)
+  std::vector<std::pair<std::string, std::uint64_t>> init_refusals;  ///< by reason, in order of first refusal
+  DynamicStartInfo dynamic_start;
   std::uint64_t frames_before_init = 0;  ///< frames never given to the filter (before initialization)
   std::uint64_t frames_static_hold = 0;  ///< static init: window frames output at the static estimate
   std::uint64_t imu_rejected = 0;        ///< samples the filter rejected
