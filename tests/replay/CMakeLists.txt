@@ -47,3 +47,6 @@ endif()
 plv_add_test(test_late_camera_replay SOURCES test_late_camera_replay.cpp LIBS plv_app_replay plv::alloc_counter
              TIMEOUT 300 LABELS threads)
 target_compile_definitions(test_late_camera_replay PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
+# Issue 14: reset and re-initialization on a lost verdict (forced trigger, corrupted IMU) on the MH_05 clip.
+plv_add_test(test_recovery SOURCES test_recovery.cpp LIBS plv_app_replay TIMEOUT 600)
+target_compile_definitions(test_recovery PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")

@@ -19,6 +19,9 @@ plv::app::InitSummary summarize_init(const plv::vio::EngineCounters& c, const pl
   }
   s.attempts = c.init_attempts;
   s.refusals = c.init_refusals;
+  s.resets = c.resets;
+  s.reinit_s = c.reinit_s;
+  s.recovered = c.resets > 0 && !c.reinitializing;
   const plv::vio::DynamicStartInfo& d = c.dynamic_start;
   GroundTruthState g, g_first;
   if (d.valid && interpolate_state(seq.gt, d.t_ns, kMaxGroundTruthGapNs, &g) &&

@@ -11,6 +11,9 @@ Json init_summary_json(const InitSummary& s) {
   Json r = Json::object();
   for (const auto& [reason, n] : s.refusals) r[reason] = n;
   j["refusals"] = r;
+  j["resets"] = s.resets;
+  j["reinit_s"] = json_number(s.reinit_s);
+  j["recovered"] = s.recovered;
   if (s.have_errors) {
     Json e;
     e["gravity_error_deg"] = json_number(s.gravity_error_deg);

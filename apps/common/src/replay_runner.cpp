@@ -95,8 +95,9 @@ ReplayResult run_replay(const EurocSequence& seq, const ReplayOptions& opt,
   auto src = std::make_unique<EurocReplay>(seq, total, opt.realtime, kMinReadTimeoutNs);
   LimitedCamera& camera = src->camera;
   ReplayImu& imu = src->imu;
-  const std::unique_ptr<plv::vio::VioEngine> engine =
-      plv::vio::make_vio_engine(calibration_of(seq), engine_options(seq, opt.variant, opt.init, total));
+  plv::vio::EngineOptions eo = engine_options(seq, opt.variant, opt.init, total);
+  eo.pose_verdict = opt.pose_verdict;
+  const std::unique_ptr<plv::vio::VioEngine> engine = plv::vio::make_vio_engine(calibration_of(seq), eo);
   if (!engine) {
     ReplayResult r;
     r.message = "no VIO engine (a ground-truth start without a ground truth)";

@@ -17,6 +17,7 @@
 #include "plv/init/static_init.hpp"
 #include "plv/vio/variant.hpp"
 #include "plv/vio/vio_config.hpp"
+#include "recovery.hpp"
 
 namespace plv::vio {
 namespace {
@@ -94,6 +95,7 @@ class Engine final : public VioEngine {
   Engine(const Calibration& calib, const Variant& v, const EngineOptions& opt)
       : calib_(calib),
         init_mode_(opt.init),
+        pose_verdict_(opt.pose_verdict),
         ground_truth_(opt.ground_truth.state_at),
         // The gyro bias the front end's rotation prior uses, fixed at construction (see engine.hpp).
         fe_bias_(opt.init == InitMethod::kGroundTruth ? opt.ground_truth.frontend_gyro_bias : Vec3::Zero()),
@@ -135,7 +137,7 @@ class Engine final : public VioEngine {
   void estimator_imu(const plv::platform::ImuSample& raw) override {
     const plv::ImuSample s = to_estimator(raw);
     still_->add_imu(s);
-    if (filter_->initialized()) {
+    if (running()) {
       filter_->add_imu(s);
       since_->push(s);
     } else {
@@ -158,12 +160,13 @@ class Engine final : public VioEngine {
     num_prev_points_ = pkt.num_points;
     have_prev_ = true;
     still_->add_frame(pkt.t_ns, disparity);
-    if (filter_->initialized()) {
+    if (running()) {
       add_frame(f);
+      judge_pose(f.t_ns);
     } else {
       try_initialize(f, disparity);
     }
-    if (filter_->initialized()) {
+    if (running()) {
       trim_since();
       started_ = true;
     }
@@ -171,7 +174,7 @@ class Engine final : public VioEngine {
   }
 
   bool predict(const plv::platform::ImuSample* newer, std::size_t n, plv::platform::PoseStamped* out) override {
-    if (!filter_->initialized()) return false;
+    if (!running()) return false;
     // Mean-only propagation from the filter's state through the samples it holds but has not used
     // (since_) and then the ones it has not been given (newer); averaged consecutive samples as in
     // Filter::step. The filter is not touched.
@@ -214,6 +217,7 @@ class Engine final : public VioEngine {
     c.init = init_mode_;
     c.init_attempts = init_counts_.attempts();
     c.init_refusals = init_counts_.refusals();
+    c.reinitializing = reinitializing_;
     const FilterStats& s = filter_->stats();
     c.imu_rejected = s.imu_rejected_total();
     c.filter_started = filter_->initialized();
@@ -370,11 +374,15 @@ class Engine final : public VioEngine {
       if (r.status != plv::init::StaticInitStatus::kOk) init_counts_.refusal(plv::init::to_string(r.status));
     }
     if (r.status == plv::init::StaticInitStatus::kOk) {
-      counters_.init_started_by = InitMethod::kStatic;
+      if (!reinitializing_) counters_.init_started_by = InitMethod::kStatic;
       // At rest (IMU and images): the window's frames before t_now are output at the static estimate
       // (zero velocity, position at the origin, attitude and gyro bias from the window); the filter starts
       // from it at t_now and runs on, with zero-velocity updates while the standstill lasts.
-      for (std::size_t i = 0; i + 1 < buffered_.size(); ++i) hold_pose(buffered_[i]->t_ns, r.x0.R_G_I);
+      if (reinitializing_) {
+        counters_.frames_before_init += buffered_.size() - 1;  // a re-start: not held at p = 0 (a gap)
+      } else {
+        for (std::size_t i = 0; i + 1 < buffered_.size(); ++i) hold_pose(buffered_[i]->t_ns, r.x0.R_G_I);
+      }
       start_filter(r.x0, r.P0);
       add_frame(*buffered_.back());
       buffered_.clear();
@@ -422,7 +430,7 @@ class Engine final : public VioEngine {
     d.sigma_velocity_m_s = r.diag.sigma_velocity_m_s;
     d.scale_linear = r.diag.scale;
     d.tracks = r.diag.tracks;
-    counters_.init_started_by = InitMethod::kDynamic;
+    if (!reinitializing_) counters_.init_started_by = InitMethod::kDynamic;
     ImuState x0 = r.x0;
     x0.t_ns = frame.t_ns;
     start_filter(x0, r.P0);
@@ -430,8 +438,44 @@ class Engine final : public VioEngine {
     return true;
   }
 
-  void start_filter(const ImuState& x0, const Mat<15, 15>& P0) {
-    counters_.t_init_ns = x0.t_ns;
+  /// The filter runs: started and not reset since (a reset waits for the re-initialization).
+  bool running() const { return filter_->initialized() && !reinitializing_; }
+
+  /// The caller's verdict on the pose just output: kOk marks it as the anchor of a later recovery, kLost
+  /// resets the filter; the initializers then run again on the following frames (docs/init.md, "Recovery").
+  void judge_pose(std::int64_t t) {
+    if (!pose_verdict_) return;
+    const PoseVerdict v = pose_verdict_(t, filter_->imu());
+    if (v == PoseVerdict::kOk) {
+      anchor_R_ = filter_->imu().R_G_I;
+      anchor_p_ = filter_->imu().p_I_in_G;
+      have_anchor_ = true;
+    } else if (v == PoseVerdict::kLost) {
+      ++counters_.resets;
+      t_reset_ns_ = t;
+      reinitializing_ = true;
+      // The filter keeps its old state until initialize() replaces it; running() is false meanwhile.
+      while (since_->size() > 0) since_->pop_front();
+      pre_init_imu_.clear();
+      buffered_.clear();
+      if (dyn_) dyn_->reset();
+      last_filter_frame_t_ = 0;
+      init_reason_ = "re-initializing after a reset (lost)";
+    }
+  }
+
+  void start_filter(ImuState x0, Mat<15, 15> P0) {
+    if (reinitializing_) {
+      // Position and yaw from the last ok pose (a ground-truth start is already in the true frame).
+      if (have_anchor_ && init_mode_ != InitMethod::kGroundTruth) {
+        carry_over(anchor_R_, anchor_p_, filter_->config().error_form, &x0, &P0);
+      }
+      counters_.reinit_s += static_cast<double>(x0.t_ns - t_reset_ns_) * 1e-9;
+      ++counters_.recoveries;
+      reinitializing_ = false;
+    } else {
+      counters_.t_init_ns = x0.t_ns;
+    }
     filter_->initialize(x0, P0);
     // The newest sample at or before t0 (propagation's left end), then every later one.
     std::size_t first = 0;
@@ -449,7 +493,8 @@ class Engine final : public VioEngine {
 
   const Calibration calib_;
   InitMethod init_mode_;
-  std::function<bool(std::int64_t, ImuState*)> ground_truth_;  ///< kGroundTruth: the state at a frame
+  std::function<PoseVerdict(std::int64_t, const ImuState&)> pose_verdict_;  ///< health of output poses
+  std::function<bool(std::int64_t, ImuState*)> ground_truth_;               ///< kGroundTruth: the state at a frame
   // Front-end half (front-end thread only).
   Vec3 fe_bias_;
   std::unique_ptr<plv::frontend::Frontend> fe_;
@@ -470,6 +515,10 @@ class Engine final : public VioEngine {
   std::unique_ptr<DynamicStart> dyn_;                     ///< kDynamic / kAuto only
   std::unique_ptr<plv::init::DynamicInitResult> dyn_result_ = std::make_unique<plv::init::DynamicInitResult>();
   InitCounts init_counts_;
+  bool reinitializing_ = false, have_anchor_ = false;
+  std::int64_t t_reset_ns_ = 0;
+  Mat3 anchor_R_ = Mat3::Identity();
+  Vec3 anchor_p_ = Vec3::Zero();
   std::int64_t last_filter_frame_t_ = 0;
   std::string init_reason_;
   EngineCounters counters_;

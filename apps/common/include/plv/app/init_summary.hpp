@@ -17,6 +17,9 @@ struct InitSummary {
   double t_s = -1.0;      ///< filter start, seconds after the first frame the engine received (-1: never)
   std::uint64_t attempts = 0;
   std::vector<std::pair<std::string, std::uint64_t>> refusals;
+  std::uint64_t resets = 0;  ///< filter resets on a lost verdict (recovery)
+  double reinit_s = 0;       ///< seconds spent re-initializing after resets (sensor time)
+  bool recovered = false;    ///< resets > 0 and the last one was followed by a re-initialization
   /// Dynamic start against the ground truth at the initialization instant (have_errors: computed).
   bool have_errors = false;
   double gravity_error_deg = 0;  ///< angle between estimated and true gravity direction in the IMU frame

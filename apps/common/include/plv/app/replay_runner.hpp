@@ -27,6 +27,8 @@ struct ReplayOptions {
   plv::vio::InitMethod init = plv::vio::InitMethod::kGroundTruth;
   bool realtime = false;
   int max_frames = 0;  ///< 0: all
+  /// The health of each output pose (EngineOptions::pose_verdict; kLost resets and re-initializes).
+  std::function<plv::vio::PoseVerdict(std::int64_t, const ImuState&)> pose_verdict;
 };
 
 /// Per-frame cost [ms] (wall clock): decode = the camera source's read (PNG decode), front end, back end

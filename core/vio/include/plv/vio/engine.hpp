@@ -72,11 +72,19 @@ struct GroundTruth {
   Vec3 frontend_gyro_bias = Vec3::Zero();
 };
 
+/// The health of an output pose as the caller judges it (plv::health::HealthMonitor's ok / degraded / lost
+/// once it is wired in; a forced trigger in tests). Lost resets the filter (docs/init.md, "Recovery").
+enum class PoseVerdict { kOk, kDegraded, kLost };
+
 struct EngineOptions {
   std::string variant = "plv-iekf";  ///< a name variant_from_name() knows (variant.hpp)
   InitMethod init = InitMethod::kStatic;
   std::size_t max_frames = 0;  ///< trajectory and timing records preallocated (more: counted, not kept)
   GroundTruth ground_truth;    ///< needed (state_at set) for kGroundTruth only
+  /// Called on the estimator half after every frame the filter processed; not set: never reset. kLost:
+  /// the filter is reset and re-initialized (same InitMethod) while the run goes on; the new start keeps
+  /// the position and yaw of the last kOk pose, so the output remains one trajectory.
+  std::function<PoseVerdict(std::int64_t t_ns, const ImuState& x)> pose_verdict;
 };
 
 /// The front end's cost of one frame [ms] (front-end thread).
@@ -100,6 +108,10 @@ struct EngineCounters {
   std::uint64_t init_attempts = 0;                                   ///< initializer tries (static, dynamic or gt)
   std::vector<std::pair<std::string, std::uint64_t>> init_refusals;  ///< by reason, in order of first refusal
   DynamicStartInfo dynamic_start;
+  std::uint64_t resets = 0;              ///< filter resets on a lost verdict
+  std::uint64_t recoveries = 0;          ///< re-initializations after a reset
+  double reinit_s = 0;                   ///< time from the resets to the re-initializations (sensor time) [s]
+  bool reinitializing = false;           ///< a reset is not yet followed by a re-initialization (run ended lost)
   std::uint64_t frames_before_init = 0;  ///< frames never given to the filter (before initialization)
   std::uint64_t frames_static_hold = 0;  ///< static init: window frames output at the static estimate
   std::uint64_t imu_rejected = 0;        ///< samples the filter rejected
