@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "plv/app/init_summary.hpp"
 #include "plv/app/json_output.hpp"
 #include "plv/app/replay_report.hpp"
 
@@ -122,6 +123,48 @@ TEST(ReplaySummaryJson, KeysInOrderStringsEscapedNullsWithoutGroundTruth) {
   EXPECT_TRUE(j["rpe"].is_array() && j["rpe"].empty());
   EXPECT_EQ(j["frame_ms"]["max"], 1.0);
   EXPECT_EQ(j["frontend_ms"]["mean"], 0.0);
+}
+
+// Issue 14: the "init" block: requested mode, who started the filter (null if none), when, attempts,
+// refusals by reason, recovery counters, and the errors at the instant only when computed.
+TEST(ReplaySummaryJson, InitBlock) {
+  plv::app::InitSummary never;
+  never.requested = "dynamic";
+  never.attempts = 4;
+  never.refusals = {{"pure rotation (no translational parallax)", 3}, {"too little parallax", 1}};
+  const auto a = plv::app::init_summary_json(never);
+  EXPECT_EQ(a["requested"], "dynamic");
+  EXPECT_TRUE(a["mode"].is_null());
+  EXPECT_TRUE(a["t_s"].is_null());
+  EXPECT_EQ(a["attempts"], 4);
+  EXPECT_EQ(a["refusals"]["pure rotation (no translational parallax)"], 3);
+  EXPECT_EQ(a["refusals"]["too little parallax"], 1);
+  EXPECT_EQ(a["resets"], 0);
+  EXPECT_EQ(a["recovered"], false);
+  EXPECT_FALSE(a.contains("at_init_vs_ground_truth"));
+
+  plv::app::InitSummary ok;
+  ok.requested = "auto";
+  ok.mode = "dynamic";
+  ok.t_s = 1.5;
+  ok.attempts = 1;
+  ok.resets = 1;
+  ok.reinit_s = 1.55;
+  ok.recovered = true;
+  ok.have_errors = true;
+  ok.gravity_error_deg = 1.25;
+  ok.speed_error_m_s = 0.03;
+  ok.scale_error_pct = -2.5;
+  const auto b = plv::app::init_summary_json(ok);
+  EXPECT_EQ(b["mode"], "dynamic");
+  EXPECT_EQ(b["t_s"], 1.5);
+  EXPECT_TRUE(b["refusals"].is_object() && b["refusals"].empty());
+  EXPECT_EQ(b["resets"], 1);
+  EXPECT_EQ(b["reinit_s"], 1.55);
+  EXPECT_EQ(b["recovered"], true);
+  EXPECT_EQ(b["at_init_vs_ground_truth"]["gravity_error_deg"], 1.25);
+  EXPECT_EQ(b["at_init_vs_ground_truth"]["speed_error_m_s"], 0.03);
+  EXPECT_EQ(b["at_init_vs_ground_truth"]["scale_error_pct"], -2.5);
 }
 
 TEST(ReplaySummaryJson, UnwritablePathIsANamedError) {
