@@ -1,7 +1,8 @@
 // plv_latency: worst-case latency of the whole threaded system on a dataset (docs/platform.md).
 //
-//   plv_latency --dataset DIR [--variant V] [--init auto|static|dynamic|gt] [--max-frames N] [--fast] [--stress N]
-//               [--rt] [--pin] [--rate-hz R] [--jitter-interval-us U] [--decode-at-release] [--out DIR]
+//   plv_latency --dataset DIR [--variant V] [--init auto|static|dynamic|gt] [--start S] [--max-frames N]
+//               [--fast] [--stress N] [--rt] [--pin] [--rate-hz R] [--jitter-interval-us U] [--decode-at-release]
+//               [--out DIR]
 //
 // Replays the sequence paced in real time (or --fast: as fast as possible with backpressure) through
 // platform::Pipeline (IMU, camera, front-end and estimator threads over rings, fixed-rate estimator loop)
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
   std::string dataset, variant = "plv-iekf", init = "auto", out = "plv_latency_out";
   bool fast = false, rt = false, pin = false, decode_at_release = false, predecode = false;
   int max_frames = 0, stress = 0;
-  double rate_hz = 200.0, jitter_interval_us = 1000.0;
+  double rate_hz = 200.0, jitter_interval_us = 1000.0, start_s = 0.0;
   CLI::App app{
       "plv_latency: worst-case latency of the whole threaded system (platform::Pipeline with the VIO engine) on "
       "an ASL / EuRoC sequence, paced in real time; writes latency.csv, summary.json, latency.png to --out and "
@@ -70,6 +71,9 @@ int main(int argc, char** argv) {
   CLI::Option* init_opt = app.add_option("--init", init, "initialization: auto, static, dynamic or gt (as plv_replay)")
                               ->check(CLI::IsMember(plv::replay::init_names()))
                               ->capture_default_str();
+  app.add_option("--start", start_s, "skip the frames of the first S seconds and the IMU before them (as plv_replay)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--max-frames", max_frames, "process only the first N frames (0: all)")
       ->check(plv::app::count_range())
       ->capture_default_str();
@@ -101,6 +105,7 @@ int main(int argc, char** argv) {
   const bool init_given = init_opt->count() > 0;
   plv::drivers::euroc::EurocSequence seq;
   if (!plv::replay::load_sequence("plv_latency", dataset, init_given, &init, &seq)) return 1;
+  if (!plv::replay::apply_start("plv_latency", start_s, &seq)) return 1;
   if (seq.images.empty() || seq.imu.empty()) {
     std::fprintf(stderr, "plv_latency: %s has no images or no IMU\n", dataset.c_str());
     return 1;
