@@ -50,3 +50,6 @@ target_compile_definitions(test_late_camera_replay PRIVATE PLV_EUROC_DIR="${PLV_
 # Issue 14: reset and re-initialization on a lost verdict (forced trigger, corrupted IMU) on the MH_05 clip.
 plv_add_test(test_recovery SOURCES test_recovery.cpp LIBS plv_app_replay TIMEOUT 600)
 target_compile_definitions(test_recovery PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
+# Issue 14: --init dynamic from starts in motion on MH_05 (--start), --init auto on V1_01 = static.
+plv_add_test(test_dynamic_start SOURCES test_dynamic_start.cpp LIBS plv_app_replay TIMEOUT 600)
+target_compile_definitions(test_dynamic_start PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")

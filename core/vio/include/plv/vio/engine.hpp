@@ -16,7 +16,9 @@
 //
 // Memory: everything the estimator half touches per frame is preallocated at construction (trajectory
 // and timing records for `max_frames` frames); only the pre-initialization buffering (frames waiting for
-// the ground truth or the standstill window) may allocate, and that is start-up.
+// the ground truth or the standstill window, the IMU before the start) may allocate: start-up, and a
+// re-initialization after a reset (EngineOptions::pose_verdict). The dynamic initializer (kDynamic,
+// kAuto) is allocated at construction and never after.
 #include <cstdint>
 #include <functional>
 #include <memory>
