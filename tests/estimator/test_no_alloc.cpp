@@ -80,6 +80,29 @@ TEST_P(NoAllocationForms, ThousandsOfFilterStepsAllocateNothing) {
 INSTANTIATE_TEST_SUITE_P(BothForms, NoAllocationForms,
                          ::testing::Values(ErrorForm::kRightInvariant, ErrorForm::kStandard));
 
+// Issue 14's recovery restarts a running filter with initialize() (its reset clears fixed buffers): the
+// restart and the 10 s after it allocate nothing, and the filter tracks the truth again afterwards.
+TEST_P(NoAllocationForms, RestartOfARunningFilterAllocatesNothing) {
+  const test::CircleScenario sc;
+  auto f = std::make_unique<RobotFilter>(full_config(sc, GetParam()));
+  bool restarted = false;
+  std::uint64_t tracks_at_restart = 0;
+  test::run_circle(sc, *f, 20.0, 3, [&](RobotFilter& fl, double t) {
+    if (!restarted && t >= 10.0) {
+      restarted = true;
+      tracks_at_restart = fl.stats().tracks_used;
+      alloc_counter::start();
+      fl.initialize(sc.truth(t), test::CircleScenario::initial_covariance());
+    }
+  });
+  const long allocations = alloc_counter::stop();
+  ASSERT_TRUE(restarted);
+  EXPECT_EQ(allocations, 0) << "heap allocations in or after the restart";
+  EXPECT_GT(f->stats().tracks_used, tracks_at_restart + 500u);
+  // Back on the truth: within the scenario's usual 10 s drift (centimetres).
+  EXPECT_LT((f->imu().p_I_in_G - sc.truth(20.0).p_I_in_G).norm(), 0.2);
+}
+
 struct ThreadJob {
   ErrorForm form;
   RunResult result;
