@@ -11,6 +11,7 @@
 
 #include "asl_recorder.hpp"
 #include "plv/app/euroc_vio.hpp"
+#include "plv/app/init_report.hpp"
 #include "plv/app/latency_report.hpp"
 #include "plv/app/rt_policy.hpp"
 #include "plv/eval/tum_io.hpp"
@@ -445,6 +446,7 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
   run.dataset = m.opt.label;
   run.variant = m.opt.variant;
   run.init = vio::to_string(m.opt.init);
+  run.init_summary = plv::replay::summarize_init(m.engine->counters());
   run.paced = true;
   run.rt = m.opt.rt;
   run.rate_hz = m.opt.rate_hz;

@@ -10,7 +10,7 @@ using plv::drivers::euroc::kMaxGroundTruthGapNs;
 
 constexpr double kDegPerRad = 57.295779513082320876798;
 
-plv::app::InitSummary summarize_init(const plv::vio::EngineCounters& c, const plv::drivers::euroc::EurocSequence& seq) {
+plv::app::InitSummary summarize_init(const plv::vio::EngineCounters& c) {
   plv::app::InitSummary s;
   s.requested = plv::vio::to_string(c.init);
   if (c.filter_started) {
@@ -22,6 +22,11 @@ plv::app::InitSummary summarize_init(const plv::vio::EngineCounters& c, const pl
   s.resets = c.resets;
   s.reinit_s = c.reinit_s;
   s.recovered = c.resets > 0 && !c.reinitializing;
+  return s;
+}
+
+plv::app::InitSummary summarize_init(const plv::vio::EngineCounters& c, const plv::drivers::euroc::EurocSequence& seq) {
+  plv::app::InitSummary s = summarize_init(c);
   const plv::vio::DynamicStartInfo& d = c.dynamic_start;
   GroundTruthState g, g_first;
   if (d.valid && interpolate_state(seq.gt, d.t_ns, kMaxGroundTruthGapNs, &g) &&

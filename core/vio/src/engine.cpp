@@ -419,17 +419,19 @@ class Engine final : public VioEngine {
       }
       return false;
     }
-    DynamicStartInfo& d = counters_.dynamic_start;
-    d.valid = true;
-    d.t_ns = frame.t_ns;
-    d.t_first_ns = r.t_first_ns;
-    d.R_G_I = r.x0.R_G_I;
-    d.v_I_in_G = r.x0.v_I_in_G;
-    d.p_I_first_in_G = r.p_I_first_in_G;
-    d.sigma_tilt_rad = r.diag.sigma_tilt_rad;
-    d.sigma_velocity_m_s = r.diag.sigma_velocity_m_s;
-    d.scale_linear = r.diag.scale;
-    d.tracks = r.diag.tracks;
+    DynamicStartInfo& d = counters_.dynamic_start;  // the first start's (a recovery's start is not kept)
+    if (!reinitializing_) {
+      d.valid = true;
+      d.t_ns = frame.t_ns;
+      d.t_first_ns = r.t_first_ns;
+      d.R_G_I = r.x0.R_G_I;
+      d.v_I_in_G = r.x0.v_I_in_G;
+      d.p_I_first_in_G = r.p_I_first_in_G;
+      d.sigma_tilt_rad = r.diag.sigma_tilt_rad;
+      d.sigma_velocity_m_s = r.diag.sigma_velocity_m_s;
+      d.scale_linear = r.diag.scale;
+      d.tracks = r.diag.tracks;
+    }
     if (!reinitializing_) counters_.init_started_by = InitMethod::kDynamic;
     ImuState x0 = r.x0;
     x0.t_ns = frame.t_ns;

@@ -9,4 +9,7 @@ namespace plv::replay {
 
 plv::app::InitSummary summarize_init(const plv::vio::EngineCounters& c, const plv::drivers::euroc::EurocSequence& seq);
 
+/// The same without a ground truth (live runs): no errors at the instant.
+plv::app::InitSummary summarize_init(const plv::vio::EngineCounters& c);
+
 }  // namespace plv::replay
