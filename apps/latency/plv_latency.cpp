@@ -1,7 +1,8 @@
 // plv_latency: worst-case latency of the whole threaded system on a dataset (docs/platform.md).
 //
-//   plv_latency --dataset DIR [--variant V] [--init gt|static] [--max-frames N] [--fast] [--stress N]
-//               [--rt] [--pin] [--rate-hz R] [--jitter-interval-us U] [--decode-at-release] [--out DIR]
+//   plv_latency --dataset DIR [--variant V] [--init auto|static|dynamic|gt] [--start S] [--max-frames N]
+//               [--fast] [--stress N] [--rt] [--pin] [--rate-hz R] [--jitter-interval-us U] [--decode-at-release]
+//               [--out DIR]
 //
 // Replays the sequence paced in real time (or --fast: as fast as possible with backpressure) through
 // platform::Pipeline (IMU, camera, front-end and estimator threads over rings, fixed-rate estimator loop)
@@ -55,10 +56,10 @@ void print_thread_report(const char* name, const plv::platform::ThreadReport& r)
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dataset, variant = "plv-iekf", init = "gt", out = "plv_latency_out";
+  std::string dataset, variant = "plv-iekf", init = "auto", out = "plv_latency_out";
   bool fast = false, rt = false, pin = false, decode_at_release = false, predecode = false;
   int max_frames = 0, stress = 0;
-  double rate_hz = 200.0, jitter_interval_us = 1000.0;
+  double rate_hz = 200.0, jitter_interval_us = 1000.0, start_s = 0.0;
   CLI::App app{
       "plv_latency: worst-case latency of the whole threaded system (platform::Pipeline with the VIO engine) on "
       "an ASL / EuRoC sequence, paced in real time; writes latency.csv, summary.json, latency.png to --out and "
@@ -69,10 +70,12 @@ int main(int argc, char** argv) {
   app.add_option("--variant", variant, "filter variant (as plv_replay)")
       ->check(CLI::IsMember(plv::vio::variant_names()))
       ->capture_default_str();
-  CLI::Option* init_opt = app.add_option("--init", init,
-                                         "initialization: gt or static (default gt; static when the folder has no "
-                                         "ground truth)")
-                              ->check(CLI::IsMember({"gt", "static"}));
+  CLI::Option* init_opt = app.add_option("--init", init, "initialization: auto, static, dynamic or gt (as plv_replay)")
+                              ->check(CLI::IsMember(plv::replay::init_names()))
+                              ->capture_default_str();
+  app.add_option("--start", start_s, "skip the frames of the first S seconds and the IMU before them (as plv_replay)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--max-frames", max_frames, "process only the first N frames (0: all)")
       ->check(plv::app::count_range())
       ->capture_default_str();
@@ -106,6 +109,7 @@ int main(int argc, char** argv) {
   // The load-time checks' findings (docs/replay.md "Refusals at load"): kept for the summary writer.
   auto load_findings = std::make_unique<plv::health::Registry>();
   if (!plv::replay::load_sequence("plv_latency", dataset, init_given, &init, &seq, load_findings.get())) return 1;
+  if (!plv::replay::apply_start("plv_latency", start_s, &seq)) return 1;
   if (seq.images.empty() || seq.imu.empty()) {
     std::fprintf(stderr, "plv_latency: %s has no images or no IMU\n", dataset.c_str());
     return 1;
@@ -198,11 +202,13 @@ int main(int argc, char** argv) {
   run.estimator_allocations = counting.allocations();
   run.allocations_hook_malloc = plv::platform::alloc_counter::hooks_malloc();
   run.frames_total = total;
-  const plv::replay::ReplayResult res = plv::replay::collect_result(seq, *engine, camera, imu);
+  plv::replay::ReplayResult res = plv::replay::collect_result(seq, *engine, camera, imu);
+  res.findings.merge(*load_findings);  // the load-time checks' warnings reach summary.json and the verdict
   const bool camera_failed = pipeline->stats().camera_end == plv::platform::SourceStatus::kError;
   run.findings = &res.findings;
   run.health = &res.health;
   run.other_ok = res.ok && !camera_failed;
+  run.init_summary = res.init;
   if (!seq.gt.empty() && res.est.size() > 2) {
     const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(res.est, seq.gt_poses);
     if (m.ok) {

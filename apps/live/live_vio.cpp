@@ -13,6 +13,7 @@
 #include "plv/app/calibration_loader.hpp"
 #include "plv/app/euroc_vio.hpp"
 #include "plv/app/health_output.hpp"
+#include "plv/app/init_report.hpp"
 #include "plv/app/latency_report.hpp"
 #include "plv/app/rt_policy.hpp"
 #include "plv/eval/tum_io.hpp"
@@ -518,6 +519,7 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
   run.dataset = m.opt.label;
   run.variant = m.opt.variant;
   run.init = vio::to_string(m.opt.init);
+  run.init_summary = plv::replay::summarize_init(m.engine->counters());
   run.paced = true;
   run.rt = m.opt.rt;
   run.rate_hz = m.opt.rate_hz;

@@ -4,6 +4,7 @@
 
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
+#include "plv/app/init_report.hpp"
 #include "plv/platform/sequential.hpp"
 #include "plv/vio/variant.hpp"
 
@@ -29,6 +30,7 @@ ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine&
   r.frames_static_hold = c.frames_static_hold;
   r.imu_dropped = imu.stats().dropped + c.imu_rejected;
   r.t_init_ns = c.t_init_ns;
+  r.init = summarize_init(c, seq);
   r.tracks_used = c.tracks_used;
   r.lines_used = c.lines_used;
   r.vp_rows = c.vp_rows;
@@ -84,8 +86,9 @@ ReplayResult collect_result(const EurocSequence& seq, const plv::vio::VioEngine&
   r.ok = true;
   if (!c.filter_started && c.frames_static_hold == 0) {
     r.ok = false;
-    r.message = c.init == plv::vio::InitMethod::kStatic ? "static initialization never succeeded: " + c.init_reason
-                                                        : "no frame inside the ground truth to initialize from";
+    r.message = c.init == plv::vio::InitMethod::kGroundTruth
+                    ? "no frame inside the ground truth to initialize from"
+                    : std::string(plv::vio::to_string(c.init)) + " initialization never succeeded: " + c.init_reason;
   }
   return r;
 }
@@ -103,8 +106,9 @@ ReplayResult run_replay(const EurocSequence& seq, const ReplayOptions& opt,
   auto src = std::make_unique<EurocReplay>(seq, total, opt.realtime, kMinReadTimeoutNs);
   LimitedCamera& camera = src->camera;
   ReplayImu& imu = src->imu;
-  const std::unique_ptr<plv::vio::VioEngine> engine =
-      plv::vio::make_vio_engine(calibration_of(seq), engine_options(seq, opt.variant, opt.init, total));
+  plv::vio::EngineOptions eo = engine_options(seq, opt.variant, opt.init, total);
+  eo.pose_verdict = opt.pose_verdict;
+  const std::unique_ptr<plv::vio::VioEngine> engine = plv::vio::make_vio_engine(calibration_of(seq), eo);
   if (!engine) {
     ReplayResult r;
     r.message = "no VIO engine (a ground-truth start without a ground truth)";

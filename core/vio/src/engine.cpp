@@ -7,6 +7,7 @@
 #include <limits>
 #include <opencv2/core.hpp>
 
+#include "initialization.hpp"
 #include "plv/estimator/filter.hpp"
 #include "plv/estimator/imu_propagator.hpp"
 #include "plv/estimator/so3.hpp"
@@ -16,6 +17,7 @@
 #include "plv/init/static_init.hpp"
 #include "plv/vio/variant.hpp"
 #include "plv/vio/vio_config.hpp"
+#include "recovery.hpp"
 
 namespace plv::vio {
 namespace {
@@ -93,6 +95,7 @@ class Engine final : public VioEngine {
   Engine(const Calibration& calib, const Variant& v, const EngineOptions& opt)
       : calib_(calib),
         init_mode_(opt.init),
+        pose_verdict_(opt.pose_verdict),
         ground_truth_(opt.ground_truth.state_at),
         // The gyro bias the front end's rotation prior uses, fixed at construction (see engine.hpp).
         fe_bias_(opt.init == InitMethod::kGroundTruth ? opt.ground_truth.frontend_gyro_bias : Vec3::Zero()),
@@ -107,6 +110,9 @@ class Engine final : public VioEngine {
         pre_init_imu_(std::make_unique<SampleFifo<kFifo>>()),
         still_(std::make_unique<plv::init::StandstillDetector>(zupt_standstill_config())),
         health_(std::make_unique<EstimatorHealth>(opt.health, opt.max_frames)) {
+    if (opt.init == InitMethod::kDynamic || opt.init == InitMethod::kAuto) {
+      dyn_ = std::make_unique<DynamicStart>(filter_->config());
+    }
     traj_.reserve(opt.max_frames);
     fe_times_.reserve(opt.max_frames);
     be_times_.reserve(opt.max_frames);
@@ -143,17 +149,19 @@ class Engine final : public VioEngine {
   void estimator_imu(const plv::platform::ImuSample& raw) override {
     const plv::ImuSample s = to_estimator(raw);
     still_->add_imu(s);
-    if (filter_->initialized()) {
+    if (running()) {
       filter_->add_imu(s);
       since_->push(s);
     } else {
       init_->add_imu(s);
+      if (dyn_) dyn_->add_imu(s);
       pre_init_imu_->push(s);
     }
   }
 
   void estimator_frame(const FramePacket& pkt) override {
     const auto t0 = SteadyClock::now();
+    if (counters_.t_first_frame_ns == 0) counters_.t_first_frame_ns = pkt.t_ns;
     PendingFrame& f = *cur_;
     f.t_ns = pkt.t_ns;
     f.num_points = plv::frontend::to_point_observations(pkt, f.points.data(), plv::frontend::kMaxPoints);
@@ -171,18 +179,19 @@ class Engine final : public VioEngine {
       have_prev_ = true;
     }
     still_->add_frame(pkt.t_ns, disparity);
-    if (filter_->initialized()) {
+    if (running()) {
       if (vision_ok) {
         add_frame(f);
       } else {
         propagate_frame(f.t_ns, pkt.image);
       }
+      judge_pose(f.t_ns);
     } else if (vision_ok) {
       try_initialize(f, disparity);
     } else {
       ++counters_.frames_before_init;
     }
-    if (filter_->initialized()) {
+    if (running()) {
       trim_since();
       started_ = true;
       health_->note_imu_forgotten("estimator IMU buffer", since_->forgotten(), &since_seen_, pkt.t_ns);
@@ -193,7 +202,7 @@ class Engine final : public VioEngine {
   }
 
   bool predict(const plv::platform::ImuSample* newer, std::size_t n, plv::platform::PoseStamped* out) override {
-    if (!filter_->initialized()) return false;
+    if (!running()) return false;
     // Mean-only propagation from the filter's state through the samples it holds but has not used
     // (since_) and then the ones it has not been given (newer); averaged consecutive samples as in
     // Filter::step. The filter is not touched.
@@ -241,6 +250,9 @@ class Engine final : public VioEngine {
   EngineCounters counters() const override {
     EngineCounters c = counters_;
     c.init = init_mode_;
+    c.init_attempts = init_counts_.attempts();
+    c.init_refusals = init_counts_.refusals();
+    c.reinitializing = reinitializing_;
     const FilterStats& s = filter_->stats();
     c.imu_rejected = s.imu_rejected_total();
     c.filter_started = filter_->initialized();
@@ -406,25 +418,42 @@ class Engine final : public VioEngine {
     if (init_mode_ == InitMethod::kGroundTruth) {
       ImuState x0;
       if (!ground_truth_(frame.t_ns, &x0)) {
+        init_counts_.attempt();
+        init_counts_.refusal("frame outside the ground truth");
         ++counters_.frames_before_init;
         init_reason_ = "frame outside the ground truth";
         return;
       }
       x0.t_ns = frame.t_ns;
+      init_counts_.attempt();
+      counters_.init_started_by = InitMethod::kGroundTruth;
       // Ground truth is good but not perfect: the estimated biases and the Vicon-camera time alignment.
       start_filter(x0, plv::init::groundtruth_prior(0.01, 0.05, 1e-3, 0.005, 0.05));
       add_frame(frame);
+      return;
+    }
+    if (init_mode_ == InitMethod::kDynamic) {
+      try_dynamic(frame);
       return;
     }
     init_->add_frame(frame.t_ns, disparity);
     buffered_.push_back(std::make_unique<PendingFrame>(frame));
     const std::int64_t t_now = frame.t_ns;
     const plv::init::StaticInitResult r = init_->try_initialize(t_now);
+    if (r.status != plv::init::StaticInitStatus::kNotEnoughData) {
+      init_counts_.attempt();
+      if (r.status != plv::init::StaticInitStatus::kOk) init_counts_.refusal(plv::init::to_string(r.status));
+    }
     if (r.status == plv::init::StaticInitStatus::kOk) {
+      if (!reinitializing_) counters_.init_started_by = InitMethod::kStatic;
       // At rest (IMU and images): the window's frames before t_now are output at the static estimate
       // (zero velocity, position at the origin, attitude and gyro bias from the window); the filter starts
       // from it at t_now and runs on, with zero-velocity updates while the standstill lasts.
-      for (std::size_t i = 0; i + 1 < buffered_.size(); ++i) hold_pose(buffered_[i]->t_ns, r.x0.R_G_I);
+      if (reinitializing_) {
+        counters_.frames_before_init += buffered_.size() - 1;  // a re-start: not held at p = 0 (a gap)
+      } else {
+        for (std::size_t i = 0; i + 1 < buffered_.size(); ++i) hold_pose(buffered_[i]->t_ns, r.x0.R_G_I);
+      }
       start_filter(r.x0, r.P0);
       add_frame(*buffered_.back());
       buffered_.clear();
@@ -437,10 +466,102 @@ class Engine final : public VioEngine {
       ++counters_.frames_before_init;
     }
     init_reason_ = plv::init::to_string(r.status);
+    // Auto: the standstill test failed (moving, or gravity off at rest): the dynamic initializer tries.
+    // While the standstill window is not covered yet neither can decide (static has the shorter window).
+    if (init_mode_ == InitMethod::kAuto && r.status != plv::init::StaticInitStatus::kNotEnoughData) {
+      if (try_dynamic(frame)) {
+        counters_.frames_before_init += buffered_.size() - 1;  // the static window's frames: not output
+        buffered_.clear();
+      }
+    } else if (init_mode_ == InitMethod::kAuto) {
+      dyn_->add_frame(frame.t_ns, frame.points.data(), frame.num_points);
+    }
   }
 
-  void start_filter(const ImuState& x0, const Mat<15, 15>& P0) {
-    counters_.t_init_ns = x0.t_ns;
+  /// Feeds the frame to the dynamic initializer and tries a start at it; on success the filter starts at
+  /// this frame (the window's earlier frames are not output). Otherwise the frame is not given to the filter.
+  bool try_dynamic(const PendingFrame& frame) {
+    dyn_->add_frame(frame.t_ns, frame.points.data(), frame.num_points);
+    plv::init::DynamicInitResult& r = *dyn_result_;
+    if (!dyn_->try_start(frame.t_ns, &init_counts_, &r)) {
+      if (init_mode_ == InitMethod::kDynamic) {
+        ++counters_.frames_before_init;
+        init_reason_ = plv::init::to_string(r.status);
+      }
+      return false;
+    }
+    DynamicStartInfo& d = counters_.dynamic_start;  // the first start's (a recovery's start is not kept)
+    if (!reinitializing_) {
+      d.valid = true;
+      d.t_ns = frame.t_ns;
+      d.t_first_ns = r.t_first_ns;
+      d.R_G_I = r.x0.R_G_I;
+      d.v_I_in_G = r.x0.v_I_in_G;
+      d.p_I_first_in_G = r.p_I_first_in_G;
+      d.sigma_tilt_rad = r.diag.sigma_tilt_rad;
+      d.sigma_velocity_m_s = r.diag.sigma_velocity_m_s;
+      d.scale_linear = r.diag.scale;
+      d.tracks = r.diag.tracks;
+    }
+    if (!reinitializing_) counters_.init_started_by = InitMethod::kDynamic;
+    ImuState x0 = r.x0;
+    x0.t_ns = frame.t_ns;
+    start_filter(x0, r.P0);
+    add_frame(frame);
+    return true;
+  }
+
+  /// The filter runs: started and not reset since (a reset waits for the re-initialization).
+  bool running() const { return filter_->initialized() && !reinitializing_; }
+
+  /// The caller's verdict on the pose just output: kOk marks it as the anchor of a later recovery, kLost
+  /// resets the filter; the initializers then run again on the following frames (docs/init.md, "Recovery").
+  /// Without a caller's verdict, kAuto and kDynamic runs judge by the engine's own health monitor (lost:
+  /// reset and re-initialize; docs/health.md, docs/init.md "Recovery"); kStatic and kGroundTruth never
+  /// reset (a static re-start needs a standstill, a ground-truth one is evaluation only).
+  void judge_pose(std::int64_t t) {
+    PoseVerdict v = PoseVerdict::kOk;
+    if (pose_verdict_) {
+      v = pose_verdict_(t, filter_->imu());
+    } else if (init_mode_ == InitMethod::kAuto || init_mode_ == InitMethod::kDynamic) {
+      const plv::health::HealthState h = health_->state();
+      v = h == plv::health::HealthState::kLost
+              ? PoseVerdict::kLost
+              : (h == plv::health::HealthState::kOk ? PoseVerdict::kOk : PoseVerdict::kDegraded);
+    } else {
+      return;
+    }
+    if (v == PoseVerdict::kOk) {
+      anchor_R_ = filter_->imu().R_G_I;
+      anchor_p_ = filter_->imu().p_I_in_G;
+      have_anchor_ = true;
+    } else if (v == PoseVerdict::kLost) {
+      ++counters_.resets;
+      t_reset_ns_ = t;
+      reinitializing_ = true;
+      // The filter keeps its old state until initialize() replaces it; running() is false meanwhile.
+      while (since_->size() > 0) since_->pop_front();
+      while (pre_init_imu_->size() > 0) pre_init_imu_->pop_front();
+      buffered_.clear();
+      if (dyn_) dyn_->reset();
+      last_filter_frame_t_ = 0;
+      init_reason_ = "re-initializing after a reset (lost)";
+    }
+  }
+
+  void start_filter(ImuState x0, Mat<15, 15> P0) {
+    if (reinitializing_) {
+      // Position and yaw from the last ok pose (a ground-truth start is already in the true frame).
+      if (have_anchor_ && init_mode_ != InitMethod::kGroundTruth) {
+        carry_over(anchor_R_, anchor_p_, filter_->config().error_form, &x0, &P0);
+      }
+      counters_.reinit_s += static_cast<double>(x0.t_ns - t_reset_ns_) * 1e-9;
+      ++counters_.recoveries;
+      reinitializing_ = false;
+      health_->reset();  // lost is latched until the filter is re-initialized (the summary's times stay)
+    } else {
+      counters_.t_init_ns = x0.t_ns;
+    }
     filter_->initialize(x0, P0);
     // The newest sample at or before t0 (propagation's left end), then every later one.
     const SampleFifo<kFifo>& pre = *pre_init_imu_;
@@ -459,7 +580,8 @@ class Engine final : public VioEngine {
 
   const Calibration calib_;
   InitMethod init_mode_;
-  std::function<bool(std::int64_t, ImuState*)> ground_truth_;  ///< kGroundTruth: the state at a frame
+  std::function<PoseVerdict(std::int64_t, const ImuState&)> pose_verdict_;  ///< health of output poses
+  std::function<bool(std::int64_t, ImuState*)> ground_truth_;               ///< kGroundTruth: the state at a frame
   // Front-end half (front-end thread only).
   Vec3 fe_bias_;
   std::unique_ptr<plv::frontend::Frontend> fe_;
@@ -481,6 +603,13 @@ class Engine final : public VioEngine {
   bool pre_init_frame_seen_ = false;
   std::vector<std::unique_ptr<PendingFrame>> buffered_;
   std::unique_ptr<plv::init::StandstillDetector> still_;  ///< drives the zero-velocity updates
+  std::unique_ptr<DynamicStart> dyn_;                     ///< kDynamic / kAuto only
+  std::unique_ptr<plv::init::DynamicInitResult> dyn_result_ = std::make_unique<plv::init::DynamicInitResult>();
+  InitCounts init_counts_;
+  bool reinitializing_ = false, have_anchor_ = false;
+  std::int64_t t_reset_ns_ = 0;
+  Mat3 anchor_R_ = Mat3::Identity();
+  Vec3 anchor_p_ = Vec3::Zero();
   std::int64_t last_filter_frame_t_ = 0;
   std::unique_ptr<EstimatorHealth> health_;  ///< health monitor, per-pose states, estimator findings
   std::uint64_t since_seen_ = 0;             ///< since_->forgotten() already reported

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "plv/app/euroc_replay.hpp"
+#include "plv/app/init_summary.hpp"
 #include "plv/app/replay_sources.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/eval/trajectory.hpp"
@@ -29,6 +30,8 @@ struct ReplayOptions {
   plv::vio::InitMethod init = plv::vio::InitMethod::kGroundTruth;
   bool realtime = false;
   int max_frames = 0;  ///< 0: all
+  /// The health of each output pose (EngineOptions::pose_verdict; kLost resets and re-initializes).
+  std::function<plv::vio::PoseVerdict(std::int64_t, const ImuState&)> pose_verdict;
 };
 
 /// Per-frame cost [ms] (wall clock): decode = the camera source's read (PNG decode) without the wait for
@@ -52,6 +55,7 @@ struct ReplayResult {
   std::uint64_t frames_before_init = 0;  ///< read but not given to the filter (before initialization)
   std::uint64_t imu_dropped = 0;         ///< rows of imu0/data.csv the reader rejected + samples the filter rejected
   std::int64_t t_init_ns = 0;
+  plv::app::InitSummary init;  ///< summary.json "init": who started the filter, when, attempts, refusals
   std::vector<std::string> warnings;    ///< drop reasons (file:line) from the reader and the sources
   std::uint64_t warnings_left_out = 0;  ///< reader reasons beyond ReadLog::kMaxMessages (counted, not kept)
   /// The run's findings (docs/health.md): collect_result() merges the engine's into it. Load-time checks
