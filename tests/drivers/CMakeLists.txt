@@ -37,15 +37,25 @@ if(_plv_qemu_arch)
   endif()
   target_link_libraries(test_drivers_kernel PRIVATE GTest::gtest GTest::gtest_main)
   target_link_options(test_drivers_kernel PRIVATE -static)
-  # plv_live and plv_can_imu_sender, static, for the end-to-end script (qemu/e2e_live.sh). plv_live
-  # reads its config with yaml-cpp, so it needs the static libyaml-cpp.a (cmake/yaml_cpp.cmake): the
-  # host's libyaml-cpp-dev has it; for arm64 Debian ships it only in libyaml-cpp-dev:arm64, which
-  # cannot be installed next to the amd64 one, so the aarch64 guest runs the kernel tests only.
+  # plv_live and plv_can_imu_sender for the end-to-end script (qemu/e2e_live.sh). plv_live reads its
+  # config with yaml-cpp: statically linked where the static libyaml-cpp.a exists (the host's
+  # libyaml-cpp-dev, cmake/yaml_cpp.cmake). For arm64 Debian ships libyaml-cpp.a only in
+  # libyaml-cpp-dev:arm64, which cannot be installed next to the amd64 one: there plv_live is linked
+  # dynamically against the arm64 runtime (libyaml-cpp0.7:arm64) and run_qemu.sh puts the loader and
+  # the libraries it needs (readelf -d NEEDED, recursively, from the --libdir folders) into the guest.
   set(_app ${PROJECT_SOURCE_DIR}/apps)
-  set(_plv_guest_e2e ${PLV_YAML_CPP_STATIC})
-  if(NOT _plv_guest_e2e)
-    message(STATUS "tests/drivers: no static yaml-cpp for ${_plv_qemu_arch}, the QEMU guest skips the plv_live "
-                   "end-to-end script (kernel tests only)")
+  set(_plv_guest_static_yaml ${PLV_YAML_CPP_STATIC})
+  set(_plv_guest_libdirs "")
+  if(NOT _plv_guest_static_yaml)
+    if(NOT CMAKE_CROSSCOMPILING)
+      message(FATAL_ERROR "tests/drivers: no static libyaml-cpp.a for the ${_plv_qemu_arch} QEMU guest's plv_live "
+                          "(libyaml-cpp-dev ships it; ./plv.sh setup)")
+    endif()
+    # The cross toolchain's glibc and libstdc++ first (what the program is linked against), then the
+    # Debian multiarch folder (libyaml-cpp.so.0.7).
+    set(_plv_guest_libdirs --libdir ${PLV_CROSS_ROOT}/lib --libdir ${PLV_CROSS_MULTIARCH_LIBDIR})
+    message(STATUS "tests/drivers: no static yaml-cpp for ${_plv_qemu_arch}, the QEMU guest's plv_live is linked "
+                   "dynamically (its libraries go into the guest)")
   endif()
   # The guest's plv_live is record-only (no OpenCV, no estimator: PLV_LIVE_HAVE_ESTIMATOR is not set).
   add_executable(plv_live_guest ${_app}/live/plv_live.cpp ${_app}/live/live_config.cpp ${_app}/live/asl_recorder.cpp
@@ -58,11 +68,11 @@ if(_plv_qemu_arch)
     ${PROJECT_SOURCE_DIR}/platform/src/histogram.cpp
     ${PROJECT_SOURCE_DIR}/core/yaml/src/yaml_file.cpp)
   target_include_directories(plv_live_guest PRIVATE ${PROJECT_SOURCE_DIR}/core/yaml/include)
-  if(_plv_guest_e2e)
+  if(_plv_guest_static_yaml)
     target_link_libraries(plv_live_guest PRIVATE plv::yaml_cpp_static)
+    target_link_options(plv_live_guest PRIVATE -static)
   else()
-    # Not part of 'all': without libyaml-cpp.a it cannot link statically.
-    set_target_properties(plv_live_guest PROPERTIES EXCLUDE_FROM_ALL ON)
+    target_link_libraries(plv_live_guest PRIVATE plv::yaml_cpp)
   endif()
   add_executable(plv_can_imu_sender_guest ${_app}/can_sender/plv_can_imu_sender.cpp ${_app}/common/src/cli.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_sender.cpp)
@@ -80,8 +90,8 @@ if(_plv_qemu_arch)
     endif()
     find_package(Threads REQUIRED)
     target_link_libraries(${_t} PRIVATE Threads::Threads)
-    target_link_options(${_t} PRIVATE -static)
   endforeach()
+  target_link_options(plv_can_imu_sender_guest PRIVATE -static)
   # plv_live.cpp parses its command line with CLI11 (header-only, architecture independent). A cross
   # compiler does not search the host's /usr/include, and adding all of it would mix in the host's libc
   # headers: the guest gets a folder holding only a link to the CLI/ headers.
@@ -96,12 +106,8 @@ if(_plv_qemu_arch)
   set_target_properties(plv_live_guest PROPERTIES OUTPUT_NAME plv_live RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
   set_target_properties(plv_can_imu_sender_guest PROPERTIES OUTPUT_NAME plv_can_imu_sender
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
-  if(_plv_guest_e2e)
-    set(_plv_guest_args ${CMAKE_CURRENT_SOURCE_DIR}/qemu/e2e_live.sh
-                        --support $<TARGET_FILE:plv_live_guest> $<TARGET_FILE:plv_can_imu_sender_guest>)
-  else()
-    set(_plv_guest_args "")
-  endif()
+  set(_plv_guest_args ${CMAKE_CURRENT_SOURCE_DIR}/qemu/e2e_live.sh ${_plv_guest_libdirs}
+                      --support $<TARGET_FILE:plv_live_guest> $<TARGET_FILE:plv_can_imu_sender_guest>)
   add_test(NAME drivers_qemu_${_plv_qemu_arch}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu/run_qemu.sh ${_plv_qemu_arch}
                    ${CMAKE_BINARY_DIR}/qemu-${_plv_qemu_arch} $<TARGET_FILE:test_drivers_kernel> ${_plv_guest_args})

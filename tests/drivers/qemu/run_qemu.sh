@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# Runs statically linked driver tests inside a QEMU guest on Debian's real kernel, with the virtual
+# Runs driver tests inside a QEMU guest on Debian's real kernel, with the virtual
 # devices the tests need: vcan (SocketCAN), vivid (V4L2) and, on x86_64, parport_pc + spi-lm70llp
 # (an SPI master on the emulated parallel port) with spidev bound to spi0.0.
 #
-#   run_qemu.sh ARCH WORKDIR TEST... [--support FILE...]
+#   run_qemu.sh ARCH WORKDIR TEST... [--libdir DIR]... [--support FILE...]
 #
-# Each TEST (a static binary or a busybox sh script) is run in the guest; it passes with exit status 0.
+# Each TEST (a binary or a busybox sh script) is run in the guest; it passes with exit status 0.
 # Support files (programs the tests call) are copied to /opt in the guest.
+# Dynamically linked binaries (tests or support files): their program interpreter (the loader) and
+# the shared libraries they need (readelf -d NEEDED, recursively) are looked up in the --libdir
+# folders, in order, and copied to the guest's /lib (LD_LIBRARY_PATH=/lib there). A needed library
+# found in none of them fails the run (naming it), it is never left out.
 #
 # ARCH is x86_64 or aarch64 (QEMU virt board, cortex-a72; no SPI master there, so only vcan and vivid).
 # WORKDIR caches the kernel .deb, its unpacked tree and the initramfs. Exit status: 0 all guest tests
@@ -22,10 +26,19 @@ die() { echo "FAIL: $*"; exit 1; }
 arch=$1; work=$2; shift 2
 tests=()
 support=()
+libdirs=()
 dest=tests
-for t in "$@"; do
-  if [ "$t" = --support ]; then dest=support; continue; fi
-  if [ "$dest" = tests ]; then tests+=("$(realpath "$t")"); else support+=("$(realpath "$t")"); fi
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --support) dest=support ;;
+    --libdir)
+      [ $# -ge 2 ] || { echo "usage: --libdir needs a folder"; exit 2; }
+      [ -d "$2" ] || { echo "FAIL: --libdir $2 is not a folder"; exit 1; }
+      libdirs+=("$(realpath "$2")")
+      shift ;;
+    *) if [ "$dest" = tests ]; then tests+=("$(realpath "$1")"); else support+=("$(realpath "$1")"); fi ;;
+  esac
+  shift
 done
 case "$arch" in
   x86_64)
@@ -42,7 +55,7 @@ case "$arch" in
   *) skip "arch $arch is not supported by this harness" ;;
 esac
 
-for tool in "$qemu" depmod modprobe cpio gzip dpkg-deb apt-cache apt-get; do
+for tool in "$qemu" depmod modprobe cpio gzip dpkg-deb apt-cache apt-get readelf; do
   command -v "$tool" >/dev/null 2>&1 || PATH="$PATH:/sbin:/usr/sbin" command -v "$tool" >/dev/null 2>&1 ||
     skip "$tool not found (./plv.sh setup installs $qemu_pkg busybox-static kmod cpio)"
 done
@@ -60,6 +73,33 @@ fetch() {  # fetch PATTERN PACKAGE: a .deb matching PATTERN in WORKDIR, else apt
     f=$(ls $1 2>/dev/null | head -n 1)
   fi
   [ -n "$f" ] && echo "$f"
+}
+
+find_lib() {  # find_lib NAME: the first --libdir folder's NAME
+  local d
+  for d in "${libdirs[@]}"; do
+    [ -e "$d/$1" ] && { echo "$d/$1"; return 0; }
+  done
+  return 1
+}
+
+copy_deps() {  # copy_deps ELF: ELF's loader and NEEDED libraries (recursively) into initrd/lib
+  local elf=$1 interp lib found
+  readelf -h "$elf" >/dev/null 2>&1 || return 0  # a script: nothing to resolve
+  interp=$(readelf -l "$elf" | sed -n 's/.*Requesting program interpreter: \(.*\)]$/\1/p')
+  if [ -n "$interp" ] && [ ! -e "initrd$interp" ]; then
+    found=$(find_lib "$(basename "$interp")") ||
+      die "loader $interp of $(basename "$elf") not found in --libdir folders: ${libdirs[*]:-none given}"
+    mkdir -p "initrd$(dirname "$interp")" || die "cannot create initrd$(dirname "$interp")"
+    cp -L "$found" "initrd$interp" || die "cannot copy $found"
+  fi
+  for lib in $(readelf -d "$elf" | sed -n 's/.*(NEEDED).*\[\(.*\)\]$/\1/p'); do
+    [ -e "initrd/lib/$lib" ] && continue
+    found=$(find_lib "$lib") ||
+      die "$lib (needed by $(basename "$elf")) not found in --libdir folders: ${libdirs[*]:-none given}"
+    cp -L "$found" "initrd/lib/$lib" || die "cannot copy $found"
+    copy_deps "$found"
+  done
 }
 
 # Static busybox for the guest: the host's for x86_64, the arm64 package's for aarch64.
@@ -96,7 +136,7 @@ vmlinuz=kroot/boot/vmlinuz-$kver
 modprobe -a -d kroot -S "$kver" --show-depends "${mods[@]}" >modules.order 2>modprobe.err ||
   die "modprobe --show-depends: $(cat modprobe.err)"
 
-rm -rf initrd && mkdir -p initrd/bin initrd/tests initrd/opt initrd/proc initrd/sys initrd/dev initrd/tmp initrd/mods
+rm -rf initrd && mkdir -p initrd/bin initrd/lib initrd/tests initrd/opt initrd/proc initrd/sys initrd/dev initrd/tmp initrd/mods
 cp "$busybox_bin" initrd/bin/busybox
 : >initrd/modules.list
 while read -r cmd path args; do
@@ -114,9 +154,11 @@ for f in "${support[@]}"; do
   [ -e "$f" ] || die "support file $f missing"
   cp "$f" initrd/opt/
 done
+for f in "${tests[@]}" "${support[@]}"; do copy_deps "$f"; done
 cat >initrd/init <<'INIT'
 #!/bin/busybox sh
 /bin/busybox --install -s /bin
+export LD_LIBRARY_PATH=/lib
 mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
