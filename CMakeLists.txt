@@ -102,6 +102,12 @@ add_subdirectory(platform)
 add_subdirectory(drivers)
 if(PLV_BUILD_APPS)
   add_subdirectory(apps)
+elseif(PLV_BUILD_TESTS AND PLV_HAVE_EUROC_REPLAY)
+  # Without the programs (the sanitizer presets) the libraries of apps/common and apps/live are still
+  # built where the VIO engine and the replay sources are (host), so that the VIO pipeline tests
+  # (tests/replay, tests/live) run under ASan+UBSan and ThreadSanitizer too.
+  set(PLV_APPS_LIBRARIES_ONLY ON)
+  add_subdirectory(apps)
 endif()
 if(PLV_BUILD_TESTS)
   add_subdirectory(tests)

@@ -1,7 +1,7 @@
 # The programs' command lines and JSON files (apps/): the shared parser helper plv::cli, plv_render's
 # parser in-process, plv_sim's summary.json, and every program run as a process, with --help and bad
 # arguments and with small good runs. Only where the programs are built (PLV_BUILD_APPS, host preset).
-if(NOT TARGET plv_cli)
+if(NOT PLV_BUILD_APPS OR NOT TARGET plv_cli)
   return()
 endif()
 find_package(nlohmann_json 3 REQUIRED)
