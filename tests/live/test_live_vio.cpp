@@ -60,7 +60,8 @@ bool load(const char* name, EurocSequence* seq) {
   return true;
 }
 
-/// The replay sources as plv_latency wires them (plv::replay::EurocReplay): paced in real time, the first `frames` frames.
+/// The replay sources as plv_latency wires them (plv::replay::EurocReplay): paced in real time, the first `frames`
+/// frames.
 struct ReplayFeed {
   ReplayFeed(const EurocSequence& seq, std::size_t frames)
       : src(seq, frames, true, 0), camera(src.camera), imu(src.imu), stamp_to_mono_ns(src.anchor_pacer()) {}

@@ -13,9 +13,9 @@
 //   add_frame() is the recipe of docs/estimator.md, "Frame processing order".
 //
 // This header is the interface. The per-frame members' bodies are in filter_impl.hpp, included only
-// by the translation units that instantiate a filter: Filter<kRobotWindow> (robot_window.hpp), the robot's window, is compiled
-// once, in core/estimator/src/filter_20.cpp (library plv::filter; extern below); a translation unit
-// that uses another window size includes filter_impl.hpp.
+// by the translation units that instantiate a filter: Filter<kRobotWindow> (robot_window.hpp), the robot's window, is
+// compiled once, in core/estimator/src/filter_20.cpp (library plv::filter; extern below); a translation unit that uses
+// another window size includes filter_impl.hpp.
 #include <algorithm>
 #include <array>
 #include <cmath>
