@@ -15,6 +15,7 @@
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
 #include "plv/app/replay_runner.hpp"
+#include "plv/app/trajectory_metrics.hpp"
 #include "plv/platform/pipeline.hpp"
 
 namespace {
@@ -91,9 +92,15 @@ TEST(VioPipeline, ThreadedEqualsSequentialToTheBitAndEstimatorDoesNotAllocate) {
     // Zero heap allocations on the estimator thread after start-up (the filter's first frame).
     EXPECT_EQ(thr.estimator_allocations, 0) << "estimator-thread heap allocations after start-up";
   }
-  // The filter did work (it is not a trivially equal standstill).
+  // The filter did work (it is not a trivially equal standstill). The short clip of the slow builds
+  // (12 frames, 0.6 s) moves less than a fixed few centimetres: there the estimate must cover at least
+  // half of the ground truth's path over the same frames.
   EXPECT_GE(seq_r.updates, static_cast<std::uint64_t>(kFrames / 3));  // 5 of 12 frames, 71 of 80
-  EXPECT_GT((seq_r.est.back().p_I_in_W - seq_r.est.front().p_I_in_W).norm(), kFrames >= 40 ? 0.5 : 0.05);
+  const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(seq_r.est, seq.gt_poses);
+  ASSERT_TRUE(m.ok) << m.message;
+  EXPECT_GT((seq_r.est.back().p_I_in_W - seq_r.est.front().p_I_in_W).norm(),
+            kFrames >= 40 ? 0.5 : 0.5 * m.path_length_m)
+      << "ground-truth path " << m.path_length_m << " m";
 }
 
 TEST(VioPipeline, StaticStartWithZeroVelocityUpdatesThreadedEqualsSequential) {
