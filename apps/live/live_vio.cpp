@@ -278,7 +278,6 @@ struct LiveSystem::Impl {
   double load_before[3] = {-1, -1, -1}, load_after[3] = {-1, -1, -1};
   double run_s = 0;
   bool ran = false;
-  std::unique_ptr<plv::health::Registry> findings = std::make_unique<plv::health::Registry>();
   bool run_ok = false;
 
   Impl(const LiveOptions& o, const vio::Calibration& c, plv::platform::ImuSource& i, plv::platform::CameraSource& cam)

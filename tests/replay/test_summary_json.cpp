@@ -214,6 +214,7 @@ TEST(HealthCsv, OneRowPerPoseWithStateAndReasons) {
                       plv::health::to_string(plv::health::HealthReason::kSpeedImplausible) + "\n");
   EXPECT_FALSE(plv::app::write_health_csv((s.dir / "no" / "such" / "health.csv").string(), p, &err));
   EXPECT_NE(err.find("health.csv"), std::string::npos) << err;
+}
 
 // Issue 14: the "init" block: requested mode, who started the filter (null if none), when, attempts,
 // refusals by reason, recovery counters, and the errors at the instant only when computed.
