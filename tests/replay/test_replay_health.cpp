@@ -216,7 +216,9 @@ TEST(ReplayHealth, PlvReplayExitsNonZeroWhenLostAndWritesHealth) {
   plv::drivers::euroc::EurocSequence seq;
   if (!load("MH_05_difficult_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
   plv::test::TempDir tmp;
-  write_corrupted_folder(clip_dir("MH_05_difficult_clip"), tmp.file("seq"), seq.images[20].t_ns, 3'000'000'000, 30.0);
+  // +5 m/s^2 on each axis for 3 s: the mean |a| stays under the load check's 3 g refusal (a warning
+  // there), so the run starts, and the filter diverges at run time.
+  write_corrupted_folder(clip_dir("MH_05_difficult_clip"), tmp.file("seq"), seq.images[20].t_ns, 3'000'000'000, 5.0);
   const std::string out = tmp.file("out");
   const int rc = run_program(std::string(PLV_REPLAY_EXE) + " --dataset " + tmp.file("seq") +
                              " --init gt --max-frames 100 --out " + out + " > " + tmp.file("log.txt") + " 2>&1");
@@ -244,6 +246,25 @@ TEST(ReplayHealth, PlvReplayExitsNonZeroWhenLostAndWritesHealth) {
   while (std::getline(tum, line)) poses += !line.empty() && line[0] != '#' ? 1 : 0;
   EXPECT_EQ(rows, poses);
   EXPECT_NE(last.find(",lost,"), std::string::npos) << last;
+}
+
+// The same corruption at +30 m/s^2 (a mean |a| over 3 g for 2 s: physically impossible for the platforms
+// PLV targets) is refused by the load-time IMU check: non-zero exit before any run, no summary.
+TEST(ReplayHealth, PlvReplayRefusesAnImpossibleImuSegmentAtLoad) {
+  plv::drivers::euroc::EurocSequence seq;
+  if (!load("MH_05_difficult_clip", &seq)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
+  plv::test::TempDir tmp;
+  write_corrupted_folder(clip_dir("MH_05_difficult_clip"), tmp.file("seq"), seq.images[20].t_ns, 3'000'000'000, 30.0);
+  const std::string out = tmp.file("out");
+  const int rc = run_program(std::string(PLV_REPLAY_EXE) + " --dataset " + tmp.file("seq") +
+                             " --init gt --max-frames 100 --out " + out + " > " + tmp.file("log.txt") + " 2>&1");
+  EXPECT_NE(rc, 0);
+  std::ifstream log(tmp.file("log.txt"));
+  std::string text, line;
+  while (std::getline(log, line)) text += line + "\n";
+  EXPECT_NE(text.find("refusal"), std::string::npos) << text;
+  EXPECT_NE(text.find("imu0"), std::string::npos) << text;
+  EXPECT_FALSE(std::ifstream(out + "/summary.json")) << "a refused run must not write a summary";
 }
 
 TEST(ReplayHealth, TinyImageIsRefusedBeforeTheFrontEnd) {

@@ -22,8 +22,8 @@ Json warnings_json(const plv::health::Registry& findings) {
     w["source"] = f.source;
     w["message"] = f.message;
     w["count"] = f.count;
-    w["first_t_s"] = f.has_time ? json_number(f.first_t_s) : Json();
-    w["last_t_s"] = f.has_time ? json_number(f.last_t_s) : Json();
+    w["first_t_s"] = f.has_time ? json_time_s(f.first_t_s) : Json();
+    w["last_t_s"] = f.has_time ? json_time_s(f.last_t_s) : Json();
     a.push_back(w);
   }
   if (findings.dropped() > 0) {
@@ -48,7 +48,7 @@ Json health_json(const plv::health::HealthSummary& health) {
   h["final"] = plv::health::to_string(health.final_state);
   h["degraded_s"] = json_number(health.degraded_s);
   h["lost_s"] = json_number(health.lost_s);
-  h["first_lost_t_s"] = health.ever_lost ? json_number(static_cast<double>(health.first_lost_t_ns) * 1e-9) : Json();
+  h["first_lost_t_s"] = health.ever_lost ? json_time_s(static_cast<double>(health.first_lost_t_ns) / 1e9) : Json();
   h["frames"] = health.frames;
   return h;
 }

@@ -15,6 +15,11 @@ Json json_number(double v) {
   return std::strtod(b, nullptr);
 }
 
+Json json_time_s(double t_s) {
+  if (!std::isfinite(t_s)) return nullptr;
+  return t_s;
+}
+
 bool write_json_file(const std::string& path, const Json& j, std::string* error) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) {
