@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "plv/app/init_summary.hpp"
 #include "plv/health/health_monitor.hpp"
 #include "plv/health/registry.hpp"
-#include "plv/app/init_summary.hpp"
 #include "plv/platform/histogram.hpp"
 #include "plv/platform/pipeline.hpp"
 #include "plv/platform/rt_setup.hpp"

@@ -55,7 +55,7 @@ struct ReplayResult {
   std::uint64_t frames_before_init = 0;  ///< read but not given to the filter (before initialization)
   std::uint64_t imu_dropped = 0;         ///< rows of imu0/data.csv the reader rejected + samples the filter rejected
   std::int64_t t_init_ns = 0;
-  plv::app::InitSummary init;  ///< summary.json "init": who started the filter, when, attempts, refusals
+  plv::app::InitSummary init;           ///< summary.json "init": who started the filter, when, attempts, refusals
   std::vector<std::string> warnings;    ///< drop reasons (file:line) from the reader and the sources
   std::uint64_t warnings_left_out = 0;  ///< reader reasons beyond ReadLog::kMaxMessages (counted, not kept)
   /// The run's findings (docs/health.md): collect_result() merges the engine's into it. Load-time checks
