@@ -20,6 +20,7 @@
 #include "plv/platform/imu_queue.hpp"
 #include "plv/platform/pipeline.hpp"
 #include "plv/platform/sequential.hpp"
+#include "stress_scale.hpp"
 
 namespace {
 using namespace plv::platform;         // NOLINT(google-build-using-namespace)
@@ -307,7 +308,10 @@ TEST_P(LateCameraTest, PacedLiveDropNewestEqualsSequential) {
   cfg.rate_hz = 200.0;
   Pace pace;
   pace.data0 = c.imu_first();
-  pace.speed = 25;
+  // 25x real time on a plain host build; 5x where every access is instrumented or emulated (a sample
+  // every 1 ms, a frame every 10 ms): the drop-newest policy must not drop in either, and the slower pace
+  // keeps that a property of the pipeline rather than of the instrumented thread's speed.
+  pace.speed = plv::platform::test::kStressScale == 1 ? 5 : 25;
   expect_threaded_equals_sequential(c, cfg, 0, &pace, 41);
 }
 

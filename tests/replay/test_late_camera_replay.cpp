@@ -1,5 +1,5 @@
-// Issue 13 on the real engine: the MH_05 clip with 30 s of IMU before its first frame (a camera that
-// starts late; the clip's own IMU starts 1 s before it). The clip ships only that 1 s, so the 30 s are
+// Issue 13 on the real engine: the MH_05 clip with 60 s of IMU before its first frame (a camera that
+// starts late; the clip's own IMU starts 1 s before it). The clip ships only that 1 s, so the 60 s are
 // prepended in memory: the first real sample's reading repeated at 200 Hz (the dataset itself is read in
 // place and never changed). The frames and the real samples are the same, so the run must reach the
 // accuracy of the plain clip (SE3 ATE within 5 mm, issue 13's bound), and the threaded pipeline (fast
@@ -29,7 +29,7 @@ constexpr int kFrames = 12;
 constexpr int kFrames = 80;
 #endif
 constexpr std::int64_t kImuPeriodNs = 5'000'000;  // EuRoC imu0: 200 Hz
-constexpr int kLeadSamples = 6000;                // 30 s
+constexpr int kLeadSamples = 12000;               // 60 s (the issue's acceptance case)
 
 using plv::frontend::FramePacket;
 
@@ -79,7 +79,7 @@ Threaded run_threaded(const plv::drivers::euroc::EurocSequence& seq, int frames)
   return t;
 }
 
-TEST(LateCameraReplay, ThirtySecondsOfImuBeforeTheFirstFrameCostNothing) {
+TEST(LateCameraReplay, SixtySecondsOfImuBeforeTheFirstFrameCostNothing) {
   const std::string dir = euroc_dir() + "/MH_05_difficult_clip";
   if (!std::ifstream(dir + "/mav0/cam0/data.csv")) GTEST_SKIP() << "EuRoC clips not found at " << euroc_dir();
   plv::drivers::euroc::EurocSequence seq;
@@ -94,7 +94,7 @@ TEST(LateCameraReplay, ThirtySecondsOfImuBeforeTheFirstFrameCostNothing) {
 
   plv::drivers::euroc::EurocSequence late = seq;
   prepend_imu(&late, kLeadSamples);
-  ASSERT_GT(seq.images.front().t_ns - late.imu.front().t_ns, 30 * 1'000'000'000LL);
+  ASSERT_GT(seq.images.front().t_ns - late.imu.front().t_ns, 60 * 1'000'000'000LL);
   const plv::replay::ReplayResult seq_r = plv::replay::run_replay(late, opt);
   ASSERT_TRUE(seq_r.ok) << seq_r.message;
   for (const std::string& w : seq_r.warnings) EXPECT_EQ(w.find("lost"), std::string::npos) << w;
@@ -105,7 +105,7 @@ TEST(LateCameraReplay, ThirtySecondsOfImuBeforeTheFirstFrameCostNothing) {
   ASSERT_TRUE(m_late.ok);
   const double ate_plain = m_plain.position_rmse_m;
   const double ate_late = m_late.position_rmse_m;
-  std::printf("SE3 ATE over %d frames: cropped IMU %.4f m, 30 s of IMU before the camera %.4f m\n", kFrames, ate_plain,
+  std::printf("SE3 ATE over %d frames: cropped IMU %.4f m, 60 s of IMU before the camera %.4f m\n", kFrames, ate_plain,
               ate_late);
   EXPECT_LE(std::abs(ate_late - ate_plain), 0.005);
   EXPECT_EQ(seq_r.updates, plain.updates);
