@@ -103,8 +103,12 @@ TEST(Replay, FastReplayIsBitIdentical) {
     ASSERT_EQ(std::memcmp(a.est[i].R_W_I.data(), b.est[i].R_W_I.data(), sizeof(double) * 9), 0) << i;
     ASSERT_EQ(std::memcmp(a.est[i].p_I_in_W.data(), b.est[i].p_I_in_W.data(), sizeof(double) * 3), 0) << i;
   }
-  // The filter moved: the clip is in flight.
-  EXPECT_GT((a.est.back().p_I_in_W - a.est.front().p_I_in_W).norm(), 0.5);
+  // The filter moved: the clip is in flight. The slow builds' 15 frames (0.75 s) move a few centimetres:
+  // there the estimate must cover at least half of the ground truth's path over the same frames.
+  const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(a.est, seq.gt_poses);
+  ASSERT_TRUE(m.ok) << m.message;
+  EXPECT_GT((a.est.back().p_I_in_W - a.est.front().p_I_in_W).norm(), kSlowBuild ? 0.5 * m.path_length_m : 0.5)
+      << "ground-truth path " << m.path_length_m << " m";
 }
 
 }  // namespace
