@@ -20,6 +20,7 @@
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/trajectory_metrics.hpp"
 #include "plv/platform/pipeline.hpp"
+#include "threaded_replay.hpp"
 
 namespace {
 
@@ -50,33 +51,6 @@ void prepend_imu(plv::drivers::euroc::EurocSequence* seq, int n) {
   }
   rows.insert(rows.end(), seq->imu.begin(), seq->imu.end());
   seq->imu = std::move(rows);
-}
-
-struct Threaded {
-  plv::replay::ReplayResult result;
-  plv::platform::PipelineStats stats;
-  long estimator_allocations = -1;
-};
-
-Threaded run_threaded(const plv::drivers::euroc::EurocSequence& seq, int frames) {
-  const std::size_t total = plv::replay::replay_frames(seq, frames);
-  auto src = std::make_unique<plv::replay::EurocReplay>(seq, total, false, 0);
-  plv::replay::LimitedCamera& camera = src->camera;
-  plv::replay::ReplayImu& imu = src->imu;
-  auto engine = plv::vio::make_vio_engine(
-      plv::replay::calibration_of(seq),
-      plv::replay::engine_options(seq, "plv-iekf", plv::vio::InitMethod::kGroundTruth, total));
-  plv::replay::AllocCountingEngine counting(*engine);
-  plv::platform::PipelineConfig cfg;
-  cfg.backpressure = true;
-  cfg.fixed_rate = true;
-  auto pipeline = std::make_unique<plv::platform::Pipeline<FramePacket>>(cfg, imu, camera, counting);
-  pipeline->run();
-  Threaded t;
-  t.result = plv::replay::collect_result(seq, *engine, camera, imu);
-  t.stats = pipeline->stats();
-  t.estimator_allocations = counting.allocations();
-  return t;
 }
 
 TEST(LateCameraReplay, SixtySecondsOfImuBeforeTheFirstFrameCostNothing) {
@@ -110,7 +84,7 @@ TEST(LateCameraReplay, SixtySecondsOfImuBeforeTheFirstFrameCostNothing) {
   EXPECT_LE(std::abs(ate_late - ate_plain), 0.005);
   EXPECT_EQ(seq_r.updates, plain.updates);
 
-  const Threaded thr = run_threaded(late, kFrames);
+  const plv::test::Threaded thr = plv::test::run_threaded(late, kFrames, true);
   ASSERT_TRUE(thr.result.ok) << thr.result.message;
   EXPECT_EQ(thr.stats.ring_overflows(), 0u);
   EXPECT_EQ(thr.stats.frames_updated, static_cast<std::uint64_t>(kFrames));

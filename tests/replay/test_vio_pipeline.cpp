@@ -17,6 +17,7 @@
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/trajectory_metrics.hpp"
 #include "plv/platform/pipeline.hpp"
+#include "threaded_replay.hpp"
 
 namespace {
 
@@ -27,33 +28,6 @@ constexpr int kFrames = 80;
 #endif
 
 using plv::frontend::FramePacket;
-
-struct Threaded {
-  plv::replay::ReplayResult result;
-  plv::platform::PipelineStats stats;
-  long estimator_allocations = -1;
-};
-
-Threaded run_threaded(const plv::drivers::euroc::EurocSequence& seq, int frames, bool fixed_rate,
-                      plv::vio::InitMethod init = plv::vio::InitMethod::kGroundTruth) {
-  const std::size_t total = plv::replay::replay_frames(seq, frames);
-  auto src = std::make_unique<plv::replay::EurocReplay>(seq, total, false, 0);
-  plv::replay::LimitedCamera& camera = src->camera;
-  plv::replay::ReplayImu& imu = src->imu;
-  auto engine = plv::vio::make_vio_engine(plv::replay::calibration_of(seq),
-                                          plv::replay::engine_options(seq, "plv-iekf", init, total));
-  plv::replay::AllocCountingEngine counting(*engine);
-  plv::platform::PipelineConfig cfg;
-  cfg.backpressure = true;
-  cfg.fixed_rate = fixed_rate;
-  auto pipeline = std::make_unique<plv::platform::Pipeline<FramePacket>>(cfg, imu, camera, counting);
-  pipeline->run();
-  Threaded t;
-  t.result = plv::replay::collect_result(seq, *engine, camera, imu);
-  t.stats = pipeline->stats();
-  t.estimator_allocations = counting.allocations();
-  return t;
-}
 
 TEST(VioPipeline, ThreadedEqualsSequentialToTheBitAndEstimatorDoesNotAllocate) {
   const std::string dir = std::string(PLV_EUROC_DIR) + "/MH_05_difficult_clip";
@@ -73,7 +47,7 @@ TEST(VioPipeline, ThreadedEqualsSequentialToTheBitAndEstimatorDoesNotAllocate) {
   // Estimator waiting for data, then on the 200 Hz fixed-rate loop.
   for (const bool fixed_rate : {false, true}) {
     SCOPED_TRACE(fixed_rate ? "fixed-rate loop" : "wait for data");
-    const Threaded thr = run_threaded(seq, kFrames, fixed_rate);
+    const plv::test::Threaded thr = plv::test::run_threaded(seq, kFrames, fixed_rate);
     ASSERT_TRUE(thr.result.ok) << thr.result.message;
     EXPECT_EQ(thr.stats.ring_overflows(), 0u);
     EXPECT_EQ(thr.stats.frames_updated, static_cast<std::uint64_t>(kFrames));
@@ -118,7 +92,7 @@ TEST(VioPipeline, StaticStartWithZeroVelocityUpdatesThreadedEqualsSequential) {
   const plv::replay::ReplayResult seq_r = plv::replay::run_replay(seq, opt);
   ASSERT_TRUE(seq_r.ok) << seq_r.message;
   ASSERT_GT(seq_r.zupt_applied, 3u);
-  const Threaded thr = run_threaded(seq, frames, true, plv::vio::InitMethod::kStatic);
+  const plv::test::Threaded thr = plv::test::run_threaded(seq, frames, true, plv::vio::InitMethod::kStatic);
   ASSERT_TRUE(thr.result.ok) << thr.result.message;
   ASSERT_EQ(thr.result.est.size(), seq_r.est.size());
   for (std::size_t i = 0; i < seq_r.est.size(); ++i) {
