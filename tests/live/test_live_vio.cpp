@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/slow_build.hpp"
 #include "common/temp_dir.hpp"
 #include "live_vio.hpp"
 #include "plv/app/euroc_replay.hpp"
@@ -45,12 +46,8 @@ namespace fs = std::filesystem;
 // Unoptimised, sanitizer and emulator builds run the front end and the PNG writer many times slower, so
 // the paced pipeline and the recorder drop frames there (counted): exactness is then checked only when
 // nothing was lost.
-#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSlowBuild = true;
-#else
-constexpr bool kSlowBuild = false;
-#endif
 using plv::drivers::euroc::EurocSequence;
+using plv::test::kSlowBuild;
 
 std::string clip(const char* name) { return std::string(PLV_EUROC_DIR) + "/" + name; }
 

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "common/slow_build.hpp"
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/trajectory_metrics.hpp"
 
@@ -38,10 +39,9 @@ plv::eval::Trajectory after(const plv::eval::Trajectory& t, std::int64_t t0) {
 class Recovery : public ::testing::Test {
  protected:
   void SetUp() override {
-#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
     // Three full-clip replays with the dynamic initializer: 200+ s each under ASan; the host build runs them.
-    GTEST_SKIP() << "full-clip recovery replays skipped in unoptimised / sanitizer / emulator builds";
-#endif
+    if (plv::test::kSlowBuild)
+      GTEST_SKIP() << "full-clip recovery replays skipped in unoptimised / sanitizer / emulator builds";
     const std::string dir = euroc_dir() + "/MH_05_difficult_clip";
     if (!std::ifstream(dir + "/mav0/cam0/data.csv")) GTEST_SKIP() << "EuRoC clips not found at " << euroc_dir();
     std::string err;

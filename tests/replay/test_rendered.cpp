@@ -10,17 +10,14 @@
 #include <filesystem>
 #include <string>
 
+#include "common/slow_build.hpp"
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/trajectory_metrics.hpp"
 #include "plv/render/sequence.hpp"
 
 namespace {
 
-#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSlowBuild = true;
-#else
-constexpr bool kSlowBuild = false;
-#endif
+using plv::test::kSlowBuild;
 
 constexpr double kAteBoundM = 0.15;
 

@@ -14,16 +14,13 @@
 #include <cstring>
 #include <fstream>
 
+#include "common/slow_build.hpp"
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/trajectory_metrics.hpp"
 
 namespace {
 
-#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSlowBuild = true;
-#else
-constexpr bool kSlowBuild = false;
-#endif
+using plv::test::kSlowBuild;
 
 bool load(const char* clip, plv::drivers::euroc::EurocSequence* seq) {
   const std::string dir = std::string(PLV_EUROC_DIR) + "/" + clip;

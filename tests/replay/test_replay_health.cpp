@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "common/slow_build.hpp"
 #include "common/temp_dir.hpp"
 #include "plv/app/alloc_counting_engine.hpp"
 #include "plv/app/euroc_replay.hpp"
@@ -35,11 +36,7 @@ using plv::health::HealthReason;
 using plv::health::HealthState;
 using plv::health::Severity;
 
-#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSlowBuild = true;
-#else
-constexpr bool kSlowBuild = false;
-#endif
+using plv::test::kSlowBuild;
 
 std::string clip_dir(const char* clip) { return std::string(PLV_EUROC_DIR) + "/" + clip; }
 

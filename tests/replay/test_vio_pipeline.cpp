@@ -11,6 +11,7 @@
 #include <fstream>
 #include <memory>
 
+#include "common/slow_build.hpp"
 #include "plv/app/alloc_counting_engine.hpp"
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
@@ -21,11 +22,7 @@
 
 namespace {
 
-#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr int kFrames = 12;
-#else
-constexpr int kFrames = 80;
-#endif
+constexpr int kFrames = plv::test::kSlowBuild ? 12 : 80;
 
 using plv::frontend::FramePacket;
 
