@@ -1,6 +1,7 @@
 // plv_render: writes a complete synthetic ASL / EuRoC folder, DIR/mav0 (docs/render.md).
 //
-//   plv_render --out DIR [--seconds S] [--seed N] [--threads T] [--force]     (--help: every option)
+//   plv_render --out DIR [--seconds S] [--seed N] [--shape sines|orbit] [--rest S] [--ramp S] [--threads T]
+//              [--force]     (--help: every option)
 //
 // Deterministic: the same arguments give the same bytes (any thread count). Prints what it wrote and
 // the time taken.
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   plv::render::SequenceConfig cfg;
   cfg.seconds = args.seconds;
   cfg.seed = args.seed;
+  cfg.trajectory = args.trajectory;
   cfg.threads = args.threads;
   cfg.overwrite = args.force;
   plv::render::SequenceStats st;
@@ -29,6 +31,8 @@ int main(int argc, char** argv) {
   }
   std::printf("plv_render: wrote %s/mav0: %d frames (752x480, 20 Hz), %d IMU samples (200 Hz), seed %llu\n",
               args.out.c_str(), st.frames, st.imu_samples, static_cast<unsigned long long>(cfg.seed));
+  std::printf("plv_render: trajectory %s, at rest %g s, smooth start %g s\n",
+              plv::render::to_string(args.trajectory.shape), args.trajectory.rest_s, args.trajectory.ramp_s);
   std::printf("plv_render: wall time %.3f s in all, images %.3f s (%.2f ms per frame, %d threads)\n", st.wall_s,
               st.images_wall_s, 1e3 * st.images_wall_s / st.frames, st.threads);
   const auto pct = [](std::vector<double> v, double p) {

@@ -1,7 +1,7 @@
 #pragma once
 // plv_render's command line (CLI11 through plv::cli), kept apart from main() so tests/apps runs the
 // real parser in-process.
-//   plv_render --out DIR [--seconds S] [--seed N] [--threads T] [--force]
+//   plv_render --out DIR [--seconds S] [--seed N] [--shape sines|orbit] [--rest S] [--ramp S] [--threads T] [--force]
 #include <iostream>
 #include <optional>
 

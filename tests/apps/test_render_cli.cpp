@@ -41,9 +41,22 @@ TEST(RenderCli, GoodArguments) {
   EXPECT_EQ(p.args.seed, 1U);
   EXPECT_EQ(p.args.threads, 0);  // all hardware threads
   EXPECT_FALSE(p.args.force);
+  EXPECT_EQ(p.args.trajectory.shape, TrajectoryShape::kSines);
+  EXPECT_EQ(p.args.trajectory.rest_s, 1.0);
+  EXPECT_EQ(p.args.trajectory.ramp_s, 1.5);
   p = parse({"--out=d", "--seconds=3600"});
   ASSERT_FALSE(p.rc.has_value()) << p.err;
   EXPECT_EQ(p.args.seconds, 3600.0);
+  p = parse({"--out", "d", "--shape", "orbit", "--rest", "0", "--ramp", "0"});
+  ASSERT_FALSE(p.rc.has_value()) << p.err;
+  EXPECT_EQ(p.args.trajectory.shape, TrajectoryShape::kOrbit);
+  EXPECT_EQ(p.args.trajectory.rest_s, 0.0);
+  EXPECT_EQ(p.args.trajectory.ramp_s, 0.0);
+  p = parse({"--out", "d", "--shape=sines", "--rest=2.5", "--ramp=0.05"});
+  ASSERT_FALSE(p.rc.has_value()) << p.err;
+  EXPECT_EQ(p.args.trajectory.shape, TrajectoryShape::kSines);
+  EXPECT_EQ(p.args.trajectory.rest_s, 2.5);
+  EXPECT_EQ(p.args.trajectory.ramp_s, 0.05);
 }
 
 TEST(RenderCli, HelpListsEveryOptionWithItsDefault) {
@@ -51,7 +64,8 @@ TEST(RenderCli, HelpListsEveryOptionWithItsDefault) {
     const Parsed p = parse({h});
     EXPECT_EQ(p.rc, 0);
     for (const char* want : {"--out DIR REQUIRED", "--seconds S:(0, 3600]=30", "--seed N:0..2^64-1=1",
-                             "--threads T:1..256", "all hardware threads", "--force"})
+                             "--threads T:1..256", "all hardware threads", "--force",
+                             "--shape SHAPE:{sines,orbit}=sines", "--rest S:[0, 3600]=1", "--ramp S:[0, 3600]=1.5"})
       EXPECT_NE(p.out.find(want), std::string::npos) << want << "\n" << p.out;
     EXPECT_TRUE(p.err.empty()) << p.err;
   }
@@ -79,6 +93,15 @@ TEST(RenderCli, BadArgumentsNameTheProblem) {
       {{"--out", "d", "--frobnicate"}, "The following argument was not expected: --frobnicate"},
       {{"--out", "d", "extra"}, "The following argument was not expected: extra"},
       {{"--outt", "d"}, "The following arguments were not expected: --outt d"},
+      {{"--out", "d", "--shape", "figure8"}, "--shape: figure8 not in {sines,orbit}"},
+      {{"--out", "d", "--shape"}, "--shape: 1 required"},
+      {{"--out", "d", "--rest", "-1"}, "--rest: '-1' is outside [0, 3600]"},
+      {{"--out", "d", "--rest", "nan"}, "--rest: 'nan' is not a finite number"},
+      {{"--out", "d", "--ramp", "4000"}, "--ramp: '4000' is outside [0, 3600]"},
+      {{"--out", "d", "--ramp", "0.01"}, "--ramp: 0.01 is below 0.05 s"},
+      {{"--out", "d", "--ramp", "0"}, "--ramp 0 (a start in full motion) needs --rest 0, got --rest 1"},
+      {{"--out", "d", "--rest", "0.5", "--ramp", "0"},
+       "--ramp 0 (a start in full motion) needs --rest 0, got --rest 0.5"},
   };
   for (const auto& c : cases) {
     const Parsed p = parse(c.first);

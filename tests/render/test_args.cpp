@@ -30,6 +30,31 @@ TEST(RenderArgs, DefaultsAndLimitsAreValid) {
   a.seconds = 1e-3;
   a.threads = 1;
   EXPECT_TRUE(validate_render_args(a, &err)) << err;
+  // The shapes; a start in full motion; the rest and ramp limits.
+  a.trajectory.shape = TrajectoryShape::kOrbit;
+  a.trajectory.rest_s = 0.0;
+  a.trajectory.ramp_s = 0.0;
+  EXPECT_TRUE(validate_render_args(a, &err)) << err;
+  a.trajectory.rest_s = kMaxRenderSeconds;
+  a.trajectory.ramp_s = kMinRampSeconds;
+  EXPECT_TRUE(validate_render_args(a, &err)) << err;
+  a.trajectory.rest_s = 0.0;
+  a.trajectory.ramp_s = kMaxRenderSeconds;
+  EXPECT_TRUE(validate_render_args(a, &err)) << err;
+}
+
+TEST(RenderArgs, ShapeNames) {
+  TrajectoryShape s = TrajectoryShape::kOrbit;
+  EXPECT_TRUE(shape_from_string("sines", &s));
+  EXPECT_EQ(s, TrajectoryShape::kSines);
+  EXPECT_TRUE(shape_from_string("orbit", &s));
+  EXPECT_EQ(s, TrajectoryShape::kOrbit);
+  EXPECT_STREQ(to_string(TrajectoryShape::kSines), "sines");
+  EXPECT_STREQ(to_string(TrajectoryShape::kOrbit), "orbit");
+  for (const char* bad : {"", "Orbit", "sine", "orbit ", "figure8"}) {
+    EXPECT_FALSE(shape_from_string(bad, &s)) << bad;
+    EXPECT_EQ(s, TrajectoryShape::kOrbit) << bad;  // unchanged
+  }
 }
 
 TEST(RenderArgs, BadValuesNameTheOption) {
@@ -51,6 +76,15 @@ TEST(RenderArgs, BadValuesNameTheOption) {
   with([](RenderArgs& a) { a.seconds = std::numeric_limits<double>::infinity(); }, "--seconds: inf is outside");
   with([](RenderArgs& a) { a.threads = -1; }, "--threads: -1 is outside 1..256");
   with([](RenderArgs& a) { a.threads = 257; }, "--threads: 257 is outside 1..256");
+  with([](RenderArgs& a) { a.trajectory.rest_s = -0.5; }, "--rest: -0.5 is outside [0, 3600]");
+  with([](RenderArgs& a) { a.trajectory.rest_s = 3601.0; }, "--rest: 3601 is outside [0, 3600]");
+  with([](RenderArgs& a) { a.trajectory.rest_s = std::nan(""); }, "--rest: nan is outside");
+  with([](RenderArgs& a) { a.trajectory.ramp_s = -1.0; }, "--ramp: -1 is outside [0, 3600]");
+  with([](RenderArgs& a) { a.trajectory.ramp_s = std::numeric_limits<double>::infinity(); }, "--ramp: inf is outside");
+  with([](RenderArgs& a) { a.trajectory.ramp_s = 0.01; },
+       "--ramp: 0.01 is below 0.05 s (one frame period; 0 for a start in");
+  with([](RenderArgs& a) { a.trajectory.ramp_s = 0.0; },
+       "--ramp 0 (a start in full motion) needs --rest 0, got --rest 1");
   for (const Case& c : cases) {
     std::string err;
     EXPECT_FALSE(validate_render_args(c.a, &err)) << c.want;
@@ -70,6 +104,29 @@ TEST(RenderArgs, LimitsAgreeWithTheSequenceWriter) {
   c.seconds = kMaxRenderSeconds;
   c.threads = kMaxRenderThreads + 1;
   EXPECT_FALSE(validate(c, &err));
+  c.threads = kMaxRenderThreads;
+  // Rest and ramp: every case validate_render_args accepts or refuses, the writer does too.
+  struct RestRamp {
+    double rest, ramp;
+  };
+  for (const RestRamp rr :
+       {RestRamp{0.0, 0.0}, RestRamp{1.0, 1.5}, RestRamp{0.0, 1.5}, RestRamp{kMaxRenderSeconds, 0.05},
+        RestRamp{1.0, 0.0}, RestRamp{0.0, 0.049}, RestRamp{-1e-9, 1.0}, RestRamp{0.0, 3600.5},
+        RestRamp{std::nan(""), 1.0}, RestRamp{0.0, std::nan("")}}) {
+    RenderArgs a = good();
+    a.trajectory.rest_s = rr.rest;
+    a.trajectory.ramp_s = rr.ramp;
+    c.trajectory.rest_s = rr.rest;
+    c.trajectory.ramp_s = rr.ramp;
+    EXPECT_EQ(validate_render_args(a, &err), validate(c, &err)) << rr.rest << " " << rr.ramp;
+  }
+  c.trajectory = RoomTrajectoryConfig{};
+  c.trajectory.shape = static_cast<TrajectoryShape>(7);
+  EXPECT_FALSE(validate(c, &err));
+  RenderArgs a = good();
+  a.trajectory.shape = c.trajectory.shape;
+  EXPECT_FALSE(validate_render_args(a, &err));
+  EXPECT_NE(err.find("--shape: not one of sines, orbit"), std::string::npos) << err;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "plv/render/room_trajectory.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "plv/sim/axis_rotations.hpp"
 
@@ -29,12 +30,67 @@ void eval(const RoomTrajectory::Channel& c, double u, double* f, double* df, dou
   }
 }
 
+// The orbit's six channels at motion time u: theta = ch[0] + rate u; (x, y) on the ellipse at theta;
+// z = ch[2]; yaw = theta + ch[3]; pitch, roll = ch[4], ch[5].
+void eval_orbit(const std::array<RoomTrajectory::Channel, 6>& ch, const RoomTrajectory::Orbit& o, double u, double* f,
+                double* df, double* ddf) {
+  double th = 0.0, dth = 0.0, ddth = 0.0;
+  eval(ch[0], u, &th, &dth, &ddth);
+  th += o.rate * u;
+  dth += o.rate;
+  const double c = std::cos(th), s = std::sin(th);
+  f[0] = o.semi_x * c;
+  df[0] = -o.semi_x * s * dth;
+  ddf[0] = -o.semi_x * (c * dth * dth + s * ddth);
+  f[1] = o.semi_y * s;
+  df[1] = o.semi_y * c * dth;
+  ddf[1] = o.semi_y * (c * ddth - s * dth * dth);
+  eval(ch[2], u, &f[2], &df[2], &ddf[2]);
+  eval(ch[3], u, &f[3], &df[3], &ddf[3]);
+  f[3] += th;
+  df[3] += dth;
+  ddf[3] += ddth;
+  eval(ch[4], u, &f[4], &df[4], &ddf[4]);
+  eval(ch[5], u, &f[5], &df[5], &ddf[5]);
+}
+
 }  // namespace
+
+const char* to_string(TrajectoryShape s) {
+  switch (s) {
+    case TrajectoryShape::kSines: return "sines";
+    case TrajectoryShape::kOrbit: return "orbit";
+  }
+  return "?";
+}
+
+bool shape_from_string(const std::string& name, TrajectoryShape* s) {
+  for (const TrajectoryShape c : {TrajectoryShape::kSines, TrajectoryShape::kOrbit})
+    if (name == to_string(c)) {
+      *s = c;
+      return true;
+    }
+  return false;
+}
 
 RoomTrajectory::RoomTrajectory(std::uint64_t seed, const RoomTrajectoryConfig& cfg) : cfg_(cfg) {
   sim::Rng rng(seed, 0, sim::Stream::kLandmarks);
   const auto ph = [&rng] { return rng.uniform(0.0, kTwoPi); };
   // {offset, {{amplitude, omega = 2 pi / period, phase}, ...}}; periods are mutually incommensurate.
+  if (cfg_.shape == TrajectoryShape::kOrbit) {
+    // The lap's direction, then theta0 and the phases.
+    const double direction = rng.uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+    orbit_ = Orbit{2.5, 1.4, direction * kTwoPi / 16.0};
+    const double w_theta = kTwoPi / 5.1;
+    const double theta0 = ph();
+    ch_[0] = Channel{theta0, {Term{0.35 * std::abs(orbit_.rate) / w_theta, w_theta, ph()}, Term{0.0, 0.0, 0.0}}};
+    ch_[1] = Channel{0.0, {Term{0.0, 0.0, 0.0}, Term{0.0, 0.0, 0.0}}};
+    ch_[2] = Channel{1.4, {Term{0.2, kTwoPi / 6.3, ph()}, Term{0.08, kTwoPi / 2.7, ph()}}};
+    ch_[3] = Channel{0.0, {Term{0.15, kTwoPi / 4.1, ph()}, Term{0.0, 0.0, 0.0}}};
+    ch_[4] = Channel{0.0, {Term{0.1, kTwoPi / 5.7, ph()}, Term{0.04, kTwoPi / 2.1, ph()}}};
+    ch_[5] = Channel{0.0, {Term{0.08, kTwoPi / 7.3, ph()}, Term{0.04, kTwoPi / 3.3, ph()}}};
+    return;
+  }
   ch_[0] = Channel{0.0, {Term{2.2, kTwoPi / 14.0, ph()}, Term{0.35, kTwoPi / 5.3, ph()}}};
   ch_[1] = Channel{0.0, {Term{1.2, kTwoPi / 11.0, ph()}, Term{0.25, kTwoPi / 4.3, ph()}}};
   ch_[2] = Channel{1.4, {Term{0.25, kTwoPi / 7.7, ph()}, Term{0.1, kTwoPi / 3.1, ph()}}};
@@ -48,7 +104,10 @@ sim::TrajectoryState RoomTrajectory::at(double t) const {
   // Time warp u(t), r = u', dr = u''.
   double u = 0.0, r = 0.0, dr = 0.0;
   const double T0 = cfg_.rest_s, Tr = cfg_.ramp_s;
-  if (t > T0 + Tr) {
+  if (!(Tr > 0.0)) {  // in full motion at every t (validate(): rest_s is then 0)
+    u = t - T0;
+    r = 1.0;
+  } else if (t > T0 + Tr) {
     u = t - T0 - 0.5 * Tr;
     r = 1.0;
   } else if (t > T0) {
@@ -59,7 +118,10 @@ sim::TrajectoryState RoomTrajectory::at(double t) const {
     dr = (30.0 * x4 - 60.0 * x3 + 30.0 * x2) / Tr;
   }
   double f[6], df[6], ddf[6];
-  for (int i = 0; i < 6; ++i) eval(ch_[static_cast<std::size_t>(i)], u, &f[i], &df[i], &ddf[i]);
+  if (cfg_.shape == TrajectoryShape::kOrbit)
+    eval_orbit(ch_, orbit_, u, f, df, ddf);
+  else
+    for (int i = 0; i < 6; ++i) eval(ch_[static_cast<std::size_t>(i)], u, &f[i], &df[i], &ddf[i]);
 
   sim::TrajectoryState s;
   for (int i = 0; i < 3; ++i) {

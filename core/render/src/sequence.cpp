@@ -157,8 +157,15 @@ bool validate(const SequenceConfig& c, std::string* error) {
   const double dt_ns = 1e9 / c.imu_rate_hz;
   if (std::abs(dt_ns - std::round(dt_ns)) > 1e-6) return bad("IMU period must be a whole number of nanoseconds");
   if (c.t0_ns < 0) return bad("t0_ns must not be negative");
-  if (!(c.trajectory.rest_s >= 0.0) || !(c.trajectory.ramp_s > 0.0))
-    return bad("rest must be >= 0 s and the ramp > 0 s");
+  const RoomTrajectoryConfig& tr = c.trajectory;
+  if (!std::isfinite(tr.rest_s) || !(tr.rest_s >= 0.0) || tr.rest_s > kMaxRenderSeconds)
+    return bad("rest must be in [0, 3600] s, got " + std::to_string(tr.rest_s));
+  if (!std::isfinite(tr.ramp_s) || !(tr.ramp_s >= 0.0) || tr.ramp_s > kMaxRenderSeconds ||
+      (tr.ramp_s > 0.0 && tr.ramp_s < kMinRampSeconds))
+    return bad("ramp must be 0 or in [0.05, 3600] s, got " + std::to_string(tr.ramp_s));
+  if (tr.ramp_s == 0.0 && tr.rest_s != 0.0) return bad("a ramp of 0 s (start in full motion) needs a rest of 0 s");
+  if (tr.shape != TrajectoryShape::kSines && tr.shape != TrajectoryShape::kOrbit)
+    return bad("unknown trajectory shape");
   if (c.threads < 0 || c.threads > kMaxRenderThreads)
     return bad("threads must be in 0..256, got " + std::to_string(c.threads));
   if (!(c.pixel_noise_sigma >= 0.0F) || c.pixel_noise_sigma > 50.0F) return bad("pixel noise sigma must be in [0, 50]");
@@ -257,6 +264,8 @@ bool write_sequence(const std::string& out_dir, const SequenceConfig& c, Sequenc
   std::string info = "# plv_render: how this sequence was made (docs/render.md)\n";
   info += "seed: " + std::to_string(c.seed) + "\nseconds: ";
   put(&info, c.seconds);
+  if (c.trajectory.shape != TrajectoryShape::kSines)  // absent: sines (so the default's note is as before)
+    info += std::string("\nshape: ") + to_string(c.trajectory.shape);
   info += "\nframes: " + std::to_string(data.frame_t_ns.size()) + "\nimu_samples: " + std::to_string(n_imu);
   info += "\nt0_ns: ";
   put(&info, c.t0_ns);
