@@ -20,6 +20,9 @@ if(TARGET plv_replay)
 endif()
 if(TARGET plv_render_core)
   plv_add_test(test_replay_rendered SOURCES test_rendered.cpp LIBS plv_app_replay plv::render)
+  # Issue 14: --init dynamic on rendered sequences in full motion from the first frame (two shapes, two seeds).
+  plv_add_test(test_rendered_dynamic_start SOURCES test_rendered_dynamic_start.cpp LIBS plv_app_replay plv::render
+               TIMEOUT 300)
 endif()
 # core/vio's interface (engine refusals, filter_config, variants) and apps/common's calibration conversion.
 plv_add_test(test_vio_library SOURCES test_vio_library.cpp LIBS plv_app_replay)
