@@ -17,12 +17,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 # Warnings are errors in the project's own code; third-party headers are included as SYSTEM.
-function(plv_set_warnings target)
-  target_compile_options(${target} PRIVATE
+set(PLV_WARNING_FLAGS
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
     -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough
     -Werror)
+function(plv_set_warnings target)
+  target_compile_options(${target} PRIVATE ${PLV_WARNING_FLAGS})
+  set_property(GLOBAL APPEND PROPERTY PLV_PROJECT_TARGETS ${target})  # for plv_apply_pch (cmake/pch.cmake)
 endfunction()
 
 if(PLV_NATIVE AND NOT CMAKE_CROSSCOMPILING)
@@ -77,6 +79,7 @@ if(PLV_BUILD_TESTS)
   function(plv_add_test name)
     cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
+    set_target_properties(${name} PROPERTIES PLV_IS_TEST ON)  # the tests' precompiled header (cmake/pch.cmake)
     plv_set_warnings(${name})
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
     # Shared test helpers: #include "common/temp_dir.hpp" (one fresh folder per test).
@@ -97,6 +100,9 @@ if(PLV_BUILD_TESTS)
   endfunction()
 endif()
 
+# Precompiled headers (Eigen, GoogleTest): defined here, applied to the targets at the end.
+include(${PROJECT_SOURCE_DIR}/cmake/pch.cmake)
+
 add_subdirectory(core)
 add_subdirectory(platform)
 add_subdirectory(drivers)
@@ -112,3 +118,4 @@ endif()
 if(PLV_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+plv_apply_pch()
