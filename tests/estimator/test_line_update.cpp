@@ -10,13 +10,13 @@
 #include <tuple>
 #include <vector>
 
-#include "plv/estimator/msckf_update_impl.hpp"  // MsckfUpdate<N, kDim> is instantiated here
+#include "msckf_update_8.hpp"  // MsckfUpdate<8, 63>, compiled once in plv_test_update8
 
 namespace plv {
 namespace {
 
-constexpr int N = 8;
-constexpr int kDim = 15 + 6 * N;
+constexpr int N = test::kUpdateWindow;
+constexpr int kDim = test::kUpdateDim;
 using Update = MsckfUpdate<N, kDim>;
 
 struct LineSetup {

@@ -15,13 +15,13 @@
 #include <random>
 
 #include "householder_reference.hpp"
-#include "plv/estimator/msckf_update_impl.hpp"
+#include "msckf_update_8.hpp"  // MsckfUpdate<8, 63>, compiled once in plv_test_update8
 
 namespace plv {
 namespace {
 
-constexpr int N = 8;
-constexpr int kDim = 15 + 6 * N;
+constexpr int N = test::kUpdateWindow;
+constexpr int kDim = test::kUpdateDim;
 
 struct TrackSetup {
   std::array<CameraClone, N> clones;

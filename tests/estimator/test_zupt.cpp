@@ -7,7 +7,7 @@
 #include <random>
 
 #include "jacobian_check.hpp"
-#include "plv/estimator/filter_impl.hpp"  // Filter<4, 64, 8> is instantiated here
+#include "plv/estimator/filter.hpp"  // Filter<kRobotWindow>, compiled once in plv::filter
 #include "plv/estimator/zupt_model.hpp"
 #include "plv/estimator/zupt_update.hpp"
 
@@ -173,7 +173,7 @@ struct AtRestRun {
 };
 
 AtRestRun run_at_rest(ErrorForm form, bool zupt) {
-  using F = Filter<4, 64, 8>;
+  using F = Filter<kRobotWindow>;
   FilterConfig cfg;
   cfg.error_form = form;
   auto f = std::make_unique<F>(cfg);
