@@ -9,5 +9,18 @@
 #include "plv/estimator/msckf_update_impl.hpp"
 
 namespace plv {
+using Update8 = MsckfUpdate<test::kUpdateWindow, test::kUpdateDim>;
+using PMap8 = linalg::Buffer<test::kUpdateDim, test::kUpdateDim>::MapT;
+
 template class MsckfUpdate<test::kUpdateWindow, test::kUpdateDim>;
+// The member templates the tests call, with the covariance map they pass (Buffer::m()); a class
+// instantiation does not include member templates.
+template Update8::TrackResult Update8::add_track<PMap8>(ErrorForm, const PointTrack<test::kUpdateWindow>&,
+                                                        const std::array<CameraClone, test::kUpdateWindow>&,
+                                                        const PMap8&, linalg::GemmWorkspace&);
+template Update8::LineTrackResult Update8::add_line_track<PMap8>(ErrorForm, LineErrorForm,
+                                                                 const LineTrack<test::kUpdateWindow>&,
+                                                                 const std::array<CameraClone, test::kUpdateWindow>&,
+                                                                 const PMap8&, bool);
+template bool Update8::apply<PMap8>(PMap8&&, linalg::GemmWorkspace&, Vec<test::kUpdateDim>&);
 }  // namespace plv
