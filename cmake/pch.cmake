@@ -6,10 +6,11 @@
 # <gtest/gtest.h> about 1.4 s, and each preset compiles ~300 units that include them. With the
 # precompiled header a light unit (core/health/src/finding.cpp) compiles in 0.6 s instead of 2.6 s.
 #
-# How: two donor targets build the headers once (plv_pch_eigen for the libraries and programs,
-# plv_pch_test with GoogleTest for the tests); plv_apply_pch() then makes every project target that
-# links Eigen (directly or through a project library) reuse a donor's header (REUSE_FROM). Targets
-# that do not link Eigen (platform, drivers) get none, so they cannot use Eigen without including it.
+# How: three donor targets build the headers once (plv_pch_eigen for the libraries and programs,
+# plv_pch_test with GoogleTest for the tests, plv_pch_gtest for the tests without Eigen);
+# plv_apply_pch() then makes every project target reuse one (REUSE_FROM): Eigen's if it links Eigen
+# (directly or through a project library). Libraries that do not link Eigen (platform, drivers) get
+# none, so they cannot use Eigen without including it.
 # A target with its own architecture or floating-point options (the static QEMU guest programs'
 # -march=x86-64, render/sim's -ffp-contract=off) keeps parsing its headers itself: GCC would reject the
 # donor's header for it (-Winvalid-pch, an error under -Werror).
@@ -37,6 +38,11 @@ if(PLV_PCH)
     target_compile_definitions(plv_pch_test PRIVATE EIGEN_MPL2_ONLY)
     target_compile_options(plv_pch_test PRIVATE ${PLV_WARNING_FLAGS})
     target_precompile_headers(plv_pch_test PRIVATE ${PLV_PCH_EIGEN_HEADERS} <gtest/gtest.h>)
+    # Tests without Eigen (platform, drivers): GoogleTest only.
+    add_library(plv_pch_gtest STATIC ${_pch_stub})
+    target_link_libraries(plv_pch_gtest PRIVATE GTest::gtest)
+    target_compile_options(plv_pch_gtest PRIVATE ${PLV_WARNING_FLAGS})
+    target_precompile_headers(plv_pch_gtest PRIVATE <array> <cstdint> <string> <vector> <gtest/gtest.h>)
   endif()
 endif()
 
@@ -103,16 +109,17 @@ function(plv_apply_pch)
       continue()
     endif()
     get_target_property(_is_test ${_t} PLV_IS_TEST)
-    if(_is_test)
+    _plv_links_eigen(${_t} _eigen)
+    if(_is_test AND _eigen)
       target_precompile_headers(${_t} REUSE_FROM plv_pch_test)
-      math(EXPR _n "${_n} + 1")
+    elseif(_is_test)
+      target_precompile_headers(${_t} REUSE_FROM plv_pch_gtest)
+    elseif(_eigen)
+      target_precompile_headers(${_t} REUSE_FROM plv_pch_eigen)
     else()
-      _plv_links_eigen(${_t} _eigen)
-      if(_eigen)
-        target_precompile_headers(${_t} REUSE_FROM plv_pch_eigen)
-        math(EXPR _n "${_n} + 1")
-      endif()
+      continue()
     endif()
+    math(EXPR _n "${_n} + 1")
   endforeach()
   message(STATUS "Precompiled headers (PLV_PCH): reused by ${_n} targets")
 endfunction()
