@@ -6,7 +6,7 @@
 //
 // Motion: p(t) = p0 + v_c t + sum of one sinusoid per axis; attitude Rz(yaw) Ry(pitch) Rx(roll) R_base
 // (IMU x up, z forward, as EuRoC's MAV) with sinusoidal angles. Landmarks are drawn in the views of the
-// first, middle and last frame at depths 2.5-8 m; a landmark is observed in every frame that sees it.
+// first, middle and last frame at depths 2.5-8 m (WindowSpec); a landmark is observed in every frame that sees it.
 #include <cmath>
 #include <vector>
 
@@ -18,7 +18,9 @@
 
 namespace plv::test {
 
-enum class Motion { kRandom, kConstantVelocity, kPureRotation, kStatic };
+/// kSlowTranslation: a slow take-off (MH_05's first seconds): 0.1-0.2 m/s accelerating by 0.15-0.25 m/s^2
+/// mostly upwards, 1-2 cm sinusoids at 5-8 rad/s for excitation, attitude sinusoids of 0.02-0.05 rad.
+enum class Motion { kRandom, kConstantVelocity, kPureRotation, kStatic, kSlowTranslation };
 
 struct WindowSpec {
   Motion motion = Motion::kRandom;
@@ -29,8 +31,10 @@ struct WindowSpec {
   int landmarks_per_view = 60;  ///< drawn in each of 3 views
   double pixel_sigma_px = 1.0;
   double focal_px = 458.0;
-  double gyro_bias_sigma = 0.03;  ///< turn-on bias spread drawn per seed [rad/s]
-  double accel_bias_sigma = 0.1;  ///< [m/s^2]
+  double gyro_bias_sigma = 0.03;                ///< turn-on bias spread drawn per seed [rad/s]
+  double accel_bias_sigma = 0.1;                ///< [m/s^2]
+  Vec3 gyro_bias_offset = Vec3::Zero();         ///< added to the drawn turn-on gyro bias [rad/s]
+  double min_depth_m = 2.5, max_depth_m = 8.0;  ///< landmark depths in the views they are drawn in
 };
 
 /// The IMU states along the motion (R, p, v, a, w_I).
@@ -52,6 +56,16 @@ class WindowMotion {
     const double dir = yaw0_ + rng.uniform(-1.0, 1.0);  // roughly along the view, some sideways
     v_c_ = speed * Vec3(std::cos(dir), std::sin(dir), 0.0);
     p0_ = Vec3(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(0.5, 1.5));
+    if (m == Motion::kSlowTranslation) {
+      const Vec3 up = Vec3(0.3 * std::cos(dir), 0.3 * std::sin(dir), 1.0).normalized();
+      v_c_ = rng.uniform(0.1, 0.2) * up;
+      a_c_ = rng.uniform(0.15, 0.25) * up;
+      for (int a = 0; a < 3; ++a) {
+        amp_[a] = rng.uniform(0.01, 0.02);
+        om_[a] = rng.uniform(5.0, 8.0);
+        rot_amp_[a] = rng.uniform(0.02, 0.05);
+      }
+    }
   }
 
   Mat3 attitude(double t) const {
@@ -65,12 +79,12 @@ class WindowMotion {
 
   sim::TrajectoryState at(double t) const {
     sim::TrajectoryState s;
-    s.p_I_in_G = p0_ + v_c_ * t;
-    s.v_I_in_G = v_c_;
+    s.p_I_in_G = p0_ + v_c_ * t + 0.5 * t * t * a_c_;
+    s.v_I_in_G = v_c_ + t * a_c_;
     for (int a = 0; a < 3; ++a) {
       s.p_I_in_G(a) += amp_[a] * std::sin(om_[a] * t + ph_[a]);
       s.v_I_in_G(a) += amp_[a] * om_[a] * std::cos(om_[a] * t + ph_[a]);
-      s.a_I_in_G(a) = -amp_[a] * om_[a] * om_[a] * std::sin(om_[a] * t + ph_[a]);
+      s.a_I_in_G(a) = a_c_(a) - amp_[a] * om_[a] * om_[a] * std::sin(om_[a] * t + ph_[a]);
     }
     s.R_G_I = attitude(t);
     constexpr double h = 1e-5;
@@ -82,7 +96,7 @@ class WindowMotion {
   Motion m_;
   double yaw0_ = 0.0;
   std::array<double, 3> amp_{}, om_{}, ph_{}, rot_amp_{}, rot_om_{}, rot_ph_{};
-  Vec3 v_c_ = Vec3::Zero(), p0_ = Vec3::Zero();
+  Vec3 v_c_ = Vec3::Zero(), a_c_ = Vec3::Zero(), p0_ = Vec3::Zero();
 };
 
 /// MH_05 cam0's T_BS (EuRoC): camera to IMU.
@@ -113,7 +127,7 @@ inline SimWindow simulate_window(const WindowSpec& spec) {
   const TimeNs t0 = 1'000'000'000;  // an arbitrary clock origin
   sim::ImuSimConfig ic;
   ic.rate_hz = spec.imu_rate_hz;
-  ic.b_g0 = motion_rng.normal3(spec.gyro_bias_sigma);
+  ic.b_g0 = motion_rng.normal3(spec.gyro_bias_sigma) + spec.gyro_bias_offset;
   ic.b_a0 = motion_rng.normal3(spec.accel_bias_sigma);
   sim::Rng noise(spec.seed, 0, sim::Stream::kImuNoise), walk(spec.seed, 0, sim::Stream::kImuBiasWalk);
   const int n_imu = static_cast<int>(std::lround(spec.duration_s * spec.imu_rate_hz)) + 1;
@@ -142,7 +156,7 @@ inline SimWindow simulate_window(const WindowSpec& spec) {
     camera(view, R, p);
     for (int i = 0; i < spec.landmarks_per_view; ++i) {
       const Vec3 b(lm_rng.uniform(-0.75, 0.75), lm_rng.uniform(-0.48, 0.48), 1.0);
-      landmarks.push_back(p + R * (b * lm_rng.uniform(2.5, 8.0)));
+      landmarks.push_back(p + R * (b * lm_rng.uniform(spec.min_depth_m, spec.max_depth_m)));
     }
   }
   sim::Rng px(spec.seed, 0, sim::Stream::kPixelNoise);

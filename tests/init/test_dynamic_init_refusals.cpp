@@ -49,6 +49,63 @@ TEST_P(Seeds, PureRotationIsRefused) {
   EXPECT_GT(r.diag.raw_parallax_rad, r.diag.min_parallax_rad);
 }
 
+/// MH_05's gyro bias (ground truth at the clip's start): 0.08 rad/s about z, 0.12 rad over the window.
+const Vec3 kEurocGyroBias(-0.0018, 0.0209, 0.0769);
+
+TEST_P(Seeds, PureRotationWithABiasedGyroIsRefused) {
+  test::WindowSpec spec;
+  spec.motion = test::Motion::kPureRotation;
+  spec.seed = GetParam();
+  spec.gyro_bias_offset = kEurocGyroBias;
+  const auto r = run(spec);
+  print("pure rotation, biased gyro", r);
+  EXPECT_EQ(r.status, DynamicInitStatus::kPureRotation);
+  EXPECT_LE(r.diag.rotation_only_chi2, r.diag.rotation_only_chi2_bound);
+}
+
+TEST_P(Seeds, SlowTranslationWithABiasedGyroInitializes) {
+  // MH_05's take-off: 0.1-0.2 m/s accelerating to 0.35-0.55 m/s (0.3-0.5 m over the window) with scene
+  // depths of 6-11 m and a 0.08 rad/s gyro bias. A fitted constant bias absorbs the common part of the
+  // translational flow, so the median angle the rotation leaves is under the two-view bound (the old test's
+  // "pure rotation"); the rotation-only model does not fit the tracks, and the triangulation gives depths
+  // to better than 10 %.
+  test::WindowSpec spec;
+  spec.motion = test::Motion::kSlowTranslation;
+  spec.seed = GetParam();
+  spec.gyro_bias_offset = kEurocGyroBias;
+  spec.min_depth_m = 6.0;
+  spec.max_depth_m = 11.0;
+  spec.duration_s = 1.5;
+  const test::SimWindow w = test::simulate_window(spec);
+  auto di = std::make_unique<DynamicInitializer>(w.filter);
+  test::feed(*di, w, w.frame_t.back());
+  const auto r = di->try_initialize(w.frame_t.back());
+  print("slow translation, biased gyro", r);
+  const auto& d = r.diag;
+  std::printf(
+      "  rotation-only chi2 %.0f / %.0f (%d tracks gated), compensated %.4f rad, triangulation %.4f rad, depth "
+      "sigma %.3f (bound %.3f); refined: %d tracks, %d outliers, chi2 %.0f / %.0f\n",
+      d.rotation_only_chi2, d.rotation_only_chi2_bound, d.rotation_only_outliers, d.compensated_parallax_rad,
+      d.parallax_rad, d.depth_rel_sigma, d.max_depth_rel_sigma, d.tracks, d.outlier_tracks, d.chi2, d.chi2_bound);
+  ASSERT_EQ(r.status, DynamicInitStatus::kOk);
+  EXPECT_LT(d.compensated_parallax_rad, d.min_parallax_rad);
+  EXPECT_LE(d.depth_rel_sigma, d.max_depth_rel_sigma);
+  const std::size_t k0 = test::frame_index(w, r.t_first_ns), k = w.frame_t.size() - 1;
+  const ImuState truth = test::truth_in_gauge(w, k0, k, r.yaw_axis, 0.0);
+  const Vec3 up_true = truth.R_G_I.transpose() * Vec3::UnitZ(), up_est = r.x0.R_G_I.transpose() * Vec3::UnitZ();
+  const double tilt = std::atan2(up_true.cross(up_est).norm(), up_true.dot(up_est));
+  const double dv = (r.x0.v_I_in_G - truth.v_I_in_G).norm(), dbg = (r.x0.b_g - truth.b_g).norm();
+  std::printf("  tilt %.3f deg (s %.3f), |dv| %.4f m/s (s %.4f), b_g %.5f rad/s (s %.5f)\n", tilt * 180.0 / M_PI,
+              d.sigma_tilt_rad * 180.0 / M_PI, dv, d.sigma_velocity_m_s, dbg, d.sigma_gyro_bias_rad_s);
+  // The accuracy test's bounds (test_dynamic_init.cpp): 5 sigma of P0 and 3 deg, 0.1 m/s, 0.003 rad/s.
+  EXPECT_LT(tilt, 5.0 * d.sigma_tilt_rad);
+  EXPECT_LT(dv, 5.0 * d.sigma_velocity_m_s);
+  EXPECT_LT(dbg, 5.0 * d.sigma_gyro_bias_rad_s);
+  EXPECT_LT(tilt, 3.0 * M_PI / 180.0);
+  EXPECT_LT(dv, 0.1);
+  EXPECT_LT(dbg, 0.003);
+}
+
 TEST_P(Seeds, StaticPlatformIsRefusedForLowParallax) {
   test::WindowSpec spec;
   spec.motion = test::Motion::kStatic;

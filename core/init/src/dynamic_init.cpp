@@ -1,5 +1,12 @@
 // The dynamic initializer: input buffers, window assembly and the sequence of tests and solves
 // (docs/init.md). The steps live in dynamic_init_{imu,parallax,linear,refine}.cpp.
+//
+// GCC 12.0-12.2 false positive in its own AVX-512 headers (CMakeLists.txt, PLV_NATIVE): "'__Y' is used
+// uninitialized" in avx512fintrin.h through Eigen's SelfAdjointEigenSolver<12x12>, depending on this file's
+// inlining. Only this translation unit, only those compilers.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12 && __GNUC_MINOR__ < 3
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
 #include "plv/init/dynamic_init.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -205,17 +212,28 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
     return r;
   }
 
-  // 2. Parallax and pure rotation.
-  const detail::ParallaxResult par =
-      detail::measure_parallax(ws, filter_.T_I_C, cfg_.gyro_bias_prior, cfg_.sigma_gyro_bias_prior_rad_s, sigma);
+  // 2. Pure rotation / no parallax: refused when the rotation-only hypothesis explains the window.
+  detail::RotationOnlyInput rin;
+  rin.b_g_prior = cfg_.gyro_bias_prior;
+  rin.sigma_b_g_prior = cfg_.sigma_gyro_bias_prior_rad_s;
+  rin.sigma_norm = sigma;
+  rin.track_gate_probability = cfg_.track_gate_probability;
+  rin.residual_probability = cfg_.residual_probability;
+  rin.max_outlier_fraction = cfg_.max_outlier_fraction;
+  const detail::ParallaxResult par = detail::measure_parallax(ws, filter_.T_I_C, rin);
   if (!par.ok) return r;
-  dg.parallax_rad = par.parallax_rad;
+  dg.rotation_only_chi2 = par.rotation_only_chi2;
+  dg.rotation_only_chi2_bound = par.rotation_only_chi2_bound;
+  dg.rotation_only_dof = par.rotation_only_dof;
+  dg.rotation_only_outliers = par.rotation_only_outliers;
+  dg.compensated_parallax_rad = par.compensated_rad;
   dg.raw_parallax_rad = par.raw_parallax_rad;
   dg.rotation_rad = par.rotation_rad;
   dg.min_parallax_rad = cfg_.parallax_ratio * std::sqrt(2.0) * sigma;
-  if (par.parallax_rad < dg.min_parallax_rad) {
-    r.status = par.raw_parallax_rad >= dg.min_parallax_rad ? DynamicInitStatus::kPureRotation
-                                                           : DynamicInitStatus::kLowParallax;
+  const DynamicInitStatus no_parallax =
+      par.raw_parallax_rad >= dg.min_parallax_rad ? DynamicInitStatus::kPureRotation : DynamicInitStatus::kLowParallax;
+  if (par.rotation_explains) {
+    r.status = no_parallax;
     return r;
   }
 
@@ -316,6 +334,16 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
   dg.chi2_bound = chi2_quantile(cfg_.residual_probability, dg.chi2_dof);
   if (dg.chi2 > dg.chi2_bound) {
     r.status = DynamicInitStatus::kLargeResidual;
+    return r;
+  }
+  // The parallax the solution rests on: the depth precision of the refined tracks' triangulation (step 5b).
+  if (!detail::integrate_window(ws, x_first, filter_.gravity_in_G, ws.xs.data())) return r;
+  const detail::TriangulationResult tri = detail::triangulation_precision(ws, filter_.T_I_C, sigma);
+  dg.parallax_rad = tri.parallax_rad;
+  dg.depth_rel_sigma = tri.depth_rel_sigma;
+  dg.max_depth_rel_sigma = 1.0 / cfg_.parallax_ratio;
+  if (!(dg.depth_rel_sigma <= dg.max_depth_rel_sigma)) {
+    r.status = no_parallax;
     return r;
   }
   dg.condition_refined = correlation_condition(ref.information);

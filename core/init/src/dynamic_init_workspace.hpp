@@ -2,6 +2,7 @@
 // The dynamic initializer's solver buffers and its steps (docs/init.md). Internal to core/init.
 // One DynamicInitWorkspace is allocated by the initializer's constructor; the steps only use it.
 #include <array>
+#include <cmath>
 
 #include "plv/estimator/point_tracks.hpp"
 #include "plv/init/dynamic_init.hpp"
@@ -55,6 +56,9 @@ struct DynamicInitWorkspace {
   std::array<Vec3, DI::kMaxTracks> bf{};
   std::array<Vec3, DI::kMaxTracks> p_f_trial{};
   std::array<Mat<kParams, 6>, DI::kMaxFrames> L{};  ///< reduced gradient per unit pose error of frame k
+  // Rotation-only hypothesis: per track the first view's (x, y) and inverse depth, and the gate's verdict.
+  std::array<Vec3, DI::kMaxTracks> rot_only_d{};
+  std::array<bool, DI::kMaxTracks> rot_only_in{};
 };
 
 }  // namespace plv::init
@@ -88,15 +92,37 @@ bool gyro_rotations(const DynamicInitWorkspace& ws, const Vec3& b_g, Mat3* R_out
 /// The smallest rotation R with R a = b (unit vectors).
 Mat3 rotation_between(const Vec3& a, const Vec3& b);
 
+struct RotationOnlyInput {
+  Vec3 b_g_prior = Vec3::Zero();
+  double sigma_b_g_prior = 0.1;
+  double sigma_norm = 1.0;               ///< pixel sigma on the normalised plane
+  double max_inverse_depth = 2.0;        ///< depths under 0.5 m are not trusted (as the linear step's) [1/m]
+  double track_gate_probability = 0.99;  ///< per-track chi-square gate
+  double residual_probability = 0.999;   ///< the window's chi-square bound
+  double max_outlier_fraction = 0.3;     ///< more gated tracks: the model does not fit
+};
 struct ParallaxResult {
-  double parallax_rad = 0.0, raw_parallax_rad = 0.0, rotation_rad = 0.0;
+  bool rotation_explains = false;  ///< the rotation-only model fits the window to the pixel noise
+  double rotation_only_chi2 = 0.0, rotation_only_chi2_bound = 0.0;
+  int rotation_only_dof = 0, rotation_only_tracks = 0, rotation_only_outliers = 0;
+  double compensated_rad = 0.0, raw_parallax_rad = 0.0, rotation_rad = 0.0;
   Vec3 b_g_rotation_only = Vec3::Zero();
   bool ok = false;
 };
-/// Median over the active tracks of the angle between the last view's bearing and the first view's
-/// rotated by the gyro rotation (gyro bias fitted under the rotation-only hypothesis), and without it.
-ParallaxResult measure_parallax(DynamicInitWorkspace& ws, const Extrinsics& T_I_C, const Vec3& b_g_prior,
-                                double sigma_b_g_prior, double sigma_norm);
+/// The rotation-only hypothesis (the IMU rotates in place: the camera moves on the lever arm only): gyro
+/// bias (with its prior) and per track a direction and inverse depth fitted to every view by Gauss-Newton,
+/// per-track chi-square gate, and the window's chi-square against its quantile. Also the median raw
+/// parallax (first to last view) and the median angle the fitted rotation leaves (diagnostic).
+ParallaxResult measure_parallax(DynamicInitWorkspace& ws, const Extrinsics& T_I_C, const RotationOnlyInput& in);
+
+struct TriangulationResult {
+  double parallax_rad = 0.0;          ///< median angle at the feature between its first and last view's rays
+  double depth_rel_sigma = HUGE_VAL;  ///< median relative sigma of the depth along the newest view's ray
+};
+/// The refined solution's triangulation over the active tracks (tr[i].p_f in G, ws.xs the window's states in
+/// G): per track the information of its views about the point with the poses held, and from it the sigma of
+/// the depth along the newest view's ray relative to the depth (every view, not a two-view approximation).
+TriangulationResult triangulation_precision(DynamicInitWorkspace& ws, const Extrinsics& T_I_C, double sigma_norm);
 
 struct ExcitationResult {
   double rms_m_s2 = 0.0, chi2 = 0.0, chi2_bound = 0.0;
