@@ -188,6 +188,43 @@ TEST(HealthMonitor, GateRejectingMostTracksIsDegraded) {
   EXPECT_NE(st.reasons & bit(HealthReason::kGateRejecting), 0u);
 }
 
+TEST(HealthMonitor, TracksContradictingTheFilterForTheLostTimeIsLost) {
+  // Most tracks rejected (gate or contradicting triangulation) while the filter keeps updating with the
+  // rest: degraded at once, lost once it has lasted the no-update lost time (4.47 s); a window that agrees
+  // again restarts the clock; reset() forgets it.
+  Registry reg;
+  HealthMonitor m(HealthConfig{}, &reg);
+  HealthyFilter f;
+  for (int i = 0; i < 100; ++i) m.update(f.next());
+  auto contradicted = [&] {
+    FrameHealthInput in = f.next();
+    in.tracks_tested = 40;
+    in.tracks_rejected = 35;
+    return m.update(in);
+  };
+  double t_first = -1, t_lost = -1;
+  for (int i = 0; i < 140 && t_lost < 0; ++i) {  // 7 s
+    const HealthStatus st = contradicted();
+    if (st.state == HealthState::kDegraded && t_first < 0) t_first = 0.05 * i;
+    if (st.state == HealthState::kLost) {
+      t_lost = 0.05 * i;
+      EXPECT_EQ(st.reason, HealthReason::kVisionContradicts);
+      EXPECT_NE(st.reasons & bit(HealthReason::kGateRejecting), 0u);
+    }
+  }
+  ASSERT_GE(t_first, 0.0);
+  // The 20-frame window is over half rejected after 11 frames; lost the first frame past 4.47 s after that.
+  EXPECT_NEAR(t_lost - t_first, 4.5, 1e-6);
+  EXPECT_GE(reg.count(Code::kHealthLost), 1u);
+  m.reset();
+  // Intermittent: 3 s contradicted, 2 s agreeing (the window clears), 3 s contradicted: never lost.
+  for (int rep = 0; rep < 2; ++rep) {
+    for (int i = 0; i < 60; ++i) EXPECT_NE(contradicted().state, HealthState::kLost) << rep << " " << i;
+    for (int i = 0; i < 40; ++i) EXPECT_NE(m.update(f.next()).state, HealthState::kLost);
+  }
+  EXPECT_EQ(m.status().state, HealthState::kOk);
+}
+
 TEST(HealthMonitor, DivergenceIsLost) {
   struct Case {
     const char* what;

@@ -1,11 +1,14 @@
 // core/vio's interface without a dataset: make_vio_engine refuses what it cannot run (unknown variant, a
 // ground-truth start without ground truth), filter_config derives the filter's noise and sigmas from the
 // Calibration (the bias walks x10 of docs/replay.md, pixel sigmas 1 px / focal), and apps/common's
-// calibration_of copies an EurocSequence's calibration field by field.
+// calibration_of copies an EurocSequence's calibration field by field; the health input counts the tracks
+// whose triangulation contradicts the filter's poses, not the uninformative ones.
 #include <gtest/gtest.h>
 
 #include "plv/app/euroc_vio.hpp"
+#include "plv/estimator/line_triangulation.hpp"
 #include "plv/vio/engine.hpp"
+#include "plv/vio/engine_health.hpp"
 #include "plv/vio/variant.hpp"
 #include "plv/vio/vio_config.hpp"
 
@@ -100,6 +103,41 @@ TEST(VioLibrary, CalibrationOfAnEurocSequenceCopiesEveryField) {
   plv::ImuState x;
   EXPECT_FALSE(g.state_at(0, &x));
   EXPECT_EQ(g.frontend_gyro_bias, plv::Vec3::Zero());
+}
+
+TEST(VioLibrary, ContradictingTracksAreBehindOutOfRangeOrLargeResidualSinceTheLastCount) {
+  plv::FilterStats st;
+  std::array<std::uint64_t, 8> seen_p{}, seen_l{};
+  auto at = [](auto status) { return static_cast<std::size_t>(status); };
+  using plv::LineTriangulationStatus;
+  using plv::TriangulationStatus;
+  st.tracks_geometry[at(TriangulationStatus::kLowParallax)] = 50;  // no information: not a contradiction
+  st.tracks_geometry[at(TriangulationStatus::kIllConditioned)] = 4;
+  st.tracks_geometry[at(TriangulationStatus::kRankDeficient)] = 3;
+  st.tracks_geometry[at(TriangulationStatus::kBehindCamera)] = 2;
+  st.tracks_geometry[at(TriangulationStatus::kOutOfRange)] = 3;
+  st.tracks_geometry[at(TriangulationStatus::kLargeResidual)] = 5;
+  st.lines_geometry[at(LineTriangulationStatus::kSmallParallax)] = 9;
+  st.lines_geometry[at(LineTriangulationStatus::kThroughCameraCentre)] = 2;
+  st.lines_geometry[at(LineTriangulationStatus::kBehindCamera)] = 1;
+  st.lines_geometry[at(LineTriangulationStatus::kLargeResidual)] = 1;
+  EXPECT_EQ(plv::vio::contradicting_tracks(st, &seen_p, &seen_l), 2 + 3 + 5 + 1 + 1);
+  EXPECT_EQ(plv::vio::contradicting_tracks(st, &seen_p, &seen_l), 0);  // counted once
+  st.tracks_geometry[at(TriangulationStatus::kLargeResidual)] += 4;
+  st.tracks_geometry[at(TriangulationStatus::kLowParallax)] += 7;
+  st.lines_geometry[at(LineTriangulationStatus::kOutOfRange)] += 2;
+  EXPECT_EQ(plv::vio::contradicting_tracks(st, &seen_p, &seen_l), 4 + 2);
+  // In the health input they are tested and rejected tracks.
+  plv::FrameReport rep;
+  rep.tracks_used = 10;
+  rep.tracks_chi2 = 1;
+  rep.lines_used = 3;
+  plv::vio::FrameFacts facts;
+  facts.tracks_contradicting = 6;
+  const plv::health::FrameHealthInput in =
+      plv::vio::frame_health_input(0, rep, facts, plv::ImuState{}, plv::Mat<15, 15>::Identity());
+  EXPECT_EQ(in.tracks_tested, 10 + 1 + 3 + 6);
+  EXPECT_EQ(in.tracks_rejected, 1 + 6);
 }
 
 }  // namespace

@@ -52,6 +52,7 @@ const char* to_string(HealthReason r) {
     case HealthReason::kSpeedImplausible: return "speed_implausible";
     case HealthReason::kAccelImplausible: return "accel_implausible";
     case HealthReason::kNoUpdateLong: return "no_update_long";
+    case HealthReason::kVisionContradicts: return "vision_contradicts";
     case HealthReason::kCount: break;
   }
   return "?";
@@ -96,6 +97,7 @@ void HealthMonitor::reset() {
   win_head_ = 0;
   have_prev_ = false;
   have_update_ = false;
+  rejecting_ = false;
   latched_ = 0;
   prev_reasons_ = 0;
   status_ = HealthStatus{};
@@ -179,7 +181,18 @@ HealthStatus HealthMonitor::update(const FrameHealthInput& in) {
     last_update_t_ = in.t_ns;
   }
   latched_ |= lost_reasons(in);
-  const std::uint32_t reasons = latched_ | degraded_reasons(in);
+  const std::uint32_t degraded = degraded_reasons(in);
+  // Most tracks contradicting the filter: the updates it makes with the rest are no evidence that its state
+  // is right, which then drifts as without updates; past the no-update lost time it is lost.
+  if ((degraded & bit(HealthReason::kGateRejecting)) == 0) {
+    rejecting_ = false;
+  } else if (!rejecting_) {
+    rejecting_ = true;
+    rejecting_since_ = in.t_ns;
+  } else if (ns_to_s(sat_sub(in.t_ns, rejecting_since_)) > t_lost_s_) {
+    latched_ |= bit(HealthReason::kVisionContradicts);
+  }
+  const std::uint32_t reasons = latched_ | degraded;
 
   HealthStatus st;
   st.reasons = reasons;

@@ -372,6 +372,7 @@ class Engine final : public VioEngine {
     const std::uint64_t gaps = filter_->stats().imu_rejected[static_cast<int>(ImuReject::kGap)];
     facts.gap_bridged = gaps > gaps_seen_;
     gaps_seen_ = gaps;
+    facts.tracks_contradicting = contradicting_tracks(filter_->stats(), &geometry_seen_, &line_geometry_seen_);
     plv::eval::StampedPose p;
     p.t_ns = t;
     p.R_W_I = x.R_G_I;
@@ -614,6 +615,7 @@ class Engine final : public VioEngine {
   std::unique_ptr<EstimatorHealth> health_;  ///< health monitor, per-pose states, estimator findings
   std::uint64_t since_seen_ = 0;             ///< since_->forgotten() already reported
   std::uint64_t gaps_seen_ = 0;              ///< the filter's IMU gap rejections at the last pose
+  std::array<std::uint64_t, 8> geometry_seen_{}, line_geometry_seen_{};  ///< geometry rejections at the last pose
   std::string init_reason_;
   EngineCounters counters_;
   plv::eval::Trajectory traj_;

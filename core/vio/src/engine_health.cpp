@@ -1,7 +1,9 @@
 #include "plv/vio/engine_health.hpp"
 
+#include <algorithm>
 #include <cinttypes>
 
+#include "plv/estimator/line_triangulation.hpp"
 #include "plv/health/finding.hpp"
 
 namespace plv::vio {
@@ -56,14 +58,32 @@ void FrontendHealth::note_imu_forgotten(std::uint64_t forgotten_total, std::int6
                n, static_cast<double>(t_ns) * 1e-9);
 }
 
+int contradicting_tracks(const FilterStats& stats, std::array<std::uint64_t, 8>* seen_points,
+                         std::array<std::uint64_t, 8>* seen_lines) {
+  std::uint64_t n = 0;
+  for (const TriangulationStatus r :
+       {TriangulationStatus::kBehindCamera, TriangulationStatus::kOutOfRange, TriangulationStatus::kLargeResidual}) {
+    const auto i = static_cast<std::size_t>(r);
+    n += stats.tracks_geometry[i] - (*seen_points)[i];
+  }
+  for (const LineTriangulationStatus r : {LineTriangulationStatus::kBehindCamera, LineTriangulationStatus::kOutOfRange,
+                                          LineTriangulationStatus::kLargeResidual}) {
+    const auto i = static_cast<std::size_t>(r);
+    n += stats.lines_geometry[i] - (*seen_lines)[i];
+  }
+  *seen_points = stats.tracks_geometry;
+  *seen_lines = stats.lines_geometry;
+  return static_cast<int>(std::min<std::uint64_t>(n, 1U << 30));
+}
+
 plv::health::FrameHealthInput frame_health_input(std::int64_t t_ns, const FrameReport& rep, const FrameFacts& facts,
                                                  const ImuState& x, const Mat<15, 15>& P_imu) {
   plv::health::FrameHealthInput in;
   in.t_ns = t_ns;
   in.vision_update = rep.updated;
   in.zupt_update = facts.zupt_applied;
-  in.tracks_tested = rep.tracks_used + rep.tracks_chi2 + rep.lines_used + rep.lines_chi2;
-  in.tracks_rejected = rep.tracks_chi2 + rep.lines_chi2;
+  in.tracks_tested = rep.tracks_used + rep.tracks_chi2 + rep.lines_used + rep.lines_chi2 + facts.tracks_contradicting;
+  in.tracks_rejected = rep.tracks_chi2 + rep.lines_chi2 + facts.tracks_contradicting;
   in.nis_accepted = 0.0;
   in.dof_accepted = 0;
   in.v_I_in_G = x.v_I_in_G;

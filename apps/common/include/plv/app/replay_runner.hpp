@@ -30,7 +30,8 @@ struct ReplayOptions {
   plv::vio::InitMethod init = plv::vio::InitMethod::kGroundTruth;
   bool realtime = false;
   int max_frames = 0;  ///< 0: all
-  /// The health of each output pose (EngineOptions::pose_verdict; kLost resets and re-initializes).
+  /// A caller's verdict on each output pose instead of the engine's own health monitor
+  /// (EngineOptions::pose_verdict; kLost resets and re-initializes). Not set: the engine's.
   std::function<plv::vio::PoseVerdict(std::int64_t, const ImuState&)> pose_verdict;
 };
 

@@ -31,6 +31,7 @@ enum class HealthReason : std::uint8_t {
   kSpeedImplausible,    ///< |v| beyond the platform's maximum speed
   kAccelImplausible,    ///< |a| beyond the platform's maximum acceleration
   kNoUpdateLong,        ///< no accepted update for more than no_update_lost_s
+  kVisionContradicts,   ///< the gate-rejecting condition held for more than no_update_lost_s
   kCount
 };
 const char* to_string(HealthReason r);
@@ -42,8 +43,8 @@ struct FrameHealthInput {
   TimeNs t_ns = 0;
   bool vision_update = false;  ///< FrameReport::updated
   bool zupt_update = false;    ///< a zero-velocity update was applied at this frame
-  int tracks_tested = 0;       ///< features that reached the chi-square gate (points + lines)
-  int tracks_rejected = 0;     ///< ... and failed it
+  int tracks_tested = 0;       ///< features that reached the chi-square gate or contradicted the poses (points + lines)
+  int tracks_rejected = 0;     ///< ... and failed the gate or contradicted the poses
   double nis_accepted = 0.0;   ///< sum of the full gate statistic gamma of the accepted features
   int dof_accepted = 0;        ///< sum of their rows (degrees of freedom)
   Vec3 v_I_in_G = Vec3::Zero();
@@ -147,8 +148,10 @@ class HealthMonitor {
   TimeNs prev_t_ = 0;
   Vec3 prev_v_ = Vec3::Zero();
   bool have_update_ = false;
-  TimeNs last_update_t_ = 0;   ///< last accepted update, or the first frame
-  std::uint32_t latched_ = 0;  ///< lost reasons seen since reset()
+  TimeNs last_update_t_ = 0;    ///< last accepted update, or the first frame
+  bool rejecting_ = false;      ///< the gate-rejecting condition holds ...
+  TimeNs rejecting_since_ = 0;  ///< ... since this frame
+  std::uint32_t latched_ = 0;   ///< lost reasons seen since reset()
   std::uint32_t prev_reasons_ = 0;
   HealthStatus status_;
   HealthSummary summary_;

@@ -17,8 +17,8 @@
 // Memory: everything the estimator half touches per frame is preallocated at construction (trajectory
 // and timing records for `max_frames` frames); only the pre-initialization buffering (frames waiting for
 // the ground truth or the standstill window, the IMU before the start) may allocate: start-up, and a
-// re-initialization after a reset (EngineOptions::pose_verdict). The dynamic initializer (kDynamic,
-// kAuto) is allocated at construction and never after.
+// re-initialization after a reset (a lost health state, docs/init.md "Recovery"). The dynamic initializer
+// (kDynamic, kAuto) is allocated at construction and never after.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -77,8 +77,9 @@ struct GroundTruth {
   Vec3 frontend_gyro_bias = Vec3::Zero();
 };
 
-/// The health of an output pose as the caller judges it (plv::health::HealthMonitor's ok / degraded / lost
-/// once it is wired in; a forced trigger in tests). Lost resets the filter (docs/init.md, "Recovery").
+/// The health of an output pose: the engine's own plv::health::HealthMonitor state in kAuto / kDynamic runs,
+/// or a caller's judgement (EngineOptions::pose_verdict, e.g. a forced trigger in tests). Lost resets the
+/// filter (docs/init.md, "Recovery").
 enum class PoseVerdict { kOk, kDegraded, kLost };
 
 struct EngineOptions {
@@ -87,9 +88,11 @@ struct EngineOptions {
   std::size_t max_frames = 0;        ///< trajectory and timing records preallocated (more: counted, not kept)
   GroundTruth ground_truth;          ///< needed (state_at set) for kGroundTruth only
   plv::health::HealthConfig health;  ///< the health monitor's platform bounds (docs/health.md "Health")
-  /// Called on the estimator half after every frame the filter processed; not set: never reset. kLost:
-  /// the filter is reset and re-initialized (same InitMethod) while the run goes on; the new start keeps
-  /// the position and yaw of the last kOk pose, so the output remains one trajectory.
+  /// The verdict on every pose the filter output (estimator half). Not set: the engine's health monitor's
+  /// state in kAuto / kDynamic runs, no verdict (never reset) in kStatic / kGroundTruth runs. Set: the
+  /// caller's, in every mode. kLost: the filter is reset and re-initialized (same InitMethod) while the run
+  /// goes on; the new start keeps the position and yaw of the last kOk pose, so the output remains one
+  /// trajectory.
   std::function<PoseVerdict(std::int64_t t_ns, const ImuState& x)> pose_verdict;
 };
 

@@ -7,6 +7,7 @@
 // - EstimatorHealth (estimator thread): plv::health::HealthMonitor fed per output pose from the filter
 //   (frame_health_input()), the state of every recorded pose, the engine's IMU buffer findings.
 //   Allocation-free after construction (the per-pose records are preallocated for max_frames).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -55,10 +56,20 @@ struct FrameFacts {
   bool zupt_applied = false;  ///< a zero-velocity update was applied at this frame
   bool imu_only = false;      ///< the frame's observations were not used (unusable or frozen image)
   bool camera_frozen = false;
-  bool gap_bridged = false;  ///< the filter rejected an IMU sample for a gap since the previous frame
+  bool gap_bridged = false;      ///< the filter rejected an IMU sample for a gap since the previous frame
+  int tracks_contradicting = 0;  ///< tracks whose triangulation contradicted the filter's poses (contradicting_tracks)
 };
 
-/// The health monitor's input from the filter after a frame (docs/health.md "Filling FrameHealthInput").
+/// Point and line tracks the filter refused since the counts in *seen_points / *seen_lines because their
+/// triangulation with the filter's own clone poses contradicts them: a point or line behind a camera, beyond
+/// the triangulation's range, or with a reprojection residual over its bound (FilterStats' geometry counters
+/// by reason; too few views, low parallax and ill-conditioned or rank-deficient geometry carry no
+/// information and are not counted). Updates the seen counts.
+int contradicting_tracks(const FilterStats& stats, std::array<std::uint64_t, 8>* seen_points,
+                         std::array<std::uint64_t, 8>* seen_lines);
+
+/// The health monitor's input from the filter after a frame (docs/health.md "Filling FrameHealthInput"):
+/// tracks tested / rejected count the gate's and the contradicting tracks (facts.tracks_contradicting).
 /// nis_accepted / dof_accepted stay 0: the estimator does not expose the full gate statistic per frame
 /// yet, so the NIS rule is silent (every other rule works).
 plv::health::FrameHealthInput frame_health_input(std::int64_t t_ns, const FrameReport& rep, const FrameFacts& facts,
@@ -78,8 +89,8 @@ class EstimatorHealth {
   /// increase since the previous call for the same counter (`*seen`) is a warning.
   void note_imu_forgotten(const char* what, std::uint64_t forgotten_total, std::uint64_t* seen, std::int64_t t_ns);
 
-  /// The current state (the last filter pose's). Dynamic initialization / recovery (vinit) reads it to
-  /// decide a reset, then calls reset() after re-initializing the filter.
+  /// The current state (the last filter pose's). The engine's recovery (kAuto / kDynamic) resets the filter
+  /// when it is lost and calls reset() after re-initializing it.
   plv::health::HealthState state() const { return monitor_.status().state; }
   const plv::health::HealthStatus& status() const { return monitor_.status(); }
   /// Forgets the monitor's windows and its latched lost (the summary's times are kept).
