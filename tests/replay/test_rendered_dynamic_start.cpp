@@ -35,15 +35,6 @@ constexpr double kGravityBoundDeg = 3.0;
 
 using Case = std::tuple<TrajectoryShape, std::uint64_t>;
 
-/// Known limit (docs/init.md, "Rendered sequences that start in motion"): the orbit of seed 2 starts
-/// flying sideways past the y = 4.5 m wall at 3.1-3.8 m, and for 21 windows (to 2.55 s) the initializer's
-/// rotation-only hypothesis explains the tracks with a fitted gyro bias of 0.23 rad/s about the yaw axis
-/// (lateral speed / wall depth; the true bias is 0.026), so they are refused as "pure rotation". This is
-/// core/init's parallax test, not the renderer; until it changes, this case is held to the window plus
-/// 1.5 s (its 30 frames of retries) instead of 2.0 s, and says so when it meets 2.0 s.
-bool known_late(TrajectoryShape shape, std::uint64_t seed) { return shape == TrajectoryShape::kOrbit && seed == 2; }
-constexpr double kKnownLateBoundS = 3.0;
-
 class RenderedMovingStart : public ::testing::TestWithParam<Case> {};
 
 TEST_P(RenderedMovingStart, DynamicInitWithinTwoSecondsAndTracks) {
@@ -74,13 +65,7 @@ TEST_P(RenderedMovingStart, DynamicInitWithinTwoSecondsAndTracks) {
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.init.mode, "dynamic");
   EXPECT_GE(r.init.attempts, 1U);
-  if (known_late(shape, seed)) {
-    EXPECT_LE(r.init.t_s, kKnownLateBoundS);
-    if (r.init.t_s <= kInitBoundS)
-      std::printf("known limit no longer observed: initialized at %.2f s (remove it from known_late)\n", r.init.t_s);
-  } else {
-    EXPECT_LE(r.init.t_s, kInitBoundS);
-  }
+  EXPECT_LE(r.init.t_s, kInitBoundS);
   ASSERT_TRUE(r.init.have_errors);
   EXPECT_LT(r.init.gravity_error_deg, kGravityBoundDeg);
   ASSERT_FALSE(r.est.empty());
