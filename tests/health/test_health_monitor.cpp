@@ -59,6 +59,18 @@ TEST(HealthMonitor, HealthyFilterStaysOk) {
   EXPECT_TRUE(run_ok(reg, m.summary()));
 }
 
+// A run that was lost and recovered ends ok but is not ok throughout: run_ok is false.
+TEST(HealthMonitor, RunEverLostIsNotOkEvenWhenItRecovered) {
+  Registry reg;
+  HealthSummary h;
+  EXPECT_TRUE(run_ok(reg, h));
+  h.ever_lost = true;
+  h.final_state = HealthState::kOk;  // recovered
+  EXPECT_FALSE(run_ok(reg, h));
+  h.final_state = HealthState::kLost;
+  EXPECT_FALSE(run_ok(reg, h));
+}
+
 TEST(HealthMonitor, ThresholdsFollowFromThePhysics) {
   const HealthMonitor m(HealthConfig{});
   EXPECT_NEAR(m.no_update_degraded_s(), 1.0, 1e-9);          // sqrt(2 * 0.05 / 0.1)

@@ -169,6 +169,7 @@ TEST_F(Recovery, AccelerometerBiasJumpIsLostByContradictingTracksAndRecovers) {
   const nlohmann::json j = nlohmann::json::parse(js);
   EXPECT_EQ(j.at("init").at("resets"), r.init.resets);
   EXPECT_EQ(j.at("init").at("recovered"), true);
+  EXPECT_EQ(j.at("ok"), false);  // lost for a while: not ok throughout (exit status 1)
   EXPECT_GT(j.at("init").at("reinit_s").get<double>(), 0.0);
   EXPECT_TRUE(j.at("health").at("first_lost_t_s").is_number());
   EXPECT_GT(j.at("health").at("degraded_s").get<double>(), 0.0);

@@ -229,7 +229,9 @@ HealthStatus HealthMonitor::update(const FrameHealthInput& in) {
 }
 
 bool run_ok(const Registry& reg, const HealthSummary& health) {
-  return !reg.has_refusal() && health.final_state != HealthState::kLost;
+  // A run that was ever lost is not ok, even when it recovered (its poses before the reset were wrong):
+  // it is reported as recovered (summary.json "init"), not as ok throughout.
+  return !reg.has_refusal() && !health.ever_lost && health.final_state != HealthState::kLost;
 }
 
 }  // namespace plv::health

@@ -18,7 +18,7 @@
 namespace plv::app {
 
 /// The run's verdict: other_ok (the program's own: it produced an estimate, its inputs could be read)
-/// and plv::health::run_ok (no refusal recorded, the run did not end lost).
+/// and plv::health::run_ok (no refusal recorded, the run never lost).
 bool run_verdict(const plv::health::Registry& findings, const plv::health::HealthSummary& health, bool other_ok);
 
 /// The "warnings" array (refusals first; first_t_s / last_t_s null for findings without a time).

@@ -157,7 +157,8 @@ class HealthMonitor {
   HealthSummary summary_;
 };
 
-/// The run's verdict for summary.json "ok": false if any refusal was recorded or the run ended lost.
+/// The run's verdict for summary.json "ok": false if any refusal was recorded or the run was ever lost
+/// (also when it recovered afterwards: not ok throughout).
 bool run_ok(const Registry& reg, const HealthSummary& health);
 
 }  // namespace plv::health
