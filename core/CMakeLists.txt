@@ -1,6 +1,8 @@
 # core/: the estimator (Eigen only), the vision front end (OpenCV), which the estimator never includes,
 # and vio/, the VIO system that composes them (the engine; its OpenCV-free part, the variants, is what
 # sim/ links).
+# time/: plv::time, the one timestamp type (header-only, no Eigen), shared with platform/.
+add_subdirectory(time)
 add_subdirectory(estimator)
 add_subdirectory(yaml)
 add_subdirectory(eval)

@@ -12,7 +12,8 @@ add_library(plv_platform STATIC
 )
 add_library(plv::platform ALIAS plv_platform)
 target_include_directories(plv_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(plv_platform PUBLIC Threads::Threads)
+# plv::time (core/time, header-only, standard library only): the platform depends on nothing else of core.
+target_link_libraries(plv_platform PUBLIC plv::time Threads::Threads)
 plv_set_warnings(plv_platform)
 
 # Opt-in allocation counter: linking it replaces the program's global allocation functions

@@ -38,10 +38,10 @@ using plv::platform::SourceStatus;
 
 constexpr std::size_t kRecordFrames = 32;  // 1.6 s of 20 Hz frames the recorder may lag behind (11.6 MB at 752x480)
 constexpr std::size_t kRecordImu = 8192;   // ~40 s of 200 Hz IMU
-constexpr TimeNs kMonitorPeriodNs = 5 * plv::platform::kNsPerMs;
+constexpr TimeNs kMonitorPeriodNs = 5 * plv::kNsPerMs;
 
 void sleep_ns(TimeNs ns) {
-  const timespec ts{static_cast<time_t>(ns / plv::platform::kNsPerS), static_cast<long>(ns % plv::platform::kNsPerS)};
+  const timespec ts{static_cast<time_t>(ns / plv::kNsPerS), static_cast<long>(ns % plv::kNsPerS)};
   nanosleep(&ts, nullptr);
 }
 
@@ -272,7 +272,7 @@ struct LiveSystem::Impl {
   std::FILE* poses = nullptr;
   std::uint64_t poses_streamed = 0;
   std::unique_ptr<plv::platform::JitterResult> jitter = std::make_unique<plv::platform::JitterResult>();
-  std::int64_t jitter_interval_ns = plv::platform::kNsPerMs;
+  std::int64_t jitter_interval_ns = plv::kNsPerMs;
   plv::platform::RtConfig jitter_rt;  ///< the jitter thread's priority and CPU
   std::uint64_t jitter_overruns = 0;
   double load_before[3] = {-1, -1, -1}, load_after[3] = {-1, -1, -1};
@@ -319,7 +319,7 @@ struct LiveSystem::Impl {
         tee->pool().release(f.index);
       }
       if (last_pass) break;  // the pipeline has joined: nothing more is produced
-      sleep_ns(2 * plv::platform::kNsPerMs);
+      sleep_ns(2 * plv::kNsPerMs);
     }
   }
 
@@ -446,7 +446,7 @@ void LiveSystem::run(const std::atomic<bool>& stop) {
     m.pipeline->run();
     pipeline_done.store(true, std::memory_order_release);
   });
-  TimeNs next_status = start + plv::platform::kNsPerS;
+  TimeNs next_status = start + plv::kNsPerS;
   TimeNs first_end = 0;  // when one source ended while the other runs
   const double grace_ns = m.opt.end_grace_s * 1e9;
   bool stop_sent = false;
@@ -471,7 +471,7 @@ void LiveSystem::run(const std::atomic<bool>& stop) {
     }
     m.stream_pose();
     if (now >= next_status) {
-      next_status += plv::platform::kNsPerS;
+      next_status += plv::kNsPerS;
       m.print_status(static_cast<double>(now - start) / 1e9);
     }
     sleep_ns(kMonitorPeriodNs);

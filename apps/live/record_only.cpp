@@ -63,7 +63,7 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
   std::thread imu_thread([&] {
     platform::ImuSample s;
     while (!stop.load()) {
-      const SourceStatus st = imu.read(&s, 100 * platform::kNsPerMs);
+      const SourceStatus st = imu.read(&s, 100 * plv::kNsPerMs);
       imu_counts.take(imu.stats());
       if (st == SourceStatus::kOk) {
         if (!imu_ring->try_push(s)) continue;  // counted by the ring
@@ -80,7 +80,7 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
       if (idx < 0) idx = pool->acquire();
       platform::ImageBuffer dst = idx >= 0 ? platform::ImageBuffer{pool->data(idx), pool->buffer_bytes()}
                                            : platform::ImageBuffer{scratch.data(), scratch.size()};
-      const SourceStatus st = cam.read(dst, &m, 200 * platform::kNsPerMs);
+      const SourceStatus st = cam.read(dst, &m, 200 * plv::kNsPerMs);
       cam_counts.take(cam.stats());
       if (st == SourceStatus::kOk) {
         if (idx < 0) {
@@ -100,7 +100,7 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
   platform::LatencyHistogram cam_lat;
   const plv::TimeNs start = Clock::now();
   const auto end = start + static_cast<plv::TimeNs>(cfg.duration_s * 1e9);
-  plv::TimeNs next_report = start + platform::kNsPerS;
+  plv::TimeNs next_report = start + plv::kNsPerS;
   bool failed = false;
   // Hands what the readers queued to the recorder. While running at most two images per pass, so a slow
   // disk shows as pool starvation (counted), never as a main loop that stops checking the time; after
@@ -124,7 +124,7 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
     if (failed) break;
     const plv::TimeNs now = Clock::now();
     if (now >= next_report) {
-      next_report += platform::kNsPerS;
+      next_report += plv::kNsPerS;
       std::printf("t=%5.1f s  imu %llu ok %llu dropped  |  camera %llu ok %llu dropped (%llu no pool buffer)\n",
                   static_cast<double>(now - start) / 1e9, static_cast<unsigned long long>(imu_counts.delivered.load()),
                   static_cast<unsigned long long>(imu_counts.dropped.load()),

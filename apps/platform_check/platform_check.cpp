@@ -28,6 +28,7 @@
 
 namespace {
 using namespace plv::platform;
+using plv::kNsPerUs;
 using plv::TimeNs;
 
 struct Options {

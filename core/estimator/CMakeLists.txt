@@ -8,7 +8,7 @@ add_library(plv_estimator STATIC
 )
 add_library(plv::estimator ALIAS plv_estimator)
 target_include_directories(plv_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(plv_estimator PUBLIC Eigen3::Eigen)
+target_link_libraries(plv_estimator PUBLIC plv::time Eigen3::Eigen)
 # Eigen must never allocate behind our back in debug builds (EIGEN_RUNTIME_NO_MALLOC lets tests
 # forbid it at run time); large fixed-size objects must not be created on the stack.
 target_compile_definitions(plv_estimator PUBLIC EIGEN_MPL2_ONLY)

@@ -35,7 +35,8 @@ if(_plv_qemu_arch)
   if(_plv_qemu_arch STREQUAL x86_64)
     target_compile_options(test_drivers_kernel PRIVATE -march=x86-64 -mtune=generic)
   endif()
-  target_link_libraries(test_drivers_kernel PRIVATE GTest::gtest GTest::gtest_main)
+  # plv::time: header-only (plv/time.hpp, which the platform's headers include), no flags of its own.
+  target_link_libraries(test_drivers_kernel PRIVATE plv::time GTest::gtest GTest::gtest_main)
   target_link_options(test_drivers_kernel PRIVATE -static)
   # plv_live and plv_can_imu_sender for the end-to-end script (qemu/e2e_live.sh). plv_live reads its
   # config with yaml-cpp: statically linked where the static libyaml-cpp.a exists (the host's
@@ -89,7 +90,7 @@ if(_plv_qemu_arch)
       target_compile_options(${_t} PRIVATE -march=x86-64 -mtune=generic)
     endif()
     find_package(Threads REQUIRED)
-    target_link_libraries(${_t} PRIVATE Threads::Threads)
+    target_link_libraries(${_t} PRIVATE plv::time Threads::Threads)
   endforeach()
   target_link_options(plv_can_imu_sender_guest PRIVATE -static)
   # plv_live.cpp parses its command line with CLI11 (header-only, architecture independent). A cross

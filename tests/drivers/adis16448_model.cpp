@@ -53,7 +53,7 @@ void Adis16448Model::write_byte(std::uint8_t addr, std::uint8_t value) {
   if (addr == kGlobCmd && (value & kGlobReset) != 0U) {
     ++resets;
     reset_registers();
-    busy_until_ = time_.now() + 90 * platform::kNsPerMs;
+    busy_until_ = time_.now() + 90 * plv::kNsPerMs;
     return;
   }
   if (i == (kProdId >> 1U) || i == (kDiagStat >> 1U)) return;  // read-only
@@ -66,7 +66,7 @@ void Adis16448Model::write_byte(std::uint8_t addr, std::uint8_t value) {
   regs_[i] = v;
   if (i == (kMscCtrl >> 1U) && (v & kMscSelfTest) != 0U && !self_test_running_) {
     self_test_running_ = true;
-    self_test_until_ = time_.now() + 45 * platform::kNsPerMs;
+    self_test_until_ = time_.now() + 45 * plv::kNsPerMs;
   }
 }
 

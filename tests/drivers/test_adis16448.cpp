@@ -12,8 +12,8 @@
 
 namespace {
 using namespace plv::drivers;
+using plv::kNsPerMs;
 using plv::platform::ImuSample;
-using plv::platform::kNsPerMs;
 using plv::platform::SourceStatus;
 using plv::test::Adis16448Model;
 using plv::test::FakeTime;

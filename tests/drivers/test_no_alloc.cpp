@@ -15,8 +15,8 @@
 
 namespace {
 using namespace plv::drivers;
+using plv::kNsPerMs;
 using plv::platform::ImuSample;
-using plv::platform::kNsPerMs;
 using plv::platform::SourceStatus;
 namespace alloc_counter = plv::platform::alloc_counter;
 
@@ -25,7 +25,7 @@ TEST(DriversNoAlloc, CanImuSourceRead) {
   ASSERT_EQ(socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv), 0);
   CanImuConfig c;
   c.interface = "pair";
-  c.sync.outlier_below_ns = plv::platform::kNsPerS;  // device times below are not paced like the host's
+  c.sync.outlier_below_ns = plv::kNsPerS;  // device times below are not paced like the host's
   auto src = CanImuSource::adopt(sv[0], c);
   // Frames prepared before counting.
   constexpr int kN = 50;

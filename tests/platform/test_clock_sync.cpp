@@ -13,13 +13,13 @@
 #include "plv/platform/clock_sync.hpp"
 
 namespace {
+using plv::kNsPerMs;
+using plv::kNsPerS;
+using plv::kNsPerUs;
 using plv::TimeNs;
 using plv::platform::ClockSync;
 using plv::platform::ClockSyncConfig;
 using plv::platform::CounterUnwrapper;
-using plv::platform::kNsPerMs;
-using plv::platform::kNsPerS;
-using plv::platform::kNsPerUs;
 
 TEST(CounterUnwrapper, ForwardAcrossWraps) {
   CounterUnwrapper u(16);
@@ -219,12 +219,12 @@ TEST(ClockSync, ADelayedFirstPointDoesNotRejectTheNext) {
   // The first arrival came 5 ms late; the next ones are on time. A line resting on one point is not
   // a reference to reject others against.
   plv::platform::ClockSync sync;
-  EXPECT_TRUE(sync.add(0, 5 * plv::platform::kNsPerMs));
-  for (plv::TimeNs d = plv::platform::kNsPerMs; d < 40 * plv::platform::kNsPerMs; d += plv::platform::kNsPerMs) {
+  EXPECT_TRUE(sync.add(0, 5 * plv::kNsPerMs));
+  for (plv::TimeNs d = plv::kNsPerMs; d < 40 * plv::kNsPerMs; d += plv::kNsPerMs) {
     EXPECT_TRUE(sync.add(d, d));
   }
   EXPECT_EQ(sync.stats().outliers, 0U);
-  EXPECT_EQ(sync.to_host(100 * plv::platform::kNsPerMs), 100 * plv::platform::kNsPerMs);
+  EXPECT_EQ(sync.to_host(100 * plv::kNsPerMs), 100 * plv::kNsPerMs);
 }
 }  // namespace
 
@@ -235,7 +235,7 @@ TEST(ClockSync, ARunOfEarlyArrivalsLowersTheLineInsteadOfBeingDropped) {
   plv::platform::ClockSyncConfig c;
   c.bucket_ns = 0;
   plv::platform::ClockSync sync(c);
-  const plv::TimeNs ms = plv::platform::kNsPerMs;
+  const plv::TimeNs ms = plv::kNsPerMs;
   plv::TimeNs d = 0;
   for (int i = 0; i < 40; ++i, d += 5 * ms) ASSERT_TRUE(sync.add(d, d + 10 * ms));
   int rejected = 0;

@@ -11,6 +11,7 @@
 
 namespace {
 using namespace plv::platform;
+using plv::kNsPerMs;
 using plv::TimeNs;
 
 constexpr TimeNs kMs = kNsPerMs;

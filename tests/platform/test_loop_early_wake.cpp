@@ -17,6 +17,8 @@
 
 namespace {
 using namespace plv::platform;  // NOLINT(google-build-using-namespace)
+using plv::kNsPerMs;
+using plv::kNsPerS;
 using plv::TimeNs;
 
 constexpr TimeNs kMs = kNsPerMs;

@@ -23,7 +23,9 @@
 #include "stress_scale.hpp"
 
 namespace {
-using namespace plv::platform;         // NOLINT(google-build-using-namespace)
+using namespace plv::platform;  // NOLINT(google-build-using-namespace)
+using plv::kNsPerMs;
+using plv::kNsPerS;
 using namespace plv::platform::fakes;  // NOLINT(google-build-using-namespace)
 using plv::TimeNs;
 

@@ -14,9 +14,9 @@
 #include "stress_scale.hpp"
 
 namespace {
+using plv::kNsPerMs;
 using plv::TimeNs;
 using plv::platform::Clock;
-using plv::platform::kNsPerMs;
 using plv::platform::pop_wait;
 using plv::platform::SpscRing;
 using plv::platform::Wakeup;

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "plv/health/report.hpp"
+#include "plv/time.hpp"
 
 namespace plv::app {
 
@@ -70,8 +71,7 @@ void print_health(std::FILE* out, const plv::health::Registry& findings, const p
   warnings += findings.dropped() - findings.dropped_refusals();
   std::fprintf(out, "  health: final %s, degraded %.2f s, lost %.2f s", plv::health::to_string(health.final_state),
                health.degraded_s, health.lost_s);
-  if (health.ever_lost)
-    std::fprintf(out, ", first lost at t = %.3f s", static_cast<double>(health.first_lost_t_ns) * 1e-9);
+  if (health.ever_lost) std::fprintf(out, ", first lost at t = %.3f s", ns_to_s(health.first_lost_t_ns));
   std::fprintf(out, "; %llu warnings, %llu refusals\n", static_cast<unsigned long long>(warnings),
                static_cast<unsigned long long>(refusals));
   const std::string lines = plv::health::format_console(findings, max_lines);

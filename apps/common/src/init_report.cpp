@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "plv/time.hpp"
+
 namespace plv::replay {
 
 using plv::drivers::euroc::GroundTruthState;
@@ -15,7 +17,7 @@ plv::app::InitSummary summarize_init(const plv::vio::EngineCounters& c) {
   s.requested = plv::vio::to_string(c.init);
   if (c.filter_started) {
     s.mode = plv::vio::to_string(c.init_started_by);
-    s.t_s = static_cast<double>(c.t_init_ns - c.t_first_frame_ns) * 1e-9;
+    s.t_s = ns_to_s(c.t_init_ns - c.t_first_frame_ns);
   }
   s.attempts = c.init_attempts;
   s.refusals = c.init_refusals;

@@ -49,7 +49,7 @@ bool parse_seconds_ns(const std::string& tok, TimeNs& t) {
   }
   if (i != tok.size() || sec_digits + frac_digits == 0) return false;
   for (int k = frac_digits; k < 9; ++k) frac *= 10;
-  t = sec * 1'000'000'000 + frac;
+  t = sec * kNsPerS + frac;
   if (neg) t = -t;
   return true;
 }
@@ -105,7 +105,7 @@ std::string format_tum_line(const StampedPose& p) {
   const TimeNs a = p.t_ns < 0 ? -p.t_ns : p.t_ns;
   char buf[256];
   std::snprintf(buf, sizeof(buf), "%s%lld.%09lld %.9f %.9f %.9f %.9f %.9f %.9f %.9f", p.t_ns < 0 ? "-" : "",
-                static_cast<long long>(a / 1'000'000'000), static_cast<long long>(a % 1'000'000'000), p.p_I_in_W.x(),
+                static_cast<long long>(a / kNsPerS), static_cast<long long>(a % kNsPerS), p.p_I_in_W.x(),
                 p.p_I_in_W.y(), p.p_I_in_W.z(), q.x(), q.y(), q.z(), q.w());
   return buf;
 }

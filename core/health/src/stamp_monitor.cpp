@@ -86,7 +86,7 @@ void StampMonitor::evaluate_block() {
     reg_->record(codes_.gap, Severity::kWarning, source_, step_end_[i],
                  "gap of %.6g s before stamp %ld (t = %.6f s): expected steps up to %.3g periods of %.6g s; about "
                  "%.6g samples missing",
-                 static_cast<double>(step_[i]) * 1e-9, step_index_[i], ns_to_s(step_end_[i]), cfg_.gap_periods, med_s,
+                 ns_to_s(step_[i]), step_index_[i], ns_to_s(step_end_[i]), cfg_.gap_periods, med_s,
                  std::round(static_cast<double>(step_[i]) / med) - 1.0);
   }
 }

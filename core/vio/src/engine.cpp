@@ -556,7 +556,7 @@ class Engine final : public VioEngine {
       if (have_anchor_ && init_mode_ != InitMethod::kGroundTruth) {
         carry_over(anchor_R_, anchor_p_, filter_->config().error_form, &x0, &P0);
       }
-      counters_.reinit_s += static_cast<double>(x0.t_ns - t_reset_ns_) * 1e-9;
+      counters_.reinit_s += ns_to_s(x0.t_ns - t_reset_ns_);
       ++counters_.recoveries;
       reinitializing_ = false;
       health_->reset();  // lost is latched until the filter is re-initialized (the summary's times stay)

@@ -55,7 +55,7 @@ void FrontendHealth::note_imu_forgotten(std::uint64_t forgotten_total, std::int6
                "%" PRIu64
                " IMU samples forgotten before the frame at t = %.6f s: more samples between two frames "
                "than the front end's buffer holds (the gyro prior of this frame misses them)",
-               n, static_cast<double>(t_ns) * 1e-9);
+               n, ns_to_s(t_ns));
 }
 
 int contradicting_tracks(const FilterStats& stats, std::array<std::uint64_t, 8>* seen_points,
@@ -117,7 +117,7 @@ void EstimatorHealth::note_imu_forgotten(const char* what, std::uint64_t forgott
                "%" PRIu64
                " IMU samples forgotten by t = %.6f s: more samples between two frames than the buffer "
                "holds (the oldest were dropped)",
-               n, static_cast<double>(t_ns) * 1e-9);
+               n, ns_to_s(t_ns));
 }
 
 void EstimatorHealth::record(const PoseHealth& p) {

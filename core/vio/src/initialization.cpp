@@ -37,7 +37,7 @@ void DynamicStart::add_frame(std::int64_t t_ns, const PointObservation* obs, int
 bool DynamicStart::try_start(std::int64_t t_ns, InitCounts* counts, plv::init::DynamicInitResult* out) {
   // Before a full window of frames has been seen the answer is kNotEnoughData by construction: not an
   // attempt (the window length is the initializer's, docs/init.md).
-  if (t_first_ns_ == 0 || static_cast<double>(t_ns - t_first_ns_) * 1e-9 < di_->config().window_s) return false;
+  if (t_first_ns_ == 0 || ns_to_s(t_ns - t_first_ns_) < di_->config().window_s) return false;
   counts->attempt();
   *out = di_->try_initialize(t_ns);
   if (out->status == plv::init::DynamicInitStatus::kOk) return true;

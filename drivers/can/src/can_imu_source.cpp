@@ -21,7 +21,6 @@ namespace plv::drivers {
 
 using platform::Clock;
 using platform::ImuSample;
-using platform::kNsPerS;
 using platform::SourceStatus;
 
 namespace {

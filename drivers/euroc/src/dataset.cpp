@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "plv/frontend/camera_yaml.hpp"
+#include "plv/time.hpp"
 
 namespace plv::drivers::euroc {
 namespace {
@@ -216,7 +217,7 @@ bool integrate_gyro(const std::vector<ImuRow>& imu, std::int64_t t_a, std::int64
   for (; i + 1 < imu.size() && imu[i].t_ns < t_b; ++i) {
     const std::int64_t lo = std::max(t_a, imu[i].t_ns), hi = std::min(t_b, imu[i + 1].t_ns);
     if (hi <= lo) continue;
-    const Eigen::Vector3d phi = (imu[i].gyro_rad_s - b_g) * (static_cast<double>(hi - lo) * 1e-9);
+    const Eigen::Vector3d phi = (imu[i].gyro_rad_s - b_g) * plv::ns_to_s(hi - lo);
     const double a = phi.norm();
     if (a > 1e-15) R = R * Eigen::AngleAxisd(a, phi / a).toRotationMatrix();
   }

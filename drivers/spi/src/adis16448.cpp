@@ -7,7 +7,6 @@
 namespace plv::drivers {
 
 using platform::ImuSample;
-using platform::kNsPerMs;
 using platform::SourceStatus;
 
 namespace adis16448 {

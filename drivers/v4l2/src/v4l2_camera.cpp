@@ -286,8 +286,8 @@ SourceStatus V4l2Camera::read(platform::ImageBuffer dst, platform::ImageMeta* me
     stamp_source_ = src == V4L2_BUF_FLAG_TSTAMP_SRC_SOE   ? v4l2::StampSource::kStartOfExposure
                     : src == V4L2_BUF_FLAG_TSTAMP_SRC_EOF ? v4l2::StampSource::kEndOfFrame
                                                           : v4l2::StampSource::kUnknown;
-    TimeNs stamp = static_cast<TimeNs>(b.timestamp.tv_sec) * platform::kNsPerS +
-                   static_cast<TimeNs>(b.timestamp.tv_usec) * platform::kNsPerUs;
+    TimeNs stamp = static_cast<TimeNs>(b.timestamp.tv_sec) * plv::kNsPerS +
+                   static_cast<TimeNs>(b.timestamp.tv_usec) * plv::kNsPerUs;
     if (stamp > dequeued) {  // a frame cannot end after it was dequeued
       ++v4l2_.future_stamps;
       stamp = dequeued;

@@ -16,9 +16,9 @@
 
 namespace {
 using namespace plv::drivers;
+using plv::kNsPerMs;
 using plv::platform::Clock;
 using plv::platform::ImuSample;
-using plv::platform::kNsPerMs;
 using plv::platform::SourceStatus;
 
 bool have_vcan(const char* name) {

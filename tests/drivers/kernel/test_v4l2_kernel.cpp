@@ -17,10 +17,10 @@
 
 namespace {
 using namespace plv::drivers;
+using plv::kNsPerMs;
 using plv::platform::Clock;
 using plv::platform::ImageBuffer;
 using plv::platform::ImageMeta;
-using plv::platform::kNsPerMs;
 using plv::platform::SourceStatus;
 
 #define REQUIRE_VIDEO() \

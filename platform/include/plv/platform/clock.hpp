@@ -3,18 +3,9 @@
 // robot, docs/conventions.md). Everything in platform/ that reads or sleeps on time uses this clock.
 #include <time.h>
 
-#include <cstdint>
+#include "plv/time.hpp"  // TimeNs, kNsPerUs / kNsPerMs / kNsPerS
 
-namespace plv {
-
-/// Same alias as plv/estimator/types.hpp (a repeated alias declaration of the same type is legal).
-using TimeNs = std::int64_t;
-
-namespace platform {
-
-inline constexpr TimeNs kNsPerUs = 1'000;
-inline constexpr TimeNs kNsPerMs = 1'000'000;
-inline constexpr TimeNs kNsPerS = 1'000'000'000;
+namespace plv::platform {
 
 constexpr TimeNs to_ns(const timespec& ts) noexcept {
   return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + static_cast<TimeNs>(ts.tv_nsec);
@@ -46,5 +37,4 @@ struct Clock {
 
 inline TimeNs now_ns() noexcept { return Clock::now(); }
 
-}  // namespace platform
-}  // namespace plv
+}  // namespace plv::platform

@@ -28,7 +28,7 @@ struct CanImuConfig {
   int receive_buffer_bytes = 0;  ///< SO_RCVBUF (0: the kernel's default)
   platform::ClockSyncConfig sync{};
   /// No validated sample for this long: read() says so in last_error() (and counts a silent period).
-  TimeNs silence_ns = 500 * platform::kNsPerMs;
+  TimeNs silence_ns = 500 * plv::kNsPerMs;
 };
 
 /// Breakdown of everything the source saw (all monotonic counters).

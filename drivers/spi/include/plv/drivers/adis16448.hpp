@@ -64,10 +64,10 @@ class DataReadySignal {
 };
 
 struct Adis16448Config {
-  TimeNs poll_period_ns = 5 * platform::kNsPerMs;  ///< timed polling period (200 Hz)
-  bool crc = true;                                 ///< enable and check the burst CRC-16
+  TimeNs poll_period_ns = 5 * plv::kNsPerMs;  ///< timed polling period (200 Hz)
+  bool crc = true;                            ///< enable and check the burst CRC-16
   bool self_test = true;
-  TimeNs stuck_ns = 50 * platform::kNsPerMs;    ///< output frozen this long: reported
+  TimeNs stuck_ns = 50 * plv::kNsPerMs;         ///< output frozen this long: reported
   std::uint32_t max_consecutive_failures = 20;  ///< failed bursts in a row: kError
   DataReadySignal* data_ready = nullptr;        ///< if set, read on its edges instead
 };
