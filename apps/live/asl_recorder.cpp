@@ -75,9 +75,9 @@ bool AslRecorder::add_imu(const platform::ImuSample& s, std::string* error) {
     *error = "recorder: finished";
     return false;
   }
-  const int n = std::fprintf(imu_, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", static_cast<long long>(s.stamp_ns),
-                             s.gyro_rad_s[0], s.gyro_rad_s[1], s.gyro_rad_s[2], s.accel_m_s2[0], s.accel_m_s2[1],
-                             s.accel_m_s2[2]);
+  const int n =
+      std::fprintf(imu_, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", static_cast<long long>(s.t_ns), s.gyro_rad_s[0],
+                   s.gyro_rad_s[1], s.gyro_rad_s[2], s.accel_m_s2[0], s.accel_m_s2[1], s.accel_m_s2[2]);
   if (n < 0) {
     *error = mav0_ + "/imu0/data.csv: write failed: " + std::strerror(errno);
     return false;
@@ -95,9 +95,9 @@ bool AslRecorder::add_image(const platform::ImageMeta& m, const std::uint8_t* gr
     *error = "recorder: image stride must equal its width";
     return false;
   }
-  const std::string file = std::to_string(m.stamp_ns) + ".png";
+  const std::string file = std::to_string(m.t_ns) + ".png";
   if (!writer_(mav0_ + "/cam0/data/" + file, grey, m.width, m.height, error)) return false;
-  if (std::fprintf(cam_, "%lld,%s\n", static_cast<long long>(m.stamp_ns), file.c_str()) < 0) {
+  if (std::fprintf(cam_, "%lld,%s\n", static_cast<long long>(m.t_ns), file.c_str()) < 0) {
     *error = mav0_ + "/cam0/data.csv: write failed: " + std::strerror(errno);
     return false;
   }

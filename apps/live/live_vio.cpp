@@ -18,6 +18,7 @@
 #include "plv/app/rt_policy.hpp"
 #include "plv/eval/tum_io.hpp"
 #include "plv/frontend/camera_yaml.hpp"
+#include "plv/frontend/estimator_adapter.hpp"
 #include "plv/health/coverage.hpp"
 #include "plv/health/imu_monitor.hpp"
 #include "plv/health/report.hpp"
@@ -96,7 +97,7 @@ class RecordingTee final : public plv::platform::Engine<FramePacket> {
     info.stride = meta.width;
     info.bytes = static_cast<std::uint32_t>(bytes);
     info.sequence = meta.sequence;
-    info.stamp_ns = meta.stamp_ns;
+    info.t_ns = meta.t_ns;
     pool_->publish(info);
   }
 
@@ -134,15 +135,9 @@ class WatchedImu final : public plv::platform::ImuSource {
     watch.note(st);
     if (st == SourceStatus::kOk) {
       // The live stream checks (docs/health.md), on the IMU thread: fixed-size, allocation-free.
-      plv::ImuSample s;
-      s.t_ns = out->stamp_ns;
-      for (int i = 0; i < 3; ++i) {
-        s.gyro_rad_s[i] = out->gyro_rad_s[static_cast<std::size_t>(i)];
-        s.accel_m_s2[i] = out->accel_m_s2[static_cast<std::size_t>(i)];
-      }
-      monitor.feed(s, samples_++);
-      if (samples_ == 1) first.store(out->stamp_ns, std::memory_order_release);
-      newest.store(out->stamp_ns, std::memory_order_release);
+      monitor.feed(plv::frontend::to_estimator(*out), samples_++);
+      if (samples_ == 1) first.store(out->t_ns, std::memory_order_release);
+      newest.store(out->t_ns, std::memory_order_release);
     }
     return st;
   }
@@ -175,9 +170,9 @@ class WatchedCamera final : public plv::platform::CameraSource {
       // Live stamp and coverage checks on the camera thread. A frame is judged for coverage when the
       // next one arrives (one frame period later, far more than the threads' delivery skew), so a frame
       // released together with its IMU samples is not taken for one the IMU never reached.
-      stamps.feed(meta->stamp_ns, frames_++);
+      stamps.feed(meta->t_ns, frames_++);
       if (pending_) judge(pending_t_);
-      pending_t_ = meta->stamp_ns;
+      pending_t_ = meta->t_ns;
       pending_ = true;
     }
     return st;
@@ -307,7 +302,7 @@ struct LiveSystem::Impl {
       plv::platform::FrameInfo f;
       // A few frames per pass while running (the IMU ring is drained between them); all on the last.
       for (int k = 0; (last_pass || k < 4) && tee->pool().try_take(f); ++k) {
-        const plv::platform::ImageMeta m{f.stamp_ns, f.width, f.height, f.stride, f.sequence};
+        const plv::platform::ImageMeta m{f.t_ns, f.width, f.height, f.stride, f.sequence};
         if (!rec.error.empty()) {
           ++rec.frames_dropped;
         } else if (recorder->add_image(m, tee->pool().data(f.index), &err)) {

@@ -108,13 +108,13 @@ int run_record_only(const LiveConfig& cfg, platform::ImuSource& imu, platform::C
   auto drain = [&](bool all) {
     platform::ImuSample s;
     while (imu_ring->try_pop(s)) {
-      imu_lat.record(Clock::now() - s.stamp_ns);
+      imu_lat.record(Clock::now() - s.t_ns);
       if (rec && !failed && !rec->add_imu(s, &err)) failed = true;
     }
     platform::FrameInfo f;
     for (int k = 0; (all || k < 2) && pool->try_take(f); ++k) {
-      cam_lat.record(Clock::now() - f.stamp_ns);
-      const platform::ImageMeta m{f.stamp_ns, f.width, f.height, f.stride, f.sequence};
+      cam_lat.record(Clock::now() - f.t_ns);
+      const platform::ImageMeta m{f.t_ns, f.width, f.height, f.stride, f.sequence};
       if (rec && !failed && !rec->add_image(m, pool->data(f.index), &err)) failed = true;
       pool->release(f.index);
     }

@@ -36,9 +36,9 @@ target_include_directories(plv_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 if(OpenCV_INCLUDE_DIRS)
   target_include_directories(plv_frontend SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 endif()
-# The estimator's headers give the observation types the adapter fills (the dependency goes this way
-# only: the estimator never sees the front end).
+# The estimator's headers give the observation and IMU types the adapter fills, the platform's the sensor
+# boundary's IMU sample it converts (the dependency goes this way only: neither sees the front end).
 target_link_libraries(plv_frontend PRIVATE plv::yaml)
-target_link_libraries(plv_frontend PUBLIC plv::estimator opencv_core opencv_imgproc opencv_video opencv_calib3d
+target_link_libraries(plv_frontend PUBLIC plv::estimator plv::platform opencv_core opencv_imgproc opencv_video opencv_calib3d
                                           opencv_features2d)
 plv_set_warnings(plv_frontend)

@@ -71,10 +71,10 @@ TEST(Adis16448, SamplesAreScaledStampedAndSequenced) {
       EXPECT_DOUBLE_EQ(s.accel_m_s2[a], raw[3 + a] * 0.833e-3 * 9.80665);
     }
     if (i > 0) {
-      EXPECT_EQ(s.stamp_ns - last, 5 * kNsPerMs);  // timed polling at 200 Hz
+      EXPECT_EQ(s.t_ns - last, 5 * kNsPerMs);  // timed polling at 200 Hz
       EXPECT_EQ(s.sequence, last_seq + 1);
     }
-    last = s.stamp_ns;
+    last = s.t_ns;
     last_seq = s.sequence;
   }
   EXPECT_NEAR(s.accel_m_s2[2], 9.80665, 0.01);  // 1200 LSB * 0.833 mg ~ 1 g

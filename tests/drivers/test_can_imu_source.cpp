@@ -76,11 +76,11 @@ TEST_F(CanPair, ClassicSamplesArriveValidatedAndStampedInOrder) {
     EXPECT_EQ(s.sequence, static_cast<std::uint64_t>(i));
     EXPECT_NEAR(s.gyro_rad_s[0], 0.01 * i, 1e-3);
     EXPECT_NEAR(s.accel_m_s2[2], 9.81, 2e-3);
-    EXPECT_GT(s.stamp_ns, last);
+    EXPECT_GT(s.t_ns, last);
     // The stamp is host monotonic time: between a little before the send and now.
-    EXPECT_GT(s.stamp_ns, before - 5 * kNsPerMs);
-    EXPECT_LE(s.stamp_ns, Clock::now());
-    last = s.stamp_ns;
+    EXPECT_GT(s.t_ns, before - 5 * kNsPerMs);
+    EXPECT_LE(s.t_ns, Clock::now());
+    last = s.t_ns;
   }
   EXPECT_EQ(src_->stats().delivered, 300U);
   EXPECT_EQ(src_->stats().dropped, 0U);

@@ -13,6 +13,7 @@
 #include "common/temp_dir.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/drivers/euroc/sensor_yaml.hpp"
+#include "plv/frontend/estimator_adapter.hpp"
 
 namespace plv::drivers::euroc {
 namespace {
@@ -42,12 +43,12 @@ TEST(EurocCsv, ValidFilesParse) {
   EXPECT_DOUBLE_EQ(gt[0].v_I_in_G.x(), 0.5);
   EXPECT_DOUBLE_EQ(gt[0].b_g.z(), 0.3);
   EXPECT_DOUBLE_EQ(gt[0].b_a.y(), 0.02);
-  std::vector<ImuRow> imu;
+  std::vector<plv::platform::ImuSample> imu;
   ASSERT_TRUE(read_imu(write_file(tmp, "plv_imu.csv", kImu), 200.0, &imu, &log, &err)) << err;
   ASSERT_EQ(imu.size(), 2u);
-  EXPECT_DOUBLE_EQ(imu[0].gyro_rad_s.y(), 0.2);
-  EXPECT_DOUBLE_EQ(imu[1].accel_m_s2.z(), 9.8);
-  EXPECT_EQ(imu[1].line, 3);
+  EXPECT_DOUBLE_EQ(imu[0].gyro_rad_s[1], 0.2);
+  EXPECT_DOUBLE_EQ(imu[1].accel_m_s2[2], 9.8);
+  EXPECT_EQ(csv_line(imu[1]), 3);
   const std::string cam0 = tmp.file("plv_cam0");
   write_file(tmp, "plv_cam0/data.csv", "#timestamp [ns],filename\r\n1000,1000.png\r\n2000,2000.png\r\n");
   std::vector<ImageEntry> images;
@@ -87,7 +88,7 @@ TEST(EurocCsv, BadRowsAreCountedDropsNamingFileAndLine) {
   EXPECT_EQ(log.messages[1], bad_gt + ":4: field 4 is not a finite number");
 
   log = ReadLog{};
-  std::vector<ImuRow> imu;
+  std::vector<plv::platform::ImuSample> imu;
   const std::string imu_path = write_file(tmp, "plv_bad_imu.csv",
                                           "1000,0,0,0,0,0,9.8\n1005,0.1,0.2\n1010,0,0,inf,0,0,9.8\n1008,0,0,0,0,0,9.8\n"
                                           "1015,0,0,0,0,0,9.8\n1015,0,0,0,0,0,9.8\n");
@@ -113,7 +114,7 @@ TEST(EurocCsv, BadRowsAreCountedDropsNamingFileAndLine) {
 TEST(EurocCsv, MissingOrEmptyFilesFail) {
   const plv::test::TempDir tmp;
   std::string err;
-  std::vector<ImuRow> imu;
+  std::vector<plv::platform::ImuSample> imu;
   ReadLog log;
   EXPECT_FALSE(read_imu("/nonexistent/imu.csv", 200.0, &imu, &log, &err));
   EXPECT_EQ(err, "/nonexistent/imu.csv: cannot open");
@@ -141,7 +142,7 @@ TEST(EurocCsv, GapsAreCounted) {
   EXPECT_EQ(log.messages.at(0), cam0 + "/data.csv:6: gap of 150 ms before this frame (about 2 missing frames)");
 
   log = ReadLog{};
-  std::vector<ImuRow> imu;
+  std::vector<plv::platform::ImuSample> imu;
   const std::string p = write_file(tmp, "plv_imu_gap.csv",
                                    "0,0,0,0,0,0,9.8\n5000000,0,0,0,0,0,9.8\n"
                                    "10000000,0,0,0,0,0,9.8\n40000000,0,0,0,0,0,9.8\n");
@@ -344,12 +345,13 @@ TEST(EurocFuzz, CsvReadersNeverCrashNorPassNonFinite) {
   EXPECT_GT(drops, 100u);
   fuzz(kImu, 8, [&](const std::string& s) {
     write_file(tmp, "plv_fuzz.csv", s);
-    std::vector<ImuRow> imu;
+    std::vector<plv::platform::ImuSample> imu;
     ReadLog log;
     std::string err;
     const bool ok = read_imu(path, 200.0, &imu, &log, &err);
     for (std::size_t i = 0; i < imu.size(); ++i) {
-      EXPECT_TRUE(imu[i].gyro_rad_s.allFinite() && imu[i].accel_m_s2.allFinite());
+      const plv::ImuSample e = plv::frontend::to_estimator(imu[i]);
+      EXPECT_TRUE(e.gyro_rad_s.allFinite() && e.accel_m_s2.allFinite());
       if (i > 0) {
         EXPECT_GT(imu[i].t_ns, imu[i - 1].t_ns);
       }

@@ -77,12 +77,12 @@ TEST(EurocReplaySource, FramesAndDropsInOrder) {
   std::vector<std::uint8_t> buf(cam.max_image_bytes());
   plv::platform::ImageMeta meta;
   ASSERT_EQ(cam.read({buf.data(), buf.size()}, &meta, 0), SourceStatus::kOk) << cam.last_error();
-  EXPECT_EQ(meta.stamp_ns, 0);
+  EXPECT_EQ(meta.t_ns, 0);
   EXPECT_EQ(meta.width, 32u);
   EXPECT_EQ(meta.stride, 32u);
   EXPECT_EQ(buf[5 * 32 + 3], pattern(32, 24, 0).at<std::uint8_t>(5, 3));
   ASSERT_EQ(cam.read({buf.data(), buf.size()}, &meta, 0), SourceStatus::kOk) << cam.last_error();
-  EXPECT_EQ(meta.stamp_ns, 200'000'000);  // frames 1, 2, 3 dropped
+  EXPECT_EQ(meta.t_ns, 200'000'000);  // frames 1, 2, 3 dropped
   EXPECT_EQ(cam.last_index(), 4u);
   EXPECT_EQ(buf[7 * 32 + 9], pattern(32, 24, 4).at<std::uint8_t>(7, 9));
   EXPECT_EQ(cam.stats().delivered, 2u);
@@ -136,7 +136,7 @@ TEST(EurocReplaySource, ImuSamplesAndRealtimePacing) {
   plv::platform::ImuSample s;
   for (int i = 0; i <= 40; ++i) {
     ASSERT_EQ(imu.read(&s, 0), SourceStatus::kOk);
-    EXPECT_EQ(s.stamp_ns, i * 5'000'000LL);
+    EXPECT_EQ(s.t_ns, i * 5'000'000LL);
     EXPECT_DOUBLE_EQ(s.gyro_rad_s[2], i);
     EXPECT_DOUBLE_EQ(s.accel_m_s2[2], 9.8);
     EXPECT_EQ(s.sequence, static_cast<std::uint64_t>(i + 2));  // CSV line
@@ -152,7 +152,7 @@ TEST(EurocReplaySource, ImuSamplesAndRealtimePacing) {
   ASSERT_EQ(live.read(&s, 0), SourceStatus::kOk);
   ASSERT_EQ(live.read(&s, 0), SourceStatus::kTimeout);
   ASSERT_EQ(live.read(&s, 1'000'000'000), SourceStatus::kOk);
-  EXPECT_EQ(s.stamp_ns, 5'000'000);
+  EXPECT_EQ(s.t_ns, 5'000'000);
 }
 
 // Paced, the camera decodes the next frame into the caller's buffer before its release time: a read
@@ -180,7 +180,7 @@ TEST(EurocReplaySource, PacedCameraDecodesAheadIntoTheBuffer) {
     EXPECT_EQ(cam.stats().delivered, 1u);
     std::vector<std::uint8_t>& dst = same_buffer ? a : b;
     ASSERT_EQ(cam.read({dst.data(), dst.size()}, &meta, 1'000'000'000), SourceStatus::kOk);
-    EXPECT_EQ(meta.stamp_ns, 200'000'000);
+    EXPECT_EQ(meta.t_ns, 200'000'000);
     EXPECT_EQ(meta.width, 32u);
     EXPECT_EQ(cam.last_index(), 4u);
     EXPECT_EQ(dst, a);
@@ -208,7 +208,7 @@ TEST(EurocReplaySource, PacedCameraCanDecodeAtRelease) {
   EXPECT_EQ(a, frame0) << "nothing decoded before the release time";
   EXPECT_EQ(cam.stats().dropped, 0u);
   ASSERT_EQ(cam.read({a.data(), a.size()}, &meta, 1'000'000'000), SourceStatus::kOk);
-  EXPECT_EQ(meta.stamp_ns, 200'000'000);
+  EXPECT_EQ(meta.t_ns, 200'000'000);
   EXPECT_EQ(a[7 * 32 + 9], pattern(32, 24, 4).at<std::uint8_t>(7, 9));
   EXPECT_EQ(cam.stats().dropped, 3u);
 }

@@ -210,7 +210,7 @@ TEST(AslRecorder, WritesTheAslLayoutExactly) {
   auto rec = AslRecorder::create(root, fake_png, "", "", &err);
   ASSERT_NE(rec, nullptr) << err;
   plv::platform::ImuSample s;
-  s.stamp_ns = 1403636579758555392;
+  s.t_ns = 1403636579758555392;
   s.gyro_rad_s = {0.1, -1.0 / 3.0, 2e-9};
   s.accel_m_s2 = {9.80665, 0.0, -1e300};
   ASSERT_TRUE(rec->add_imu(s, &err)) << err;
@@ -229,7 +229,7 @@ TEST(AslRecorder, WritesTheAslLayoutExactly) {
   long long t = 0;
   double v[6];
   ASSERT_EQ(std::sscanf(row.c_str(), "%lld,%lf,%lf,%lf,%lf,%lf,%lf", &t, &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]), 7);
-  EXPECT_EQ(t, s.stamp_ns);
+  EXPECT_EQ(t, s.t_ns);
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(v[i], s.gyro_rad_s[i]);
     EXPECT_EQ(v[3 + i], s.accel_m_s2[i]);
@@ -310,7 +310,7 @@ class FakeImu final : public plv::platform::ImuSource {
       return plv::platform::SourceStatus::kTimeout;
     }
     sleep_to(next_);
-    out->stamp_ns = next_;
+    out->t_ns = next_;
     out->gyro_rad_s = {0.001 * static_cast<double>(n_), 0.02, -0.03};
     out->accel_m_s2 = {0.1, 0.2, 9.81};
     out->sequence = n_++;

@@ -369,7 +369,7 @@ class OtherClockImu final : public plv::platform::ImuSource {
   explicit OtherClockImu(plv::platform::ImuSource& inner) : inner_(inner) {}
   plv::platform::SourceStatus read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) override {
     const plv::platform::SourceStatus st = inner_.read(out, timeout_ns);
-    if (st == plv::platform::SourceStatus::kOk) out->stamp_ns += 1'000'000 * plv::kNsPerS;
+    if (st == plv::platform::SourceStatus::kOk) out->t_ns += 1'000'000 * plv::kNsPerS;
     return st;
   }
   plv::platform::SourceStats stats() const override { return inner_.stats(); }

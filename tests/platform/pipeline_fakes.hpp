@@ -59,7 +59,7 @@ inline bool wait_release(const Pace* pace, TimeNs stamp, TimeNs timeout_ns) {
 /// The i-th sample of the fake IMU stream whose first sample is at `first` (off the frame grid).
 inline ImuSample fake_sample(int i, TimeNs first) {
   ImuSample s;
-  s.stamp_ns = first + i * kImuPeriod + (i % 3);
+  s.t_ns = first + i * kImuPeriod + (i % 3);
   s.gyro_rad_s = {0.01 * i, -0.002 * i, 0.3};
   s.accel_m_s2 = {0.0, 0.1 * (i % 7), 9.81};
   s.sequence = static_cast<std::uint64_t>(i);
@@ -73,7 +73,7 @@ class FakeImu final : public ImuSource {
   SourceStatus read(ImuSample* out, TimeNs timeout_ns) override {
     if (i_ >= n_) return SourceStatus::kEnd;
     const ImuSample s = fake_sample(i_, first_);
-    if (!wait_release(pace_, s.stamp_ns, timeout_ns)) return SourceStatus::kTimeout;
+    if (!wait_release(pace_, s.t_ns, timeout_ns)) return SourceStatus::kTimeout;
     jitter(&rng_, jitter_us_);
     *out = s;
     ++i_;
@@ -103,7 +103,7 @@ class FakeCamera final : public CameraSource {
     if (!wait_release(pace_, stamp, timeout_ns)) return SourceStatus::kTimeout;
     jitter(&rng_, jitter_us_);
     for (std::uint32_t i = 0; i < kW * kH; ++i) dst.data[i] = static_cast<std::uint8_t>((i * 31u + k_ * 7u) & 0xFF);
-    meta->stamp_ns = stamp;
+    meta->t_ns = stamp;
     meta->width = kW;
     meta->height = kH;
     meta->stride = kW;
@@ -128,7 +128,7 @@ struct Packet {
 
 /// Hash of an IMU sample stream as FakeEngine keeps it per half (stamp, sequence and a value).
 inline std::uint64_t imu_hash(std::uint64_t h, const ImuSample& s) {
-  return mix(mix(mix(h, static_cast<std::uint64_t>(s.stamp_ns)), s.sequence), bits(s.gyro_rad_s[0]));
+  return mix(mix(mix(h, static_cast<std::uint64_t>(s.t_ns)), s.sequence), bits(s.gyro_rad_s[0]));
 }
 
 // Hashes every call with its data; any change of order or content changes the final hashes.
@@ -136,15 +136,15 @@ class FakeEngine final : public Engine<Packet> {
  public:
   explicit FakeEngine(int fe_sleep_us = 0) : fe_sleep_us_(fe_sleep_us) {}
   void frontend_imu(const ImuSample& s) override {
-    fe_ = mix(mix(fe_, static_cast<std::uint64_t>(s.stamp_ns)), bits(s.gyro_rad_s[0]));
+    fe_ = mix(mix(fe_, static_cast<std::uint64_t>(s.t_ns)), bits(s.gyro_rad_s[0]));
     fe_imu_hash_ = imu_hash(fe_imu_hash_, s);
     ++fe_imu_n_;
   }
   void frontend_frame(const ImageMeta& meta, const std::uint8_t* px, Packet* out) override {
-    std::uint64_t h = mix(fe_, static_cast<std::uint64_t>(meta.stamp_ns));
+    std::uint64_t h = mix(fe_, static_cast<std::uint64_t>(meta.t_ns));
     for (std::uint32_t i = 0; i < meta.width * meta.height; i += 17) h = mix(h, px[i]);
     fe_ = h;
-    out->t_ns = meta.stamp_ns;
+    out->t_ns = meta.t_ns;
     out->fe_hash = h;
     if (fe_sleep_us_ > 0) {
       const timespec ts{0, fe_sleep_us_ * 1000L};
@@ -152,8 +152,8 @@ class FakeEngine final : public Engine<Packet> {
     }
   }
   void estimator_imu(const ImuSample& s) override {
-    est_ = mix(mix(est_, static_cast<std::uint64_t>(s.stamp_ns)), bits(s.accel_m_s2[1]));
-    last_imu_ = s.stamp_ns;
+    est_ = mix(mix(est_, static_cast<std::uint64_t>(s.t_ns)), bits(s.accel_m_s2[1]));
+    last_imu_ = s.t_ns;
     est_imu_hash_ = imu_hash(est_imu_hash_, s);
     ++est_imu_n_;
   }
@@ -164,7 +164,7 @@ class FakeEngine final : public Engine<Packet> {
   }
   bool predict(const ImuSample* newer, std::size_t n, PoseStamped* out) override {
     if (frames_.empty()) return false;
-    out->t_ns = n > 0 ? newer[n - 1].stamp_ns : last_imu_;
+    out->t_ns = n > 0 ? newer[n - 1].t_ns : last_imu_;
     out->p_I_in_G = {static_cast<double>(est_ % 1000), static_cast<double>(n), 0.0};
     return true;
   }

@@ -56,13 +56,13 @@ TEST(ImagePool, FrameIsReadFromTheMemoryItWasWrittenTo) {
   info.stride = kW;
   info.bytes = kBytes;
   info.sequence = 11;
-  info.stamp_ns = 123456789;
+  info.t_ns = 123456789;
   ASSERT_TRUE(pool.publish(info));
   FrameInfo got;
   ASSERT_TRUE(pool.try_take(got));
   EXPECT_EQ(got.index, idx);
   EXPECT_EQ(got.sequence, 11u);
-  EXPECT_EQ(got.stamp_ns, 123456789);
+  EXPECT_EQ(got.t_ns, 123456789);
   const ImagePool<3>& cpool = pool;
   EXPECT_EQ(cpool.data(got.index), written) << "the consumer must see the producer's buffer, not a copy";
   for (std::size_t i = 0; i < kBytes; ++i) ASSERT_EQ(cpool.data(got.index)[i], static_cast<std::uint8_t>(i * 7));

@@ -39,11 +39,11 @@ TEST(ImuQueue, DeliversThroughTheFirstSampleAtOrAfterTheFrame) {
   auto q = std::make_unique<ImuQueue<16>>();
   for (TimeNs t : {0, 5, 10, 15, 20}) {
     ImuSample s;
-    s.stamp_ns = t;
+    s.t_ns = t;
     ASSERT_TRUE(q->push(s));
   }
   std::vector<TimeNs> got;
-  auto take = [&](const ImuSample& s) { got.push_back(s.stamp_ns); };
+  auto take = [&](const ImuSample& s) { got.push_back(s.t_ns); };
   // A sample exactly at the frame: it is the last one delivered, nothing after it is needed.
   EXPECT_TRUE(q->covers(10));
   q->deliver_through(10, take);

@@ -45,10 +45,10 @@ std::vector<Event> reference_events(const std::vector<TimeNs>& samples, const st
   for (const TimeNs t : frames) {
     while (!q->covers(t) && i < samples.size()) {
       ImuSample s;
-      s.stamp_ns = samples[i++];
+      s.t_ns = samples[i++];
       EXPECT_TRUE(q->push(s));
     }
-    q->deliver_through(t, [&](const ImuSample& s) { ev.push_back({false, s.stamp_ns}); });
+    q->deliver_through(t, [&](const ImuSample& s) { ev.push_back({false, s.t_ns}); });
     ev.push_back({true, t});
   }
   return ev;
@@ -66,20 +66,20 @@ EarlyRun early_events(const std::vector<TimeNs>& samples, const std::vector<Time
                       const std::vector<TimeNs>& ahead) {
   ImuQueue<8> q;
   EarlyRun r;
-  auto rec = [&](const ImuSample& s) { r.ev.push_back({false, s.stamp_ns}); };
+  auto rec = [&](const ImuSample& s) { r.ev.push_back({false, s.t_ns}); };
   std::size_t i = 0;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const TimeNs t = frames[k];
     while (i < samples.size() && samples[i] <= t + ahead[k]) {
       if (q.full()) q.deliver_oldest(rec);
       ImuSample s;
-      s.stamp_ns = samples[i++];
+      s.t_ns = samples[i++];
       EXPECT_TRUE(q.push(s));
     }
     while (!q.covers(t) && i < samples.size()) {
       if (q.full()) q.deliver_before(t, rec);
       ImuSample s;
-      s.stamp_ns = samples[i++];
+      s.t_ns = samples[i++];
       EXPECT_TRUE(q.push(s)) << "a full queue that does not cover the frame must have made room";
     }
     q.deliver_through(t, rec);
@@ -134,11 +134,11 @@ TEST(ImuQueueEarly, UnknownFrameDeliveryIsExactUnlessCountedAsMisordered) {
 TEST(ImuQueueEarly, ACoverDeliveredEarlyEndsTheFramesIMU) {
   auto sample = [](TimeNs t) {
     ImuSample s;
-    s.stamp_ns = t;
+    s.t_ns = t;
     return s;
   };
   std::vector<TimeNs> got;
-  auto take = [&](const ImuSample& s) { got.push_back(s.stamp_ns); };
+  auto take = [&](const ImuSample& s) { got.push_back(s.t_ns); };
   ImuQueue<2> q;
   ASSERT_TRUE(q.push(sample(10)));
   ASSERT_TRUE(q.push(sample(20)));
@@ -188,7 +188,7 @@ Stream expected_stream(const LateCamera& c) {
     const ImuSample s = fake_sample(i, c.imu_first());
     e.hash = imu_hash(e.hash, s);
     ++e.n;
-    if (s.stamp_ns >= t_last) break;
+    if (s.t_ns >= t_last) break;
   }
   return e;
 }

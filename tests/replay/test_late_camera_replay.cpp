@@ -38,11 +38,11 @@ std::string euroc_dir() {
 }
 
 void prepend_imu(plv::drivers::euroc::EurocSequence* seq, int n) {
-  const plv::drivers::euroc::ImuRow first = seq->imu.front();
-  std::vector<plv::drivers::euroc::ImuRow> rows;
+  const plv::platform::ImuSample first = seq->imu.front();
+  std::vector<plv::platform::ImuSample> rows;
   rows.reserve(seq->imu.size() + static_cast<std::size_t>(n));
   for (int i = n; i > 0; --i) {
-    plv::drivers::euroc::ImuRow r = first;
+    plv::platform::ImuSample r = first;
     r.t_ns = first.t_ns - i * kImuPeriodNs;
     rows.push_back(r);
   }

@@ -145,14 +145,16 @@ TEST_F(Recovery, ForcedLostResetsAndReinitializes) {
 }
 
 TEST_F(Recovery, CorruptedAccelerometerIsLostByTheSpeedBoundAndRecovers) {
-  const auto seq = corrupted([](plv::drivers::euroc::ImuRow& s) { s.accel_m_s2.x() += 20.0; });
+  const auto seq = corrupted([](plv::platform::ImuSample& s) { s.accel_m_s2[0] += 20.0; });
   const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt_);  // no caller's verdict
   expect_lost_by_health(r, HealthReason::kSpeedImplausible);
   expect_recovered(r);
 }
 
 TEST_F(Recovery, AccelerometerBiasJumpIsLostByContradictingTracksAndRecovers) {
-  const auto seq = corrupted([](plv::drivers::euroc::ImuRow& s) { s.accel_m_s2 += Eigen::Vector3d(5.0, 5.0, 5.0); });
+  const auto seq = corrupted([](plv::platform::ImuSample& s) {
+    for (double& a : s.accel_m_s2) a += 5.0;
+  });
   const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt_);  // no caller's verdict
   expect_lost_by_health(r, HealthReason::kVisionContradicts);
   expect_recovered(r);

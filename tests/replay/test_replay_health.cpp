@@ -61,7 +61,8 @@ void freeze(plv::drivers::euroc::EurocSequence* seq, std::size_t first, std::siz
 /// Accelerometer + dv on every axis over [t0, t0 + dur).
 void corrupt_accel(plv::drivers::euroc::EurocSequence* seq, std::int64_t t0, std::int64_t dur, double dv) {
   for (auto& r : seq->imu) {
-    if (r.t_ns >= t0 && r.t_ns < t0 + dur) r.accel_m_s2 += Eigen::Vector3d::Constant(dv);
+    if (r.t_ns < t0 || r.t_ns >= t0 + dur) continue;
+    for (double& a : r.accel_m_s2) a += dv;
   }
 }
 
@@ -277,14 +278,14 @@ TEST(ReplayHealth, TinyImageIsRefusedBeforeTheFrontEnd) {
   plv::platform::ImageMeta meta;
   meta.width = meta.height = meta.stride = 16;
   for (int k = 0; k < 3; ++k) {
-    meta.stamp_ns = seq.images[static_cast<std::size_t>(k)].t_ns;
+    meta.t_ns = seq.images[static_cast<std::size_t>(k)].t_ns;
     EXPECT_NO_THROW(engine->frontend_frame(meta, px.data(), pkt.get()));
     EXPECT_FALSE(pkt->image.usable);
     EXPECT_EQ(pkt->num_points, 0);
     EXPECT_NO_THROW(engine->estimator_frame(*pkt));
   }
   // A null buffer too.
-  meta.stamp_ns = seq.images[3].t_ns;
+  meta.t_ns = seq.images[3].t_ns;
   EXPECT_NO_THROW(engine->frontend_frame(meta, nullptr, pkt.get()));
   EXPECT_FALSE(pkt->image.usable);
   EXPECT_NO_THROW(engine->estimator_frame(*pkt));

@@ -159,7 +159,7 @@ void print_table(std::FILE* out, const LatencyRun& r) {
   for (std::size_t i = 0; i < n; ++i) {
     const FrameTiming& t = w[i];
     std::fprintf(out, "                     %-19lld %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f  %s\n",
-                 static_cast<long long>(t.stamp_ns), ms(t.e2e_ns), ms(t.camera_ns), ms(t.queue_ns), ms(t.frontend_ns),
+                 static_cast<long long>(t.t_ns), ms(t.e2e_ns), ms(t.camera_ns), ms(t.queue_ns), ms(t.frontend_ns),
                  ms(t.wait_ns), ms(t.backend_ns), dominant_stage(t));
   }
   // Which stage the slowest 1 % are mostly in.
@@ -184,10 +184,10 @@ bool write_latency_csv(const std::string& path, const LatencyRun& r, std::string
   std::fprintf(f, "stamp_ns,camera_ms,queue_ms,frontend_ms,wait_ms,backend_ms,e2e_ms,dominant\n");
   for (const FrameTiming& t : r.frames) {
     if (r.paced) {
-      std::fprintf(f, "%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s\n", static_cast<long long>(t.stamp_ns), ms(t.camera_ns),
+      std::fprintf(f, "%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s\n", static_cast<long long>(t.t_ns), ms(t.camera_ns),
                    ms(t.queue_ns), ms(t.frontend_ns), ms(t.wait_ns), ms(t.backend_ns), ms(t.e2e_ns), dominant_stage(t));
     } else {  // fast: no stamp-based stages
-      std::fprintf(f, "%lld,,%.6f,%.6f,%.6f,%.6f,,\n", static_cast<long long>(t.stamp_ns), ms(t.queue_ns),
+      std::fprintf(f, "%lld,,%.6f,%.6f,%.6f,%.6f,,\n", static_cast<long long>(t.t_ns), ms(t.queue_ns),
                    ms(t.frontend_ns), ms(t.wait_ns), ms(t.backend_ns));
     }
   }

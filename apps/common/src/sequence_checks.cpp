@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "plv/app/calibration_loader.hpp"
+#include "plv/frontend/estimator_adapter.hpp"
 #include "plv/health/stream_checks.hpp"
 
 namespace plv::replay {
@@ -77,11 +78,7 @@ bool check_sequence(const plv::drivers::euroc::EurocSequence& seq, plv::health::
   record_read_log(seq.log, reg);
 
   std::vector<plv::ImuSample> imu(seq.imu.size());
-  for (std::size_t i = 0; i < seq.imu.size(); ++i) {
-    imu[i].t_ns = seq.imu[i].t_ns;
-    imu[i].gyro_rad_s = seq.imu[i].gyro_rad_s;
-    imu[i].accel_m_s2 = seq.imu[i].accel_m_s2;
-  }
+  for (std::size_t i = 0; i < seq.imu.size(); ++i) imu[i] = plv::frontend::to_estimator(seq.imu[i]);
   std::vector<plv::TimeNs> frames(seq.images.size());
   for (std::size_t i = 0; i < seq.images.size(); ++i) frames[i] = seq.images[i].t_ns;
   plv::health::StreamInput in;

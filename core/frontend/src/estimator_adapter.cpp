@@ -5,6 +5,14 @@
 
 namespace plv::frontend {
 
+plv::ImuSample to_estimator(const plv::platform::ImuSample& s) {
+  plv::ImuSample o;
+  o.t_ns = s.t_ns;
+  o.gyro_rad_s = Vec3(s.gyro_rad_s[0], s.gyro_rad_s[1], s.gyro_rad_s[2]);
+  o.accel_m_s2 = Vec3(s.accel_m_s2[0], s.accel_m_s2[1], s.accel_m_s2[2]);
+  return o;
+}
+
 int to_point_observations(const FramePacket& pkt, PointObservation* out, int capacity) {
   const int n = std::min(pkt.num_points, capacity);
   for (int i = 0; i < n; ++i) {

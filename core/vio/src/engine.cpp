@@ -23,19 +23,12 @@ namespace plv::vio {
 namespace {
 
 using plv::frontend::FramePacket;
+using plv::frontend::to_estimator;
 using SteadyClock = std::chrono::steady_clock;
 using FilterT = plv::Filter<kRobotWindow>;
 
 double ms_since(SteadyClock::time_point t0) {
   return std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
-}
-
-plv::ImuSample to_estimator(const plv::platform::ImuSample& s) {
-  plv::ImuSample o;
-  o.t_ns = s.stamp_ns;
-  o.gyro_rad_s = Vec3(s.gyro_rad_s[0], s.gyro_rad_s[1], s.gyro_rad_s[2]);
-  o.accel_m_s2 = Vec3(s.accel_m_s2[0], s.accel_m_s2[1], s.accel_m_s2[2]);
-  return o;
 }
 
 /// A fixed-capacity FIFO of estimator IMU samples; when full the oldest is forgotten (counted).
@@ -122,27 +115,27 @@ class Engine final : public VioEngine {
   void frontend_imu(const plv::platform::ImuSample& s) override { fe_imu_->push(to_estimator(s)); }
 
   void frontend_frame(const plv::platform::ImageMeta& meta, const std::uint8_t* pixels, FramePacket* out) override {
-    fe_health_->note_imu_forgotten(fe_imu_->forgotten(), meta.stamp_ns);
+    fe_health_->note_imu_forgotten(fe_imu_->forgotten(), meta.t_ns);
     plv::frontend::ImageFlags flags;
-    if (!fe_health_->check_frame(meta.stamp_ns, pixels, meta.width, meta.height, meta.stride, &flags)) {
+    if (!fe_health_->check_frame(meta.t_ns, pixels, meta.width, meta.height, meta.stride, &flags)) {
       // Refused before OpenCV: an empty packet; the gyro prior keeps spanning from the last processed frame.
-      out->clear(meta.stamp_ns);
+      out->clear(meta.t_ns);
       out->image = flags;
       return;
     }
     Eigen::Matrix3d R_cur_prev;
-    const bool have_prior = gyro_prior(meta.stamp_ns, &R_cur_prev);
+    const bool have_prior = gyro_prior(meta.t_ns, &R_cur_prev);
     // The front end only reads the image (cv::Mat wants a non-const pointer).
     const cv::Mat gray(static_cast<int>(meta.height), static_cast<int>(meta.width), CV_8UC1,
                        const_cast<std::uint8_t*>(pixels),
                        meta.stride);  // NOLINT(cppcoreguidelines-pro-type-const-cast)
-    fe_->process(meta.stamp_ns, gray, have_prior ? &R_cur_prev : nullptr, out);
+    fe_->process(meta.t_ns, gray, have_prior ? &R_cur_prev : nullptr, out);
     out->image = flags;
     const plv::frontend::StageTimes& ft = fe_->times();
     if (fe_times_.size() < fe_times_.capacity()) {
-      fe_times_.push_back(FrontendTime{meta.stamp_ns, ft.points_ms, ft.lines_ms, ft.vps_ms, ft.total_ms});
+      fe_times_.push_back(FrontendTime{meta.t_ns, ft.points_ms, ft.lines_ms, ft.vps_ms, ft.total_ms});
     }
-    fe_prev_t_ = meta.stamp_ns;
+    fe_prev_t_ = meta.t_ns;
   }
 
   // ---- estimator half ----

@@ -356,7 +356,7 @@ CanImuSource::Got CanImuSource::deliver(const canimu::WireSample& s, TimeNs rx_m
   TimeNs stamp = sync_.to_host(device_ns);
   if (stats_.delivered > 0 && stamp <= last_stamp_) stamp = last_stamp_ + 1;  // strictly increasing
   last_stamp_ = stamp;
-  out->stamp_ns = stamp;
+  out->t_ns = stamp;
   out->gyro_rad_s = s.gyro_rad_s;
   out->accel_m_s2 = s.accel_m_s2;
   out->sequence = static_cast<std::uint64_t>(seq);

@@ -139,20 +139,20 @@ bool read_groundtruth(const std::string& csv_path, std::vector<GroundTruthState>
   return opened && nonempty(!out->empty(), csv_path, "ground-truth", error);
 }
 
-bool read_imu(const std::string& csv_path, double rate_hz, std::vector<ImuRow>* out, ReadLog* log, std::string* error) {
+bool read_imu(const std::string& csv_path, double rate_hz, std::vector<plv::platform::ImuSample>* out, ReadLog* log,
+              std::string* error) {
   out->clear();
   const bool opened =
       for_each_row(csv_path, log, error, [&](const std::vector<std::string>& fields, int lineno) -> std::string {
-        ImuRow r;
+        plv::platform::ImuSample r;
         if (fields.size() != 7 || !parse_i64(fields[0], &r.t_ns)) return "expected timestamp, w xyz, a xyz";
-        for (int i = 0; i < 3; ++i) {
-          if (!parse_f64(fields[static_cast<std::size_t>(i) + 1], &r.gyro_rad_s[i]) ||
-              !parse_f64(fields[static_cast<std::size_t>(i) + 4], &r.accel_m_s2[i])) {
+        for (std::size_t i = 0; i < 3; ++i) {
+          if (!parse_f64(fields[i + 1], &r.gyro_rad_s[i]) || !parse_f64(fields[i + 4], &r.accel_m_s2[i])) {
             return "non-numeric or non-finite field";
           }
         }
         if (!out->empty() && r.t_ns <= out->back().t_ns) return "timestamp not increasing (out-of-order row)";
-        r.line = lineno;
+        r.sequence = static_cast<std::uint64_t>(lineno);
         out->push_back(r);
         return {};
       });
@@ -166,7 +166,7 @@ bool read_imu(const std::string& csv_path, double rate_hz, std::vector<ImuRow>* 
   for (std::size_t i = 1; log && period > 0 && i < out->size(); ++i) {
     const std::int64_t d = (*out)[i].t_ns - (*out)[i - 1].t_ns;
     if (2 * d > 5 * period) {
-      log->gap(csv_path, (*out)[i].line, "IMU gap of " + std::to_string(d / 1'000'000) + " ms before this sample",
+      log->gap(csv_path, csv_line((*out)[i]), "IMU gap of " + std::to_string(d / 1'000'000) + " ms before this sample",
                "IMU gap");
     }
   }
@@ -208,16 +208,17 @@ bool interpolate_state(const std::vector<GroundTruthState>& gt, std::int64_t t_n
   return true;
 }
 
-bool integrate_gyro(const std::vector<ImuRow>& imu, std::int64_t t_a, std::int64_t t_b, const Eigen::Vector3d& b_g,
-                    Eigen::Matrix3d* R_Ia_Ib) {
+bool integrate_gyro(const std::vector<plv::platform::ImuSample>& imu, std::int64_t t_a, std::int64_t t_b,
+                    const Eigen::Vector3d& b_g, Eigen::Matrix3d* R_Ia_Ib) {
   if (imu.size() < 2 || t_b < t_a || t_a < imu.front().t_ns || t_b > imu.back().t_ns) return false;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  auto it = std::upper_bound(imu.begin(), imu.end(), t_a, [](std::int64_t t, const ImuRow& r) { return t < r.t_ns; });
+  auto it = std::upper_bound(imu.begin(), imu.end(), t_a,
+                             [](std::int64_t t, const plv::platform::ImuSample& r) { return t < r.t_ns; });
   std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - imu.begin() - 1, 0));
   for (; i + 1 < imu.size() && imu[i].t_ns < t_b; ++i) {
     const std::int64_t lo = std::max(t_a, imu[i].t_ns), hi = std::min(t_b, imu[i + 1].t_ns);
     if (hi <= lo) continue;
-    const Eigen::Vector3d phi = (imu[i].gyro_rad_s - b_g) * plv::ns_to_s(hi - lo);
+    const Eigen::Vector3d phi = (Eigen::Vector3d::Map(imu[i].gyro_rad_s.data()) - b_g) * plv::ns_to_s(hi - lo);
     const double a = phi.norm();
     if (a > 1e-15) R = R * Eigen::AngleAxisd(a, phi / a).toRotationMatrix();
   }

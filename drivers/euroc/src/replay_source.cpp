@@ -15,16 +15,16 @@ namespace plv::drivers::euroc {
 
 using plv::platform::SourceStatus;
 
-bool ReplayPacer::wait_until_due(std::int64_t stamp_ns, std::int64_t timeout_ns) {
+bool ReplayPacer::wait_until_due(std::int64_t t_ns, std::int64_t timeout_ns) {
   if (!realtime_) return true;
   const std::int64_t now = plv::platform::now_ns();
   if (!anchored_) {
     anchored_ = true;
-    stamp0_ns_ = stamp_ns;
+    stamp0_ns_ = t_ns;
     wall0_ns_ = now;
     return true;
   }
-  const std::int64_t due = wall0_ns_ + (stamp_ns - stamp0_ns_);
+  const std::int64_t due = wall0_ns_ + (t_ns - stamp0_ns_);
   if (due <= now) return true;
   if (due - now > timeout_ns) {
     if (timeout_ns > 0) {
@@ -46,14 +46,9 @@ EurocImuSource::EurocImuSource(const EurocSequence& seq, ReplayPacer* pacer, std
 
 SourceStatus EurocImuSource::read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) {
   if (next_ >= seq_.imu.size()) return SourceStatus::kEnd;
-  const ImuRow& r = seq_.imu[next_];
+  const plv::platform::ImuSample& r = seq_.imu[next_];
   if (!pacer_->wait_until_due(r.t_ns, timeout_ns)) return SourceStatus::kTimeout;
-  out->stamp_ns = r.t_ns;
-  for (int i = 0; i < 3; ++i) {
-    out->gyro_rad_s[static_cast<std::size_t>(i)] = r.gyro_rad_s[i];
-    out->accel_m_s2[static_cast<std::size_t>(i)] = r.accel_m_s2[i];
-  }
-  out->sequence = static_cast<std::uint64_t>(r.line);
+  *out = r;  // the reader's sample as it is: sequence = its row of imu0/data.csv
   ++next_;
   ++stats_.delivered;
   return SourceStatus::kOk;
@@ -102,7 +97,7 @@ EurocCameraSource::Decode EurocCameraSource::decode(std::size_t k, plv::platform
     std::memcpy(dst.data + static_cast<std::size_t>(r) * static_cast<std::size_t>(img.cols), img.ptr<std::uint8_t>(r),
                 static_cast<std::size_t>(img.cols));
   }
-  meta->stamp_ns = e.t_ns;
+  meta->t_ns = e.t_ns;
   meta->width = static_cast<std::uint32_t>(img.cols);
   meta->height = static_cast<std::uint32_t>(img.rows);
   meta->stride = static_cast<std::uint32_t>(img.cols);
@@ -110,10 +105,10 @@ EurocCameraSource::Decode EurocCameraSource::decode(std::size_t k, plv::platform
   return Decode::kOk;
 }
 
-bool EurocCameraSource::wait_due(std::int64_t stamp_ns, std::int64_t timeout_ns) {
+bool EurocCameraSource::wait_due(std::int64_t t_ns, std::int64_t timeout_ns) {
   if (!pacer_->realtime()) return true;
   const std::int64_t t0 = plv::platform::now_ns();
-  const bool due = pacer_->wait_until_due(stamp_ns, timeout_ns);
+  const bool due = pacer_->wait_until_due(t_ns, timeout_ns);
   wait_ns_ += plv::platform::now_ns() - t0;
   return due;
 }
@@ -151,7 +146,7 @@ SourceStatus EurocCameraSource::read_decoded_ahead(plv::platform::ImageBuffer ds
     ahead_dst_ = dst.data;
     ahead_capacity_ = dst.capacity;
   }
-  if (!wait_due(ahead_meta_.stamp_ns, timeout_ns)) return SourceStatus::kTimeout;
+  if (!wait_due(ahead_meta_.t_ns, timeout_ns)) return SourceStatus::kTimeout;
   *meta = ahead_meta_;
   ahead_dst_ = nullptr;
   last_index_ = next_++;

@@ -184,7 +184,7 @@ Adis16448::Burst Adis16448::burst(TimeNs stamp, ImuSample* out) {
   }
   constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
   constexpr double kG = 9.80665;
-  out->stamp_ns = stamp;
+  out->t_ns = stamp;
   for (int i = 0; i < 3; ++i) {
     out->gyro_rad_s[i] = static_cast<std::int16_t>(w[1 + i]) * kGyroDegPerLsb * kDegToRad;
     out->accel_m_s2[i] = static_cast<std::int16_t>(w[4 + i]) * kAccelMgPerLsb * 1e-3 * kG;

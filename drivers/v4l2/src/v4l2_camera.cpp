@@ -296,7 +296,7 @@ SourceStatus V4l2Camera::read(platform::ImageBuffer dst, platform::ImageMeta* me
     stamp = v4l2::mid_exposure(stamp, stamp_source_, exposure_ns_, cfg_.readout_ns);
     if (stats_.delivered > 0 && stamp <= last_stamp_) stamp = last_stamp_ + 1;
     last_stamp_ = stamp;
-    meta->stamp_ns = stamp;
+    meta->t_ns = stamp;
     meta->width = width_;
     meta->height = height_;
     meta->stride = width_;

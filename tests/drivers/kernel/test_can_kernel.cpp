@@ -85,11 +85,11 @@ void round_trip(bool fd) {
     ASSERT_EQ(rx->read(&s, 200 * kNsPerMs), SourceStatus::kOk) << rx->last_error();
     EXPECT_EQ(s.sequence, static_cast<std::uint64_t>(i));
     EXPECT_NEAR(s.gyro_rad_s[0], 0.001 * i, 1e-3);
-    EXPECT_GT(s.stamp_ns, last);
+    EXPECT_GT(s.t_ns, last);
     // Monotonic host time: after (about) the send, not in the future.
-    EXPECT_GT(s.stamp_ns, sent - 2 * kNsPerMs);
-    EXPECT_LE(s.stamp_ns, Clock::now());
-    last = s.stamp_ns;
+    EXPECT_GT(s.t_ns, sent - 2 * kNsPerMs);
+    EXPECT_LE(s.t_ns, Clock::now());
+    last = s.t_ns;
     sleep_ms(1);
   }
   const CanImuStats& cs = rx->can_stats();

@@ -78,18 +78,18 @@ TEST(V4l2Kernel, StreamsGreyWithMonotonicStampsAndSequence) {
         << cam->last_error();
     EXPECT_EQ(m.width, 640U);
     EXPECT_EQ(m.stride, 640U);
-    EXPECT_LE(m.stamp_ns, Clock::now());
+    EXPECT_LE(m.t_ns, Clock::now());
     // vivid's default stamps are end of frame: mid-exposure is readout + exposure / 2 earlier.
     EXPECT_EQ(cam->stamp_source(), v4l2::StampSource::kEndOfFrame);
     if (i > 0) {
-      EXPECT_EQ(m.stamp_ns, cam->last_buffer_stamp() - 3 * kNsPerMs);
+      EXPECT_EQ(m.t_ns, cam->last_buffer_stamp() - 3 * kNsPerMs);
     }
     if (i == 0) first_seq = m.sequence;
     if (i > 0) {
-      EXPECT_GT(m.stamp_ns, last);
-      dts.push_back(m.stamp_ns - last);
+      EXPECT_GT(m.t_ns, last);
+      dts.push_back(m.t_ns - last);
     }
-    last = m.stamp_ns;
+    last = m.t_ns;
   }
   // Every sequence number in the span was either delivered or counted as dropped.
   EXPECT_EQ(m.sequence - first_seq + 1, static_cast<std::uint64_t>(n) + cam->v4l2_stats().sequence_gaps);
@@ -179,7 +179,7 @@ TEST(V4l2Kernel, StartOfExposureStampsAreMovedToMidExposure) {
         << cam->last_error();
   }
   EXPECT_EQ(cam->stamp_source(), v4l2::StampSource::kStartOfExposure);
-  EXPECT_EQ(m.stamp_ns, cam->last_buffer_stamp() + 5 * kNsPerMs);  // start of exposure + half of it
+  EXPECT_EQ(m.t_ns, cam->last_buffer_stamp() + 5 * kNsPerMs);  // start of exposure + half of it
   cam.reset();
   EXPECT_TRUE(set_vivid_timestamp_source(0, &seen)) << seen;
 }

@@ -35,7 +35,7 @@ struct FrameInfo {
   std::uint32_t bytes = 0;     ///< bytes written into the buffer
   std::uint32_t format = 0;    ///< producer-defined pixel format code (e.g. a V4L2 fourcc)
   std::uint64_t sequence = 0;  ///< producer's frame counter (gaps reveal dropped frames)
-  TimeNs stamp_ns = 0;         ///< exposure time stamp, plv time
+  TimeNs t_ns = 0;             ///< exposure time stamp, plv time
 };
 
 struct PoolStats {

@@ -31,7 +31,7 @@ class Engine {
   /// Every IMU sample, in order. Before frame k the front end has received exactly the samples with
   /// t < t_k and the first sample with t >= t_k (ImuQueue::deliver_through), nothing later.
   virtual void frontend_imu(const ImuSample& s) = 0;
-  /// Measures one frame into *out (out->t_ns must be meta.stamp_ns). Always fills a packet, possibly
+  /// Measures one frame into *out (out->t_ns must be meta.t_ns). Always fills a packet, possibly
   /// empty, so that every frame the front end took reaches the estimator.
   virtual void frontend_frame(const ImageMeta& meta, const std::uint8_t* pixels, Packet* out) = 0;
 

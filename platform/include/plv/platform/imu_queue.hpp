@@ -52,7 +52,7 @@ class ImuQueue {
 
   /// The frame at t has its IMU: a sample at or after t is queued, or was already delivered early.
   bool covers(TimeNs t) const noexcept {
-    return (size_ > 0 && back().stamp_ns >= t) || (early_since_frame_ > 0 && early_last_ >= t);
+    return (size_ > 0 && back().t_ns >= t) || (early_since_frame_ > 0 && early_last_ >= t);
   }
 
   template <typename F>
@@ -67,7 +67,7 @@ class ImuQueue {
     while (size_ > 0) {
       const ImuSample s = pop();
       f(s);
-      if (s.stamp_ns >= t) break;
+      if (s.t_ns >= t) break;
     }
   }
 
@@ -77,7 +77,7 @@ class ImuQueue {
   std::size_t deliver_before(TimeNs b, F&& f) noexcept {
     if (early_since_frame_ > 0 && early_last_ >= b) return 0;
     std::size_t n = 0;
-    while (size_ > 0 && front().stamp_ns < b) {
+    while (size_ > 0 && front().t_ns < b) {
       deliver_early(f);
       ++n;
     }
@@ -118,7 +118,7 @@ class ImuQueue {
     if (early_since_frame_ > 0 && (early_since_frame_ == 1 || early_last_ > early_max_before_last_)) {
       early_max_before_last_ = early_last_;
     }
-    early_last_ = s.stamp_ns;
+    early_last_ = s.t_ns;
     ++early_since_frame_;
     ++delivered_early_;
     f(s);

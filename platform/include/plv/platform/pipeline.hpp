@@ -57,7 +57,7 @@ struct PipelineConfig {
 /// front end starts), frontend, wait (packet ready -> estimator has IMU past the frame and starts),
 /// backend (the update), e2e (exposure stamp -> pose with this frame published).
 struct FrameTiming {
-  TimeNs stamp_ns = 0;
+  TimeNs t_ns = 0;
   TimeNs camera_ns = 0;
   TimeNs queue_ns = 0;
   TimeNs frontend_ns = 0;
@@ -237,14 +237,14 @@ class Pipeline {
       if (!take_frame(&info)) break;
       const TimeNs taken = Clock::now();
       // The estimator's bound on its next packet (drain_estimator): every earlier packet is pushed by now.
-      fe_frame_stamp_.store(info.stamp_ns, std::memory_order_release);
+      fe_frame_stamp_.store(info.t_ns, std::memory_order_release);
       // Its IMU: everything up to the first sample at or after the frame, or the end of the stream.
-      while (!fe_q_->covers(info.stamp_ns) && !stop_) {
-        if (!pull_frontend_imu(info.stamp_ns)) break;  // IMU ended
+      while (!fe_q_->covers(info.t_ns) && !stop_) {
+        if (!pull_frontend_imu(info.t_ns)) break;  // IMU ended
       }
-      fe_q_->deliver_through(info.stamp_ns, [&](const ImuSample& s) { engine_.frontend_imu(s); });
+      fe_q_->deliver_through(info.t_ns, [&](const ImuSample& s) { engine_.frontend_imu(s); });
       ImageMeta meta;
-      meta.stamp_ns = info.stamp_ns;
+      meta.t_ns = info.t_ns;
       meta.width = info.width;
       meta.height = info.height;
       meta.stride = info.stride;
@@ -262,8 +262,7 @@ class Pipeline {
       if (!pushed) {
         ++stats_.packets_dropped;
       } else {
-        record_fe(info.stamp_ns, camera_ns_at(info.index) - mono(info.stamp_ns), taken - camera_ns_at(info.index),
-                  fe_ns);
+        record_fe(info.t_ns, camera_ns_at(info.index) - mono(info.t_ns), taken - camera_ns_at(info.index), fe_ns);
         est_wake_.notify();
         packet_wake_.notify();
       }
@@ -330,7 +329,7 @@ class Pipeline {
       const std::size_t got = drain_estimator();
       bool progressed = got > 0;
       progressed |= apply_ready_packets();
-      if (got > 0) publish(est_q_->size() > 0 ? mono(est_q_->back().stamp_ns) : 0);
+      if (got > 0) publish(est_q_->size() > 0 ? mono(est_q_->back().t_ns) : 0);
       if (finished()) break;
       if (!progressed) est_wake_.wait(ticket, kPoll);
     }
@@ -358,7 +357,7 @@ class Pipeline {
       if (!due) break;
       const std::size_t got = drain_estimator();
       apply_ready_packets();
-      if (got > 0) publish(est_q_->size() > 0 ? mono(est_q_->back().stamp_ns) : 0);
+      if (got > 0) publish(est_q_->size() > 0 ? mono(est_q_->back().t_ns) : 0);
       loop.end_tick();
       if (finished()) break;
     }
@@ -420,7 +419,7 @@ class Pipeline {
 
   // ---- timing records (front end writes fe_times_, estimator writes timings_; both by frame order) ----
   struct FeTime {
-    TimeNs stamp_ns, camera_ns, queue_ns, frontend_ns;
+    TimeNs t_ns, camera_ns, queue_ns, frontend_ns;
   };
   void record_fe(TimeNs stamp, TimeNs camera, TimeNs queue, TimeNs fe) {
     hist_->camera.record(camera);
@@ -438,14 +437,14 @@ class Pipeline {
     hist_->e2e.record(e2e);
     if (num_timings_ >= timings_.size()) return;
     FrameTiming& ft = timings_[num_timings_++];
-    ft.stamp_ns = stamp;
+    ft.t_ns = stamp;
     ft.wait_ns = wait;
     ft.backend_ns = backend;
     ft.e2e_ns = e2e;
     // The front end's record of the same frame (it was pushed before the packet, so it is visible).
     const std::size_t n = fe_count_.load(std::memory_order_acquire);
-    while (fe_scan_ < n && fe_times_[fe_scan_].stamp_ns < stamp) ++fe_scan_;
-    if (fe_scan_ < n && fe_times_[fe_scan_].stamp_ns == stamp) {
+    while (fe_scan_ < n && fe_times_[fe_scan_].t_ns < stamp) ++fe_scan_;
+    if (fe_scan_ < n && fe_times_[fe_scan_].t_ns == stamp) {
       ft.camera_ns = fe_times_[fe_scan_].camera_ns;
       ft.queue_ns = fe_times_[fe_scan_].queue_ns;
       ft.frontend_ns = fe_times_[fe_scan_].frontend_ns;

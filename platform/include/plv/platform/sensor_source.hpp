@@ -20,7 +20,7 @@ namespace plv::platform {
 
 /// One validated IMU sample in the IMU frame I.
 struct ImuSample {
-  TimeNs stamp_ns = 0;
+  TimeNs t_ns = 0;
   std::array<double, 3> gyro_rad_s{};  ///< angular rate of I w.r.t. inertial space, in I [rad/s]
   std::array<double, 3> accel_m_s2{};  ///< specific force in I [m/s^2]
   std::uint64_t sequence = 0;          ///< source's sample counter (gaps reveal drops)
@@ -58,7 +58,7 @@ struct ImageBuffer {
 
 /// What a camera source says about the image it wrote.
 struct ImageMeta {
-  TimeNs stamp_ns = 0;         ///< mid-exposure
+  TimeNs t_ns = 0;             ///< mid-exposure
   std::uint32_t width = 0;     ///< pixels
   std::uint32_t height = 0;    ///< rows
   std::uint32_t stride = 0;    ///< bytes per row (>= width)
@@ -74,7 +74,7 @@ inline FrameInfo frame_info(std::int32_t index, const ImageMeta& m) {
   info.stride = m.stride;
   info.bytes = m.stride * m.height;
   info.sequence = m.sequence;
-  info.stamp_ns = m.stamp_ns;
+  info.t_ns = m.t_ns;
   return info;
 }
 

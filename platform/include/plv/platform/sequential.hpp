@@ -48,7 +48,7 @@ SequentialStats run_sequential(ImuSource& imu, CameraSource& camera, Engine<Pack
       break;
     }
     // IMU up to the first sample at or after this frame (or the end of the IMU stream).
-    while (imu_open && !(fe_q.covers(meta.stamp_ns) && est_q.covers(meta.stamp_ns))) {
+    while (imu_open && !(fe_q.covers(meta.t_ns) && est_q.covers(meta.t_ns))) {
       ImuSample s;
       const SourceStatus is = imu.read(&s, 0);
       if (is == SourceStatus::kTimeout) continue;
@@ -58,15 +58,15 @@ SequentialStats run_sequential(ImuSource& imu, CameraSource& camera, Engine<Pack
         break;
       }
       ++st.imu;
-      if (fe_q.full()) fe_q.deliver_before(meta.stamp_ns, [&](const ImuSample& e) { engine.frontend_imu(e); });
-      if (est_q.full()) est_q.deliver_before(meta.stamp_ns, [&](const ImuSample& e) { engine.estimator_imu(e); });
+      if (fe_q.full()) fe_q.deliver_before(meta.t_ns, [&](const ImuSample& e) { engine.frontend_imu(e); });
+      if (est_q.full()) est_q.deliver_before(meta.t_ns, [&](const ImuSample& e) { engine.estimator_imu(e); });
       if (!fe_q.push(s))
         ++st.imu_queue_drops;  // never: a full queue that does not cover the frame holds only older samples
       if (!est_q.push(s)) ++st.imu_queue_drops;
     }
-    fe_q.deliver_through(meta.stamp_ns, [&](const ImuSample& s) { engine.frontend_imu(s); });
+    fe_q.deliver_through(meta.t_ns, [&](const ImuSample& s) { engine.frontend_imu(s); });
     engine.frontend_frame(meta, image.data, packet);
-    est_q.deliver_through(meta.stamp_ns, [&](const ImuSample& s) { engine.estimator_imu(s); });
+    est_q.deliver_through(meta.t_ns, [&](const ImuSample& s) { engine.estimator_imu(s); });
     engine.estimator_frame(*packet);
     ++st.frames;
     PoseStamped pose;

@@ -44,7 +44,7 @@ class LimitedCamera final : public plv::platform::CameraSource {
     if (st == plv::platform::SourceStatus::kOk) {
       ++delivered_;
       if (times_.size() < times_.capacity()) {
-        times_.push_back(DecodeTime{meta->stamp_ns, std::max(pending_ms_ - pending_wait_ms_, 0.0), pending_wait_ms_});
+        times_.push_back(DecodeTime{meta->t_ns, std::max(pending_ms_ - pending_wait_ms_, 0.0), pending_wait_ms_});
       }
     }
     if (st != plv::platform::SourceStatus::kTimeout) pending_ms_ = pending_wait_ms_ = 0.0;
@@ -77,7 +77,7 @@ class ReplayImu final : public plv::platform::ImuSource {
   plv::platform::SourceStatus read(plv::platform::ImuSample* out, plv::TimeNs timeout_ns) override {
     if (done_) return plv::platform::SourceStatus::kEnd;
     const plv::platform::SourceStatus st = inner_.read(out, std::max(timeout_ns, min_timeout_ns_));
-    if (st == plv::platform::SourceStatus::kOk && out->stamp_ns > last_stamp_ns_) done_ = true;
+    if (st == plv::platform::SourceStatus::kOk && out->t_ns > last_stamp_ns_) done_ = true;
     return st;
   }
   plv::platform::SourceStats stats() const override { return inner_.stats(); }

@@ -1,11 +1,19 @@
 #pragma once
-// FramePacket -> the estimator's observation types (plv/estimator/point_tracks.hpp, line_tracks.hpp).
-// The dependency goes this way only: the estimator never includes the front end.
+// The sensor boundary's messages -> the estimator's types: FramePacket -> the observation types
+// (plv/estimator/point_tracks.hpp, line_tracks.hpp), and the drivers' IMU sample
+// (plv::platform::ImuSample) -> the estimator's (plv::ImuSample). The dependency goes this way only: the
+// estimator never includes the front end or the platform.
+#include "plv/estimator/imu.hpp"
 #include "plv/estimator/line_tracks.hpp"
 #include "plv/estimator/point_tracks.hpp"
 #include "plv/frontend/packet.hpp"
+#include "plv/platform/sensor_source.hpp"
 
 namespace plv::frontend {
+
+/// The one conversion of an IMU sample from the boundary type (drivers -> rings -> engine) to the
+/// estimator's: the same stamp and values (exact copies), as Eigen vectors; the sequence is dropped.
+plv::ImuSample to_estimator(const plv::platform::ImuSample& s);
 
 /// Writes up to `capacity` point observations; returns how many.
 int to_point_observations(const FramePacket& pkt, PointObservation* out, int capacity);

@@ -17,6 +17,7 @@
 #include "plv/drivers/euroc/sensor_yaml.hpp"
 #include "plv/eval/trajectory.hpp"
 #include "plv/frontend/camera_model.hpp"
+#include "plv/platform/sensor_source.hpp"
 
 namespace plv::drivers::euroc {
 
@@ -36,14 +37,6 @@ struct GroundTruthState {
   Eigen::Vector3d b_a = Eigen::Vector3d::Zero();  ///< accelerometer bias [m/s^2]
 };
 
-/// One row of imu0/data.csv, in the IMU frame.
-struct ImuRow {
-  std::int64_t t_ns = 0;
-  Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel_m_s2 = Eigen::Vector3d::Zero();
-  int line = 0;  ///< row of the CSV (1-based)
-};
-
 /// <cam0_dir>/data.csv. Rows whose timestamp does not increase are dropped; a step over 1.5 times the
 /// median frame period is a gap (ReadLog::gaps, ::missing_frames).
 bool read_image_list(const std::string& cam0_dir, std::vector<ImageEntry>* out, ReadLog* log, std::string* error);
@@ -52,9 +45,15 @@ bool read_image_list(const std::string& cam0_dir, std::vector<ImageEntry>* out, 
 bool read_groundtruth(const std::string& csv_path, std::vector<GroundTruthState>* out, ReadLog* log,
                       std::string* error);
 
-/// imu0/data.csv (timestamp, w xyz, a xyz). Out-of-order and repeated stamps are dropped; a step over
-/// 2.5 nominal periods (1 / rate_hz; rate_hz <= 0: the median step) is a counted gap.
-bool read_imu(const std::string& csv_path, double rate_hz, std::vector<ImuRow>* out, ReadLog* log, std::string* error);
+/// imu0/data.csv (timestamp, w xyz, a xyz) as the sensor boundary's samples (plv::platform::ImuSample,
+/// in the IMU frame), each with sequence = its row of the CSV (1-based): the replay's IMU source emits
+/// that sequence and messages cite it as <file>:<line>. Out-of-order and repeated stamps are dropped; a
+/// step over 2.5 nominal periods (1 / rate_hz; rate_hz <= 0: the median step) is a counted gap.
+bool read_imu(const std::string& csv_path, double rate_hz, std::vector<plv::platform::ImuSample>* out, ReadLog* log,
+              std::string* error);
+
+/// The CSV row (1-based) of a sample read_imu() produced.
+inline int csv_line(const plv::platform::ImuSample& s) { return static_cast<int>(s.sequence); }
 
 /// The ground-truth poses as a plv::eval trajectory (for plv::eval::interpolate and the metrics).
 plv::eval::Trajectory to_trajectory(const std::vector<GroundTruthState>& gt);
@@ -66,8 +65,8 @@ bool interpolate_state(const std::vector<GroundTruthState>& gt, std::int64_t t_n
 
 /// R_Ia_Ib: rotation of the IMU from t_a to t_b, integrating the piecewise constant rates minus b_g;
 /// false if [t_a, t_b] is not covered.
-bool integrate_gyro(const std::vector<ImuRow>& imu, std::int64_t t_a, std::int64_t t_b, const Eigen::Vector3d& b_g,
-                    Eigen::Matrix3d* R_Ia_Ib);
+bool integrate_gyro(const std::vector<plv::platform::ImuSample>& imu, std::int64_t t_a, std::int64_t t_b,
+                    const Eigen::Vector3d& b_g, Eigen::Matrix3d* R_Ia_Ib);
 
 /// One ASL sequence folder (mav0). Images are listed, not decoded (the camera source decodes them).
 struct EurocSequence {
@@ -76,10 +75,10 @@ struct EurocSequence {
   ImuCalibration imu_calib;        ///< imu0/sensor.yaml
   BodyInfo body;                   ///< body.yaml (optional)
   std::vector<ImageEntry> images;
-  std::vector<ImuRow> imu;
-  std::vector<GroundTruthState> gt;  ///< empty when the folder has no ground truth
-  plv::eval::Trajectory gt_poses;    ///< the same as a trajectory
-  ReadLog log;                       ///< drops and gaps of all files
+  std::vector<plv::platform::ImuSample> imu;  ///< imu0/data.csv (read_imu: sequence = CSV row)
+  std::vector<GroundTruthState> gt;           ///< empty when the folder has no ground truth
+  plv::eval::Trajectory gt_poses;             ///< the same as a trajectory
+  ReadLog log;                                ///< drops and gaps of all files
 
   /// Load everything under mav0_dir (a folder holding cam0/, imu0/, ...; a dataset folder holding mav0/
   /// is accepted too). False with *error naming the file that failed.

@@ -33,8 +33,8 @@ class ReplayPacer {
  public:
   explicit ReplayPacer(bool realtime) : realtime_(realtime) {}
   bool realtime() const { return realtime_; }
-  /// True when a sample stamped stamp_ns may be released now, waiting at most timeout_ns for it.
-  bool wait_until_due(std::int64_t stamp_ns, std::int64_t timeout_ns);
+  /// True when a sample stamped t_ns may be released now, waiting at most timeout_ns for it.
+  bool wait_until_due(std::int64_t t_ns, std::int64_t timeout_ns);
 
  private:
   bool realtime_;
@@ -81,7 +81,7 @@ class EurocCameraSource final : public plv::platform::CameraSource {
  private:
   enum class Decode { kOk, kDropped, kError };
   /// pacer_->wait_until_due, timed into wait_ns_.
-  bool wait_due(std::int64_t stamp_ns, std::int64_t timeout_ns);
+  bool wait_due(std::int64_t t_ns, std::int64_t timeout_ns);
   /// Decodes seq.images[k] into dst; a drop or error is counted and named in last_error_.
   Decode decode(std::size_t k, plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta);
   plv::platform::SourceStatus read_decoded_ahead(plv::platform::ImageBuffer dst, plv::platform::ImageMeta* meta,
