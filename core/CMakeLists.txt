@@ -4,6 +4,8 @@
 # time/: plv::time, the one timestamp type (header-only, no Eigen), shared with platform/.
 add_subdirectory(time)
 add_subdirectory(estimator)
+# camera/: plv::camera, the one camera model (Eigen only), shared by frontend/, render/ and vio/.
+add_subdirectory(camera)
 add_subdirectory(yaml)
 add_subdirectory(eval)
 add_subdirectory(init)

@@ -72,7 +72,7 @@ const plv::frontend::VanishingPoint* find_vp(const FramePacket& p, std::uint32_t
   return nullptr;
 }
 
-bool draw(const cv::Mat& gray, const FramePacket& p, const plv::frontend::CameraModel& cam, const std::string& path) {
+bool draw(const cv::Mat& gray, const FramePacket& p, const plv::CameraModel& cam, const std::string& path) {
   cv::Mat img;
   cv::cvtColor(gray, img, cv::COLOR_GRAY2BGR);
   const cv::Scalar green(0, 200, 0), blue(255, 80, 0), red(0, 0, 255);

@@ -243,7 +243,7 @@ bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_y
   return true;
 }
 
-bool check_image_size(const frontend::CameraModel& cam, std::uint32_t width, std::uint32_t height, std::string* error) {
+bool check_image_size(const plv::CameraModel& cam, std::uint32_t width, std::uint32_t height, std::string* error) {
   if (static_cast<std::uint32_t>(cam.width) == width && static_cast<std::uint32_t>(cam.height) == height) return true;
   *error = "the camera calibration is for " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
            " but the camera delivers " + std::to_string(width) + "x" + std::to_string(height);

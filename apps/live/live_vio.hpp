@@ -25,7 +25,7 @@
 #include <memory>
 #include <string>
 
-#include "plv/frontend/camera_model.hpp"
+#include "plv/camera/camera_model.hpp"
 #include "plv/health/registry.hpp"
 #include "plv/platform/pipeline.hpp"
 #include "plv/platform/sensor_source.hpp"
@@ -42,7 +42,7 @@ bool load_live_calibration(const std::string& cam_yaml, const std::string& imu_y
                            std::string* error);
 
 /// The camera calibration must be for the image size the camera delivers.
-bool check_image_size(const frontend::CameraModel& cam, std::uint32_t width, std::uint32_t height, std::string* error);
+bool check_image_size(const plv::CameraModel& cam, std::uint32_t width, std::uint32_t height, std::string* error);
 
 struct LiveOptions {
   std::string variant = "plv-iekf";

@@ -1,4 +1,5 @@
-# The vision front end (OpenCV): camera models, KLT point tracks, LSD line tracks with our own
+# The vision front end (OpenCV): the camera model's files (camera_yaml, kalibr_camchain; the model itself
+# is plv::camera, core/camera), KLT point tracks, LSD line tracks with our own
 # LBD-like descriptor, Manhattan vanishing points. The estimator never includes it.
 # Only OpenCV core, imgproc, video, calib3d and features2d are used, the subset the aarch64 target has
 # (no contrib, no imgcodecs); reading PNGs is left to tests and programs.
@@ -16,7 +17,6 @@ else()
 endif()
 
 add_library(plv_frontend STATIC
-  src/camera_model.cpp
   src/camera_yaml.cpp
   src/kalibr_camchain.cpp
   src/undistort.cpp
@@ -39,6 +39,6 @@ endif()
 # The estimator's headers give the observation and IMU types the adapter fills, the platform's the sensor
 # boundary's IMU sample it converts (the dependency goes this way only: neither sees the front end).
 target_link_libraries(plv_frontend PRIVATE plv::yaml)
-target_link_libraries(plv_frontend PUBLIC plv::estimator plv::platform opencv_core opencv_imgproc opencv_video opencv_calib3d
+target_link_libraries(plv_frontend PUBLIC plv::camera plv::estimator plv::platform opencv_core opencv_imgproc opencv_video opencv_calib3d
                                           opencv_features2d)
 plv_set_warnings(plv_frontend)

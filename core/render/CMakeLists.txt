@@ -13,7 +13,7 @@ add_library(plv_render_core STATIC
 )
 add_library(plv::render ALIAS plv_render_core)
 target_include_directories(plv_render_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(plv_render_core PUBLIC plv_sim_core plv::estimator Eigen3::Eigen)
+target_link_libraries(plv_render_core PUBLIC plv_sim_core plv::camera plv::estimator Eigen3::Eigen)
 # No fused multiply-add contraction: images and IMU files are then bit-identical on x86-64 and aarch64.
 target_compile_options(plv_render_core PRIVATE -ffp-contract=off)
 plv_set_warnings(plv_render_core)

@@ -7,13 +7,13 @@
 #include <opencv2/calib3d.hpp>
 #include <vector>
 
-#include "plv/frontend/camera_model.hpp"
+#include "plv/camera/camera_model.hpp"
 #include "plv/frontend/undistort.hpp"
 
 namespace {
 
-using plv::frontend::CameraModel;
-using plv::frontend::Distortion;
+using plv::CameraModel;
+using plv::Distortion;
 
 CameraModel euroc_cam0() {
   CameraModel c;

@@ -17,7 +17,7 @@
 
 namespace {
 
-using plv::frontend::CameraModel;
+using plv::CameraModel;
 using plv::frontend::parse_camera_yaml;
 
 // The dataset's cam0/sensor.yaml, verbatim (the V1_01 copy starts with "%YAML:1.0").
@@ -51,7 +51,7 @@ void expect_euroc_values(const CameraModel& c) {
   EXPECT_DOUBLE_EQ(c.fy, 457.296);
   EXPECT_DOUBLE_EQ(c.cx, 367.215);
   EXPECT_DOUBLE_EQ(c.cy, 248.375);
-  EXPECT_EQ(c.distortion, plv::frontend::Distortion::kRadialTangential);
+  EXPECT_EQ(c.distortion, plv::Distortion::kRadialTangential);
   EXPECT_DOUBLE_EQ(c.coeffs[0], -0.28340811);
   EXPECT_DOUBLE_EQ(c.coeffs[3], 1.76187114e-05);
   EXPECT_NEAR(c.R_I_C(0, 1), -0.999880929698, 1e-6);
@@ -98,7 +98,7 @@ TEST(CameraYaml, EquidistantModel) {
   CameraModel c;
   std::string err;
   ASSERT_TRUE(parse_camera_yaml(s, "fisheye.yaml", &c, &err)) << err;
-  EXPECT_EQ(c.distortion, plv::frontend::Distortion::kEquidistant);
+  EXPECT_EQ(c.distortion, plv::Distortion::kEquidistant);
 }
 
 TEST(CameraYaml, MissingFileNamesIt) {

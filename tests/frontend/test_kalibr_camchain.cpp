@@ -13,7 +13,7 @@
 
 namespace {
 
-using plv::frontend::CameraModel;
+using plv::CameraModel;
 using plv::frontend::parse_camera_yaml;
 using plv::frontend::parse_kalibr_camchain;
 
@@ -53,7 +53,7 @@ TEST(KalibrCamchain, ReadsCam0AndInvertsTCamImu) {
   EXPECT_DOUBLE_EQ(m.fx, 458.654);
   EXPECT_DOUBLE_EQ(m.cy, 248.375);
   EXPECT_DOUBLE_EQ(m.coeffs[0], -0.28340811);
-  EXPECT_EQ(m.distortion, plv::frontend::Distortion::kRadialTangential);
+  EXPECT_EQ(m.distortion, plv::Distortion::kRadialTangential);
   const Eigen::Matrix4d T = euroc_T_I_C();
   EXPECT_LT((m.R_I_C - T.topLeftCorner<3, 3>()).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((m.p_C_in_I - T.topRightCorner<3, 1>()).cwiseAbs().maxCoeff(), 1e-9);
@@ -70,7 +70,7 @@ TEST(KalibrCamchain, DistortionModels) {
   CameraModel m;
   std::string err;
   ASSERT_TRUE(parse_kalibr_camchain(camchain("equidistant"), "c", "cam0", &m, &err)) << err;
-  EXPECT_EQ(m.distortion, plv::frontend::Distortion::kEquidistant);
+  EXPECT_EQ(m.distortion, plv::Distortion::kEquidistant);
   EXPECT_FALSE(parse_kalibr_camchain(camchain("none"), "c", "cam0", &m, &err));  // non-zero coefficients
   EXPECT_NE(err.find("non-zero"), std::string::npos) << err;
   EXPECT_FALSE(parse_kalibr_camchain(camchain("fov"), "c", "cam0", &m, &err));

@@ -15,6 +15,7 @@
 namespace {
 
 using namespace plv::frontend;
+using plv::CameraModel;
 
 CameraModel pinhole() {
   CameraModel c;

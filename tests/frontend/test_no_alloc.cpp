@@ -20,6 +20,7 @@
 namespace {
 
 using namespace plv::frontend;
+using plv::CameraModel;
 namespace alloc_counter = plv::platform::alloc_counter;
 
 TEST(NoAlloc, CountersWork) {
@@ -57,7 +58,7 @@ TEST(NoAlloc, DescriptorMatcherTrackerMergeAndVpsAllocateNothing) {
     ue[i] = {0.2, y + 0.001 * i};
   }
   static std::array<Segment, kN> pieces;
-  plv::frontend::CameraModel cam;
+  plv::CameraModel cam;
   cam.width = 640;
   cam.height = 480;
   cam.fx = cam.fy = 460;

@@ -12,6 +12,7 @@
 namespace {
 
 using namespace plv::frontend;
+using plv::CameraModel;
 
 CameraModel pinhole() {
   CameraModel c;

@@ -17,25 +17,19 @@ namespace plv::render {
 namespace fs = std::filesystem;
 namespace {
 
+// The camera model's two evaluations (plv/camera/camera_model.hpp): the renderer's (expanded polynomial,
+// Newton inversion) and the front end's (Horner form, Gauss-Newton with branch checks) agree to rounding.
 TEST(RenderAgainstFrontend, CameraModelAgrees) {
-  const Camera c = euroc_cam0();
-  plv::frontend::CameraModel m;
-  m.width = c.width;
-  m.height = c.height;
-  m.fx = c.fx;
-  m.fy = c.fy;
-  m.cx = c.cx;
-  m.cy = c.cy;
-  m.coeffs = {c.k1, c.k2, c.p1, c.p2};
+  const CameraModel c = euroc_cam0();
   for (double x = -0.9; x <= 0.9; x += 0.15)
     for (double y = -0.6; y <= 0.6; y += 0.1) {
-      EXPECT_NEAR((c.project_normalised(Vec2(x, y)) - m.pixel_from_normalised(Vec2(x, y))).norm(), 0.0, 1e-9);
+      EXPECT_NEAR((c.pixel_from_normalised_radtan(Vec2(x, y)) - c.pixel_from_normalised(Vec2(x, y))).norm(), 0.0, 1e-9);
     }
   for (int v = 0; v < c.height; v += 53)
     for (int u = 0; u < c.width; u += 47) {
       Vec2 a, b;
-      ASSERT_TRUE(c.undistort(Vec2(u, v), &a));
-      ASSERT_TRUE(m.normalised_from_pixel(Vec2(u, v), &b));
+      ASSERT_TRUE(c.normalised_from_pixel_newton(Vec2(u, v), &a));
+      ASSERT_TRUE(c.normalised_from_pixel(Vec2(u, v), &b));
       EXPECT_NEAR((a - b).norm(), 0.0, 1e-7) << u << "," << v;
     }
 }
@@ -43,16 +37,18 @@ TEST(RenderAgainstFrontend, CameraModelAgrees) {
 TEST(RenderAgainstFrontend, CameraYamlMatchesEurocAndParses) {
   const std::string euroc = std::string(PLV_EUROC_DIR) + "/MH_05_difficult_clip/mav0/cam0/sensor.yaml";
   if (!fs::exists(euroc)) GTEST_SKIP() << "EuRoC clips not found at " << PLV_EUROC_DIR;
-  plv::frontend::CameraModel real;
+  CameraModel real;
   std::string err;
   ASSERT_TRUE(plv::frontend::load_camera_yaml(euroc, &real, &err)) << err;
-  const Camera c = euroc_cam0();
+  const CameraModel c = euroc_cam0();
+  EXPECT_EQ(c.width, real.width);
+  EXPECT_EQ(c.height, real.height);
   EXPECT_EQ(c.fx, real.fx);
   EXPECT_EQ(c.fy, real.fy);
   EXPECT_EQ(c.cx, real.cx);
   EXPECT_EQ(c.cy, real.cy);
-  EXPECT_EQ(c.k1, real.coeffs[0]);
-  EXPECT_EQ(c.p2, real.coeffs[3]);
+  EXPECT_EQ(real.distortion, Distortion::kRadialTangential);
+  EXPECT_EQ(c.coeffs, real.coeffs);
   EXPECT_NEAR((c.R_I_C - real.R_I_C).norm(), 0.0, 1e-14);
   EXPECT_EQ(c.p_C_in_I, real.p_C_in_I);
 }
@@ -69,7 +65,7 @@ TEST(RenderAgainstFrontend, RenderedFolderLoadsWithTheEurocReader) {
   ASSERT_TRUE(s.load((dir / "mav0").string(), &err)) << err;
   EXPECT_EQ(s.cam.width, 752);
   EXPECT_EQ(s.cam.fx, cfg.camera.fx);
-  EXPECT_EQ(s.cam.coeffs[1], cfg.camera.k2);
+  EXPECT_EQ(s.cam.coeffs, cfg.camera.coeffs);
   EXPECT_NEAR((s.cam.R_I_C - cfg.camera.R_I_C).norm(), 0.0, 1e-14);
   ASSERT_EQ(s.images.size(), 10U);
   EXPECT_EQ(s.gt.size(), 101U);

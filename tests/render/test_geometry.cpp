@@ -104,10 +104,10 @@ TEST(RenderGeometry, RenderedOcclusion) {
   const Renderer r(euroc_cam0(), two_box_scene(), opt);
   ASSERT_TRUE(r.ok()) << r.error();
   const std::vector<std::uint8_t> img = render_once(r, looking_along_x(), Vec3::Zero());
-  const Camera& c = r.camera();
+  const CameraModel& c = r.camera();
   const auto at = [&](const Vec3& p_C) {
     Vec2 px;
-    EXPECT_TRUE(c.project(p_C, &px));
+    EXPECT_TRUE(c.pixel_from_point(p_C, &px));
     return img[static_cast<std::size_t>(std::lround(px.y())) * c.width + std::lround(px.x())];
   };
   EXPECT_EQ(at(Vec3(0, 0, 1)), 120);   // the near box, in front of the far one
@@ -152,14 +152,14 @@ TEST(RenderGeometry, KnownEdgesLandOnTheirDistortedPixels) {
   s.boxes.push_back(box(Vec3f(3, -0.5F, -0.4F), Vec3f(3.5F, 1.8F, 1.05F), 1));
   RenderOptions opt;
   opt.pixel_noise_sigma = 0.0F;
-  const Camera cam = euroc_cam0();
+  const CameraModel cam = euroc_cam0();
   const Renderer r(cam, s, opt);
   ASSERT_TRUE(r.ok());
   const Mat3 R = looking_along_x();
   const std::vector<std::uint8_t> img = render_once(r, R, Vec3::Zero());
   const auto project = [&](const Vec3& p_G) {
     Vec2 px;
-    EXPECT_TRUE(cam.project(R.transpose() * p_G, &px));
+    EXPECT_TRUE(cam.pixel_from_point(R.transpose() * p_G, &px));
     return px;
   };
   // The corner (3, 1.8, 1.05) is at normalised (-0.6, -0.35): distortion moves it by tens of pixels.
@@ -215,16 +215,16 @@ TEST(RenderGeometry, RejectsBadScenes) {
 }
 
 TEST(RenderGeometry, UndistortInvertsDistortAndEveryEurocPixelHasARay) {
-  const Camera c = euroc_cam0();
+  const CameraModel c = euroc_cam0();
   for (int v = 0; v < c.height; v += 37)
     for (int u = 0; u < c.width; u += 41) {
       Vec2 xn;
       Mat2 J;
-      ASSERT_TRUE(c.undistort(Vec2(u, v), &xn, &J)) << u << "," << v;
-      EXPECT_NEAR((c.project_normalised(xn) - Vec2(u, v)).norm(), 0.0, 1e-8);
+      ASSERT_TRUE(c.normalised_from_pixel_newton(Vec2(u, v), &xn, &J)) << u << "," << v;
+      EXPECT_NEAR((c.pixel_from_normalised_radtan(xn) - Vec2(u, v)).norm(), 0.0, 1e-8);
       // J is d xn / d px: check with a finite difference.
       Vec2 xh;
-      ASSERT_TRUE(c.undistort(Vec2(u + 1e-3, v), &xh));
+      ASSERT_TRUE(c.normalised_from_pixel_newton(Vec2(u + 1e-3, v), &xh));
       EXPECT_NEAR(((xh - xn) / 1e-3 - J.col(0)).norm(), 0.0, 1e-6);
     }
   const Renderer r(c, build_room_scene(1));

@@ -129,7 +129,7 @@ TEST(RenderTrajectory, DynamicAndInsideTheFreeZone) {
 // are the nearest boxes).
 TEST(RenderTrajectory, OrbitGoesRoundTheRoomLookingAtTheWalls) {
   const Scene scene = build_room_scene(1);
-  const Camera cam = euroc_cam0();
+  const CameraModel cam = euroc_cam0();
   int directions[2] = {0, 0};
   for (const std::uint64_t seed : {1ULL, 2ULL, 3ULL, 4ULL, 5ULL, 6ULL, 12345ULL}) {
     const RoomTrajectory orbit(seed, shaped(TrajectoryShape::kOrbit, 0.0, 0.0)), sines(seed);

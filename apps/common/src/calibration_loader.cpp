@@ -12,7 +12,7 @@ std::string short_source(const std::string& path) {
   return prev == std::string::npos ? path : path.substr(prev + 1);
 }
 
-plv::health::CalibrationInput calibration_input(const plv::frontend::CameraModel& cam,
+plv::health::CalibrationInput calibration_input(const plv::CameraModel& cam,
                                                 const plv::drivers::euroc::ImuCalibration& imu, const char* source) {
   plv::health::CalibrationInput c;
   c.width = cam.width;
@@ -21,9 +21,8 @@ plv::health::CalibrationInput calibration_input(const plv::frontend::CameraModel
   c.fy = cam.fy;
   c.cx = cam.cx;
   c.cy = cam.cy;
-  c.distortion = cam.distortion == plv::frontend::Distortion::kEquidistant
-                     ? plv::health::DistortionModel::kEquidistant
-                     : plv::health::DistortionModel::kRadialTangential;
+  c.distortion = cam.distortion == plv::Distortion::kEquidistant ? plv::health::DistortionModel::kEquidistant
+                                                                 : plv::health::DistortionModel::kRadialTangential;
   c.coeffs = cam.coeffs;
   c.R_I_C = cam.R_I_C;
   c.p_C_in_I = cam.p_C_in_I;
@@ -34,7 +33,7 @@ plv::health::CalibrationInput calibration_input(const plv::frontend::CameraModel
   return c;
 }
 
-bool check_loaded_calibration(const plv::frontend::CameraModel& cam, const plv::drivers::euroc::ImuCalibration& imu,
+bool check_loaded_calibration(const plv::CameraModel& cam, const plv::drivers::euroc::ImuCalibration& imu,
                               const std::string& source, plv::health::Registry& reg) {
   const plv::health::CalibrationInput in = calibration_input(cam, imu, source.c_str());
   return plv::health::check_calibration(in, plv::health::CalibrationCheckConfig{}, reg);
@@ -42,7 +41,7 @@ bool check_loaded_calibration(const plv::frontend::CameraModel& cam, const plv::
 
 bool load_calibration(const std::string& cam_yaml, const std::string& imu_yaml, plv::vio::Calibration* calib,
                       plv::health::Registry& reg, std::string* error) {
-  plv::frontend::CameraModel cam;
+  plv::CameraModel cam;
   plv::drivers::euroc::ImuCalibration imu;
   if (!plv::frontend::load_camera_yaml(cam_yaml, &cam, error) ||
       !plv::drivers::euroc::load_imu_yaml(imu_yaml, &imu, error)) {

@@ -6,8 +6,7 @@ using plv::drivers::euroc::EurocSequence;
 using plv::drivers::euroc::GroundTruthState;
 using plv::drivers::euroc::kMaxGroundTruthGapNs;
 
-plv::vio::Calibration calibration_of(const plv::frontend::CameraModel& cam,
-                                     const plv::drivers::euroc::ImuCalibration& imu) {
+plv::vio::Calibration calibration_of(const plv::CameraModel& cam, const plv::drivers::euroc::ImuCalibration& imu) {
   plv::vio::Calibration c;
   c.cam = cam;
   c.imu_noise.gyro_noise_density = imu.gyro_noise_density;

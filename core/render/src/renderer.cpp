@@ -34,7 +34,7 @@ struct Renderer::Frame {
   Vec3f o;  // camera centre in G
 };
 
-Renderer::Renderer(const Camera& cam, Scene scene, const RenderOptions& opt)
+Renderer::Renderer(const CameraModel& cam, Scene scene, const RenderOptions& opt)
     : cam_(cam), scene_(std::move(scene)), opt_(opt) {
   if (cam_.width <= 0 || cam_.height <= 0 || cam_.width > 8192 || cam_.height > 8192) {
     error_ =
@@ -66,7 +66,7 @@ Renderer::Renderer(const Camera& cam, Scene scene, const RenderOptions& opt)
       Vec2 xn;
       Mat2 J;
       PixelRay& r = rays_[static_cast<std::size_t>(v) * W + u];
-      if (cam_.undistort(Vec2(u, v), &xn, &J)) {
+      if (cam_.normalised_from_pixel_newton(Vec2(u, v), &xn, &J)) {
         r = PixelRay{static_cast<float>(xn.x()),  static_cast<float>(xn.y()),  static_cast<float>(J(0, 0)),
                      static_cast<float>(J(0, 1)), static_cast<float>(J(1, 0)), static_cast<float>(J(1, 1))};
       } else {

@@ -81,18 +81,18 @@ void put_t_bs(std::string* s, const Mat3& R, const Vec3& p) {
   }
 }
 
-std::string camera_yaml(const Camera& c) {
+std::string camera_yaml(const CameraModel& c, double rate_hz) {
   std::string s = "%YAML:1.0\n# General sensor definitions.\nsensor_type: camera\n";
   s += "comment: PLV rendered cam0 (EuRoC VI-Sensor cam0 model, MT9M034)\n\n";
   s += "# Sensor extrinsics wrt. the body-frame.\n";
   put_t_bs(&s, c.R_I_C, c.p_C_in_I);
   s += "\n# Camera specific definitions.\nrate_hz: ";
-  put(&s, c.rate_hz);
+  put(&s, rate_hz);
   s += "\nresolution: [" + std::to_string(c.width) + ", " + std::to_string(c.height) + "]\n";
   s += "camera_model: pinhole\nintrinsics: ";
   put_list(&s, {c.fx, c.fy, c.cx, c.cy});
   s += " #fu, fv, cu, cv\ndistortion_model: radial-tangential\ndistortion_coefficients: ";
-  put_list(&s, {c.k1, c.k2, c.p1, c.p2});
+  put_list(&s, {c.coeffs[0], c.coeffs[1], c.coeffs[2], c.coeffs[3]});  // k1 k2 p1 p2
   s += "\n\n";
   return s;
 }
@@ -135,7 +135,7 @@ int frame_count(double seconds, double rate_hz) {
   return n < 1.0 ? 1 : static_cast<int>(n);
 }
 
-void camera_pose(const Camera& cam, const sim::TrajectoryState& s, Mat3* R_G_C, Vec3* p_C_in_G) {
+void camera_pose(const CameraModel& cam, const sim::TrajectoryState& s, Mat3* R_G_C, Vec3* p_C_in_G) {
   *R_G_C = s.R_G_I * cam.R_I_C;
   *p_C_in_G = s.p_I_in_G + s.R_G_I * cam.p_C_in_I;
 }
@@ -147,11 +147,11 @@ bool validate(const SequenceConfig& c, std::string* error) {
   };
   if (!std::isfinite(c.seconds) || c.seconds <= 0.0 || c.seconds > kMaxRenderSeconds)
     return bad("seconds must be in (0, 3600], got " + std::to_string(c.seconds));
-  if (!std::isfinite(c.camera.rate_hz) || c.camera.rate_hz <= 0.0)
-    return bad("camera rate must be positive, got " + std::to_string(c.camera.rate_hz));
+  if (!std::isfinite(c.camera_rate_hz) || c.camera_rate_hz <= 0.0)
+    return bad("camera rate must be positive, got " + std::to_string(c.camera_rate_hz));
   if (!std::isfinite(c.imu_rate_hz) || c.imu_rate_hz <= 0.0)
     return bad("IMU rate must be positive, got " + std::to_string(c.imu_rate_hz));
-  const double ratio = c.imu_rate_hz / c.camera.rate_hz;
+  const double ratio = c.imu_rate_hz / c.camera_rate_hz;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0)
     return bad("IMU rate must be a whole multiple of the camera rate, got " + std::to_string(ratio));
   const double dt_ns = 1e9 / c.imu_rate_hz;
@@ -174,8 +174,8 @@ bool validate(const SequenceConfig& c, std::string* error) {
 
 bool make_sequence_data(const SequenceConfig& c, SequenceData* out, std::string* error) {
   if (!validate(c, error)) return false;
-  const int frames = frame_count(c.seconds, c.camera.rate_hz);
-  out->imu_per_frame = static_cast<int>(std::lround(c.imu_rate_hz / c.camera.rate_hz));
+  const int frames = frame_count(c.seconds, c.camera_rate_hz);
+  out->imu_per_frame = static_cast<int>(std::lround(c.imu_rate_hz / c.camera_rate_hz));
   const int n_imu = frames * out->imu_per_frame + 1;  // up to one frame period after the last frame
 
   sim::ImuSimConfig ic;
@@ -283,7 +283,7 @@ bool write_sequence(const std::string& out_dir, const SequenceConfig& c, Sequenc
   };
   for (const auto& f : files)
     if (!write_text(f.first, *f.second, error)) return false;
-  if (!write_text(mav0 / "cam0" / "sensor.yaml", camera_yaml(c.camera), error) ||
+  if (!write_text(mav0 / "cam0" / "sensor.yaml", camera_yaml(c.camera, c.camera_rate_hz), error) ||
       !write_text(mav0 / "imu0" / "sensor.yaml", imu_yaml(c), error) ||
       !write_text(mav0 / "state_groundtruth_estimate0" / "sensor.yaml", groundtruth_yaml(), error) ||
       !write_text(mav0 / "body.yaml", "%YAML:1.0\ncomment: PLV rendered sequence (plv_render), EuRoC MAV layout\n",

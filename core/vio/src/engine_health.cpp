@@ -13,7 +13,7 @@ using plv::health::Severity;
 
 namespace {
 
-plv::health::ImageCheckConfig image_config(const plv::frontend::CameraModel& cam) {
+plv::health::ImageCheckConfig image_config(const plv::CameraModel& cam) {
   plv::health::ImageCheckConfig c;
   c.expected_width = cam.width;
   c.expected_height = cam.height;
@@ -22,7 +22,7 @@ plv::health::ImageCheckConfig image_config(const plv::frontend::CameraModel& cam
 
 }  // namespace
 
-FrontendHealth::FrontendHealth(const plv::frontend::CameraModel& cam)
+FrontendHealth::FrontendHealth(const plv::CameraModel& cam)
     : reg_(std::make_unique<plv::health::Registry>()), images_(image_config(cam), reg_.get(), "camera") {}
 
 bool FrontendHealth::check_frame(std::int64_t t_ns, const std::uint8_t* pixels, std::uint32_t width,

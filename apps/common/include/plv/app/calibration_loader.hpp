@@ -9,8 +9,8 @@
 // frame, consistently in replay, metrics and live; refusing is the one rule that cannot be half-applied.
 #include <string>
 
+#include "plv/camera/camera_model.hpp"
 #include "plv/drivers/euroc/sensor_yaml.hpp"
-#include "plv/frontend/camera_model.hpp"
 #include "plv/health/calibration_checks.hpp"
 #include "plv/health/registry.hpp"
 #include "plv/vio/calibration.hpp"
@@ -19,11 +19,11 @@ namespace plv::replay {
 
 /// What check_calibration reads, from the two loaded parts. imu_T_BS_applied is always false (see above).
 /// `source` must outlive the returned value (it names the files in the findings).
-plv::health::CalibrationInput calibration_input(const plv::frontend::CameraModel& cam,
+plv::health::CalibrationInput calibration_input(const plv::CameraModel& cam,
                                                 const plv::drivers::euroc::ImuCalibration& imu, const char* source);
 
 /// check_calibration over cam + imu, findings into reg (source names the files). True if no refusal.
-bool check_loaded_calibration(const plv::frontend::CameraModel& cam, const plv::drivers::euroc::ImuCalibration& imu,
+bool check_loaded_calibration(const plv::CameraModel& cam, const plv::drivers::euroc::ImuCalibration& imu,
                               const std::string& source, plv::health::Registry& reg);
 
 /// "<parent>/<name>" of a path: short enough for a finding's source, long enough to tell cam0 from imu0.

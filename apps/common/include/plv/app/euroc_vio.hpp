@@ -15,8 +15,7 @@ namespace plv::replay {
 plv::vio::Calibration calibration_of(const plv::drivers::euroc::EurocSequence& seq);
 
 /// The same from the two calibration parts the readers fill (plv_live reads them from its own files).
-plv::vio::Calibration calibration_of(const plv::frontend::CameraModel& cam,
-                                     const plv::drivers::euroc::ImuCalibration& imu);
+plv::vio::Calibration calibration_of(const plv::CameraModel& cam, const plv::drivers::euroc::ImuCalibration& imu);
 
 /// The ground truth of seq (which must outlive the engine) for InitMethod::kGroundTruth: the state
 /// interpolated at a frame (kMaxGroundTruthGapNs), and the front end's gyro bias, the ground-truth b_g at

@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "plv/frontend/camera_model.hpp"
+#include "plv/camera/camera_model.hpp"
 
 namespace plv::frontend {
 

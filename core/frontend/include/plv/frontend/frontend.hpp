@@ -4,7 +4,7 @@
 // line association). All buffers live in the object; construct it once.
 #include <opencv2/core.hpp>
 
-#include "plv/frontend/camera_model.hpp"
+#include "plv/camera/camera_model.hpp"
 #include "plv/frontend/line_descriptor.hpp"
 #include "plv/frontend/line_detector.hpp"
 #include "plv/frontend/line_matcher.hpp"

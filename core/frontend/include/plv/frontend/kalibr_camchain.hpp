@@ -19,7 +19,7 @@
 #include <string>
 #include <string_view>
 
-#include "plv/frontend/camera_model.hpp"
+#include "plv/camera/camera_model.hpp"
 
 namespace plv::frontend {
 

@@ -15,7 +15,7 @@
 #include <array>
 #include <cstdint>
 
-#include "plv/frontend/camera_model.hpp"
+#include "plv/camera/camera_model.hpp"
 #include "plv/frontend/line_descriptor.hpp"
 #include "plv/frontend/line_matcher.hpp"
 

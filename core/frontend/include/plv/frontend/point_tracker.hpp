@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "plv/frontend/camera_model.hpp"
+#include "plv/camera/camera_model.hpp"
 #include "plv/frontend/packet.hpp"
 
 namespace plv::frontend {

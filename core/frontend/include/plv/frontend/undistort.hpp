@@ -5,7 +5,7 @@
 // chord between the undistorted endpoints is the segment's line on the normalised plane.
 #include <Eigen/Core>
 
-#include "plv/frontend/camera_model.hpp"
+#include "plv/camera/camera_model.hpp"
 
 namespace plv::frontend {
 

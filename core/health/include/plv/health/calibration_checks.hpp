@@ -1,6 +1,6 @@
 #pragma once
 // Sanity checks of a loaded calibration (docs/health.md "Calibration"): every bound is derived there.
-// Plain input struct, so the apps fill it from whatever they loaded (frontend::CameraModel, sensor.yaml).
+// Plain input struct, so the apps fill it from whatever they loaded (plv::CameraModel, sensor.yaml).
 #include <array>
 
 #include "plv/estimator/types.hpp"

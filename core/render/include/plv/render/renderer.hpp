@@ -1,5 +1,5 @@
 #pragma once
-// Ray-casting renderer of a Scene through the distorted Camera (docs/render.md).
+// Ray-casting renderer of a Scene through the distorted camera (plv::CameraModel, docs/render.md).
 //
 // Construction precomputes, for every pixel, its undistorted normalised ray (x, y) and the Jacobian
 // J = d(x, y) / d(u, v), and for every 16 x 16 tile the bounding box of its rays. Per frame:
@@ -44,11 +44,11 @@ class Renderer {
  public:
   /// Fails (ok() false, error() says why) if the scene has more than Scene::kMaxBoxes boxes or no
   /// pixel ray can be computed.
-  Renderer(const Camera& cam, Scene scene, const RenderOptions& opt = {});
+  Renderer(const CameraModel& cam, Scene scene, const RenderOptions& opt = {});
 
   bool ok() const { return error_.empty(); }
   const std::string& error() const { return error_; }
-  const Camera& camera() const { return cam_; }
+  const CameraModel& camera() const { return cam_; }
   const Scene& scene() const { return scene_; }
   /// Pixels whose undistortion did not converge (rendered black); 0 for EuRoC's cam0.
   int invalid_pixels() const { return invalid_pixels_; }
@@ -76,7 +76,7 @@ class Renderer {
                std::uint16_t* surface) const;
 
   static constexpr int kTile = 16;
-  Camera cam_;
+  CameraModel cam_;
   Scene scene_;
   RenderOptions opt_;
   std::string error_;

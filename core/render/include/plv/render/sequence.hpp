@@ -25,9 +25,10 @@ struct SequenceConfig {
   std::uint64_t seed = 1;                    ///< trajectory phases, textures, IMU and pixel noise, biases
   TimeNs t0_ns = 1'700'000'000'000'000'000;  ///< first frame and first IMU sample (EuRoC-like epoch stamps)
   RoomTrajectoryConfig trajectory;           ///< 1 s at rest, then a 1.5 s smooth start
-  Camera camera = euroc_cam0();
-  double imu_rate_hz = 200.0;  ///< EuRoC imu0
-  ImuNoise imu_noise;          ///< EuRoC ADIS16448 (mav0/imu0/sensor.yaml)
+  CameraModel camera = euroc_cam0();
+  double camera_rate_hz = 20.0;  ///< EuRoC cam0
+  double imu_rate_hz = 200.0;    ///< EuRoC imu0
+  ImuNoise imu_noise;            ///< EuRoC ADIS16448 (mav0/imu0/sensor.yaml)
   bool imu_white_noise = true;
   bool imu_bias_walk = true;
   double gyro_bias0_max = 0.03;    ///< [rad/s] initial gyro bias, uniform in +-max per axis
@@ -69,6 +70,6 @@ struct SequenceStats {
 bool write_sequence(const std::string& out_dir, const SequenceConfig& cfg, SequenceStats* stats, std::string* error);
 
 /// Camera pose at a true IMU state: R_G_C = R_G_I R_I_C, p_C_in_G = p_I_in_G + R_G_I p_C_in_I.
-void camera_pose(const Camera& cam, const sim::TrajectoryState& s, Mat3* R_G_C, Vec3* p_C_in_G);
+void camera_pose(const CameraModel& cam, const sim::TrajectoryState& s, Mat3* R_G_C, Vec3* p_C_in_G);
 
 }  // namespace plv::render

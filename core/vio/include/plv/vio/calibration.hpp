@@ -5,15 +5,15 @@
 // Kalibr/EuRoC files its YAML names) fill it; the engine and filter_config() read it.
 #include <Eigen/Core>
 
+#include "plv/camera/camera_model.hpp"
 #include "plv/estimator/imu.hpp"
 #include "plv/estimator/state.hpp"
-#include "plv/frontend/camera_model.hpp"
 
 namespace plv::vio {
 
 struct Calibration {
   /// Intrinsics, distortion and T_I_C (cam.R_I_C, cam.p_C_in_I; EuRoC's T_BS of the camera).
-  plv::frontend::CameraModel cam;
+  plv::CameraModel cam;
   /// The IMU's white-noise densities and bias random walks as calibrated (at rest; filter_config()
   /// inflates the walks for flight).
   ImuNoise imu_noise;

@@ -12,9 +12,9 @@
 #include <memory>
 #include <vector>
 
+#include "plv/camera/camera_model.hpp"
 #include "plv/estimator/state.hpp"
 #include "plv/estimator/stats.hpp"
-#include "plv/frontend/camera_model.hpp"
 #include "plv/frontend/packet.hpp"
 #include "plv/health/health_monitor.hpp"
 #include "plv/health/image_monitor.hpp"
@@ -29,7 +29,7 @@ using plv::health::PoseHealth;
 class FrontendHealth {
  public:
   /// Checks images against cam's resolution (the ImageMonitor's defaults for everything else).
-  explicit FrontendHealth(const plv::frontend::CameraModel& cam);
+  explicit FrontendHealth(const plv::CameraModel& cam);
 
   /// Checks one 8-bit frame (width x height, stride bytes per row) and fills *flags. False: the frame is
   /// not usable (refusal recorded) and must not be given to the front end.

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "plv/camera/camera_model.hpp"
 #include "plv/drivers/euroc/read_log.hpp"
 #include "plv/drivers/euroc/sensor_yaml.hpp"
 #include "plv/eval/trajectory.hpp"
-#include "plv/frontend/camera_model.hpp"
 #include "plv/platform/sensor_source.hpp"
 
 namespace plv::drivers::euroc {
@@ -71,9 +71,9 @@ bool integrate_gyro(const std::vector<plv::platform::ImuSample>& imu, std::int64
 /// One ASL sequence folder (mav0). Images are listed, not decoded (the camera source decodes them).
 struct EurocSequence {
   std::string mav0_dir;
-  plv::frontend::CameraModel cam;  ///< cam0/sensor.yaml
-  ImuCalibration imu_calib;        ///< imu0/sensor.yaml
-  BodyInfo body;                   ///< body.yaml (optional)
+  plv::CameraModel cam;      ///< cam0/sensor.yaml
+  ImuCalibration imu_calib;  ///< imu0/sensor.yaml
+  BodyInfo body;             ///< body.yaml (optional)
   std::vector<ImageEntry> images;
   std::vector<plv::platform::ImuSample> imu;  ///< imu0/data.csv (read_imu: sequence = CSV row)
   std::vector<GroundTruthState> gt;           ///< empty when the folder has no ground truth

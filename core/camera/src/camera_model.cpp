@@ -1,9 +1,9 @@
-#include "plv/frontend/camera_model.hpp"
+#include "plv/camera/camera_model.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
 
-namespace plv::frontend {
+namespace plv {
 namespace {
 
 // Equidistant: theta_d = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6 + k4 theta^8).
@@ -91,4 +91,4 @@ bool CameraModel::normalised_from_pixel(const Eigen::Vector2d& px, Eigen::Vector
   return true;
 }
 
-}  // namespace plv::frontend
+}  // namespace plv
