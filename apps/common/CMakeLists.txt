@@ -23,13 +23,6 @@ target_include_directories(plv_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(plv_cli PUBLIC plv_cli11)
 plv_set_warnings(plv_cli)
 
-# plv_app_cli (plv::app_cli): the programs' shared CLI11 validators (plv/app/cli.hpp), header-only.
-find_package(CLI11 REQUIRED)
-add_library(plv_app_cli INTERFACE)
-add_library(plv::app_cli ALIAS plv_app_cli)
-target_include_directories(plv_app_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(plv_app_cli INTERFACE CLI11::CLI11)
-
 find_package(nlohmann_json REQUIRED)
 
 # plv_app_rt (plv::app_rt): what the threaded programs (plv_latency, plv_live) share: the real-time

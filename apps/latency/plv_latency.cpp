@@ -25,13 +25,13 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "plv/app/alloc_counting_engine.hpp"
-#include "plv/app/cli.hpp"
 #include "plv/app/euroc_replay.hpp"
 #include "plv/app/euroc_vio.hpp"
 #include "plv/app/health_output.hpp"
@@ -40,6 +40,7 @@
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/rt_policy.hpp"
 #include "plv/app/trajectory_metrics.hpp"
+#include "plv/cli/cli.hpp"
 #include "plv/platform/alloc_counter.hpp"
 #include "plv/platform/jitter.hpp"
 #include "plv/platform/pipeline.hpp"
@@ -63,7 +64,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "plv_latency: worst-case latency of the whole threaded system (platform::Pipeline with the VIO engine) on "
       "an ASL / EuRoC sequence, paced in real time; writes latency.csv, summary.json, latency.png to --out and "
-      "prints the latency table (docs/platform.md)."};
+      "prints the latency table (docs/platform.md).",
+      "plv_latency"};
+  plv::cli::setup(app);
   app.add_option("--dataset", dataset, "ASL sequence folder (holding mav0/, or mav0 itself)")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -74,30 +77,30 @@ int main(int argc, char** argv) {
                               ->check(CLI::IsMember(plv::replay::init_names()))
                               ->capture_default_str();
   app.add_option("--start", start_s, "skip the frames of the first S seconds and the IMU before them (as plv_replay)")
-      ->check(CLI::NonNegativeNumber)
+      ->transform(plv::cli::real(0.0, std::numeric_limits<double>::infinity()))
       ->capture_default_str();
   app.add_option("--max-frames", max_frames, "process only the first N frames (0: all)")
-      ->check(plv::app::count_range())
+      ->transform(plv::cli::integer(0, std::numeric_limits<int>::max()))
       ->capture_default_str();
   app.add_flag("--fast", fast, "as fast as possible with backpressure instead of paced in real time");
   app.add_option("--stress", stress, "busy-looping stress threads next to the system")
-      ->check(plv::app::count_range())
+      ->transform(plv::cli::integer(0, std::numeric_limits<int>::max()))
       ->capture_default_str();
   app.add_flag("--rt", rt,
                "SCHED_FIFO priorities (IMU 80, estimator 75, camera 70, front end 60, jitter thread 75), mlockall "
                "and a heap prefault; refusals are printed and the run goes on");
   app.add_flag("--pin", pin, "pin IMU + estimator + jitter thread to CPU 1, camera + front end to CPU 0");
   app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz]")
-      ->check(plv::app::real_bound(0.0, true))
+      ->transform(plv::cli::positive())
       ->capture_default_str();
   app.add_option("--jitter-interval-us", jitter_interval_us, "period of the concurrent timer-jitter thread [us] (>= 1)")
-      ->check(plv::app::real_bound(1.0, false))
+      ->transform(plv::cli::real(1.0, std::numeric_limits<double>::infinity()))
       ->capture_default_str();
   app.add_flag("--decode-at-release", decode_at_release,
                "paced: decode each PNG after its release time (in the camera stage) instead of ahead of it");
   app.add_flag("--predecode", predecode, "removed (refused): the paced camera now decodes ahead by default");
   app.add_option("--out", out, "output folder, created if missing")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = plv::cli::parse(app, argc, argv)) return *rc;
   if (predecode) {
     std::fprintf(stderr,
                  "--predecode was removed: the paced replay camera now decodes ahead of the release time by "

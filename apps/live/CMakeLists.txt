@@ -8,7 +8,7 @@ target_link_libraries(plv_live_lib PUBLIC plv::v4l2_camera plv::can_imu plv::spi
 plv_set_warnings(plv_live_lib)
 if(NOT PLV_APPS_LIBRARIES_ONLY)  # the libraries only, for the tests (apps/CMakeLists.txt)
   add_executable(plv_live plv_live.cpp)
-  target_link_libraries(plv_live PRIVATE plv_live_lib plv_app_cli)
+  target_link_libraries(plv_live PRIVATE plv_live_lib plv::cli)
   plv_set_warnings(plv_live)
   set_target_properties(plv_live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/apps)
 endif()

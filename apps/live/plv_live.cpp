@@ -16,11 +16,12 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include "live_config.hpp"
 #include "live_sources.hpp"
-#include "plv/app/cli.hpp"
+#include "plv/cli/cli.hpp"
 #include "record_only.hpp"
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
 #include "live_vio.hpp"
@@ -93,7 +94,9 @@ int main(int argc, char** argv) {
   bool record_only = false, rt = false, pin = false, no_jitter = false;
   CLI::App app{
       "plv_live: the whole system on the live sensors, a V4L2 camera and an IMU over CAN or SPI (ADIS16448), "
-      "configured by a YAML file (docs/drivers.md, \"plv_live\"). The options override the YAML's values."};
+      "configured by a YAML file (docs/drivers.md, \"plv_live\"). The options override the YAML's values.",
+      "plv_live"};
+  plv::cli::setup(app);
   app.add_option("config", config_path, "the YAML configuration (apps/live/config/live_example.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -102,7 +105,8 @@ int main(int argc, char** argv) {
                  "default: the YAML's record.path, none if empty)");
   app.add_flag("--record-only", record_only, "record the sensors to the ASL folder without the estimator");
   app.add_option("--duration", duration_s, "run for S seconds, then stop (default: the YAML's run.duration_s)")
-      ->check(plv::app::real_bound(0.0, true));
+      ->transform(plv::cli::positive())
+      ->default_str("");
   app.add_option("--out", out, "output folder (default: the YAML's run.out)");
   CLI::Option* variant_opt = app.add_option("--variant", variant, "filter variant (default: the YAML's run.variant)");
 #ifdef PLV_LIVE_HAVE_ESTIMATOR
@@ -115,11 +119,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "static", "dynamic"}))
       ->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "estimator loop rate [Hz] (>= 1; default: the YAML's run.rate_hz)")
-      ->check(plv::app::real_bound(1.0, false));
+      ->transform(plv::cli::real(1.0, std::numeric_limits<double>::infinity()))
+      ->default_str("");
   app.add_flag("--rt", rt, "SCHED_FIFO priorities, mlockall and a heap prefault as plv_latency --rt");
   app.add_flag("--pin", pin, "CPU pinning as plv_latency --pin");
   app.add_flag("--no-jitter", no_jitter, "no concurrent timer-jitter measurement (default: measured, 1 ms)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = plv::cli::parse(app, argc, argv)) return *rc;
   const bool jitter = !no_jitter;
 
   std::string err;

@@ -7,7 +7,7 @@ if(NOT TARGET plv_app_replay)
 endif()
 # The program plv_eval is target plv_eval_app (the library core/eval is target plv_eval).
 add_executable(plv_replay plv_replay.cpp)
-target_link_libraries(plv_replay PRIVATE plv_app_replay plv_app_cli)
+target_link_libraries(plv_replay PRIVATE plv_app_replay plv::cli)
 add_executable(plv_eval_app plv_eval.cpp)
 target_link_libraries(plv_eval_app PRIVATE plv::cli)  # its command line (CLI11)
 set_target_properties(plv_eval_app PROPERTIES OUTPUT_NAME plv_eval)

@@ -12,16 +12,17 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "plv/app/cli.hpp"
 #include "plv/app/health_output.hpp"
 #include "plv/app/load_sequence.hpp"
 #include "plv/app/replay_report.hpp"
 #include "plv/app/replay_runner.hpp"
 #include "plv/app/trajectory_metrics.hpp"
+#include "plv/cli/cli.hpp"
 #include "plv/eval/tum_io.hpp"
 #include "plv/vio/variant.hpp"
 
@@ -32,7 +33,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "plv_replay: replay an ASL / EuRoC sequence through the drivers -> front end -> filter path and score it "
       "against the ground truth. Writes trajectory.tum, timing.csv, summary.json and trajectory.png to --out and "
-      "prints the summary table (docs/replay.md)."};
+      "prints the summary table (docs/replay.md).",
+      "plv_replay"};
+  plv::cli::setup(app);
   app.add_option("--dataset", dataset, "ASL sequence folder (holding mav0/, or mav0 itself)")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -49,15 +52,15 @@ int main(int argc, char** argv) {
           ->capture_default_str();
   app.add_option("--start", start_s,
                  "skip the frames of the first S seconds and the IMU before the first frame kept (start anywhere)")
-      ->check(CLI::NonNegativeNumber)
+      ->transform(plv::cli::real(0.0, std::numeric_limits<double>::infinity()))
       ->capture_default_str();
   app.add_flag("--realtime", opt.realtime,
                "pace the replay at the sensors' stamps in real time (default: as fast as possible)");
   app.add_option("--out", out, "output folder, created if missing")->capture_default_str();
   app.add_option("--max-frames", opt.max_frames, "process only the first N frames (0: all)")
-      ->check(plv::app::count_range())
+      ->transform(plv::cli::integer(0, std::numeric_limits<int>::max()))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = plv::cli::parse(app, argc, argv)) return *rc;
   const bool init_given = init_opt->count() > 0;
 
   plv::drivers::euroc::EurocSequence seq;

@@ -18,7 +18,8 @@ endif()
 plv_add_test(test_command_lines SOURCES test_command_lines.cpp run_program.cpp TIMEOUT 120)
 plv_add_test(test_programs_run SOURCES test_programs_run.cpp run_program.cpp LIBS nlohmann_json::nlohmann_json
              TIMEOUT 300)
-foreach(_prog plv_render plv_sim plv_eval_app plv_frontend_bench plv_can_imu_sender platform_check)
+foreach(_prog plv_render plv_sim plv_eval_app plv_frontend_bench plv_can_imu_sender platform_check plv_replay plv_latency
+              plv_live)
   if(TARGET ${_prog})
     string(REPLACE "_app" "" _name ${_prog})
     string(TOUPPER ${_name} _upper)

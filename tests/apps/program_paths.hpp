@@ -19,3 +19,12 @@
 #ifndef PLV_APP_PLATFORM_CHECK
 #define PLV_APP_PLATFORM_CHECK nullptr
 #endif
+#ifndef PLV_APP_PLV_REPLAY
+#define PLV_APP_PLV_REPLAY nullptr
+#endif
+#ifndef PLV_APP_PLV_LATENCY
+#define PLV_APP_PLV_LATENCY nullptr
+#endif
+#ifndef PLV_APP_PLV_LIVE
+#define PLV_APP_PLV_LIVE nullptr
+#endif

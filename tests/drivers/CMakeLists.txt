@@ -59,8 +59,8 @@ if(_plv_qemu_arch)
                    "dynamically (its libraries go into the guest)")
   endif()
   # The guest's plv_live is record-only (no OpenCV, no estimator: PLV_LIVE_HAVE_ESTIMATOR is not set).
-  add_executable(plv_live_guest ${_app}/live/plv_live.cpp ${_app}/live/live_config.cpp ${_app}/live/asl_recorder.cpp
-    ${_app}/live/png_writer.cpp ${_app}/live/live_sources.cpp ${_app}/live/record_only.cpp
+  add_executable(plv_live_guest ${_app}/live/plv_live.cpp ${_app}/common/src/cli.cpp ${_app}/live/live_config.cpp
+    ${_app}/live/asl_recorder.cpp ${_app}/live/png_writer.cpp ${_app}/live/live_sources.cpp ${_app}/live/record_only.cpp
     ${_drv}/v4l2/src/frame_convert.cpp ${_drv}/v4l2/src/v4l2_camera.cpp
     ${_drv}/can/src/can_imu_protocol.cpp ${_drv}/can/src/can_imu_source.cpp
     ${_drv}/spi/src/adis16448.cpp ${_drv}/spi/src/spidev_transport.cpp
@@ -93,7 +93,8 @@ if(_plv_qemu_arch)
     target_link_libraries(${_t} PRIVATE plv::time Threads::Threads)
   endforeach()
   target_link_options(plv_can_imu_sender_guest PRIVATE -static)
-  # plv_live.cpp parses its command line with CLI11 (header-only, architecture independent). A cross
+  # plv_live.cpp parses its command line with CLI11 (header-only, architecture independent) through
+  # plv/cli/cli.hpp (apps/common/src/cli.cpp, compiled in above). A cross
   # compiler does not search the host's /usr/include, and adding all of it would mix in the host's libc
   # headers: the guest gets a folder holding only a link to the CLI/ headers.
   find_path(PLV_CLI11_INCLUDE_DIR CLI/CLI.hpp PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH NO_DEFAULT_PATH)
@@ -103,7 +104,7 @@ if(_plv_qemu_arch)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli11_include)
   file(CREATE_LINK ${PLV_CLI11_INCLUDE_DIR}/CLI ${CMAKE_CURRENT_BINARY_DIR}/cli11_include/CLI SYMBOLIC)
   target_include_directories(plv_live_guest SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/cli11_include)
-  target_include_directories(plv_live_guest PRIVATE ${_app}/common/include)  # plv/app/cli.hpp (header-only)
+  target_include_directories(plv_live_guest PRIVATE ${_app}/common/include)  # plv/cli/cli.hpp
   set_target_properties(plv_live_guest PROPERTIES OUTPUT_NAME plv_live RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)
   set_target_properties(plv_can_imu_sender_guest PROPERTIES OUTPUT_NAME plv_can_imu_sender
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/guest)

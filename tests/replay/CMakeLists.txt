@@ -28,9 +28,9 @@ endif()
 plv_add_test(test_vio_library SOURCES test_vio_library.cpp LIBS plv_app_replay)
 # plv_replay's summary.json writer (nlohmann-json): keys, escaping, nulls.
 plv_add_test(test_summary_json SOURCES test_summary_json.cpp LIBS plv_app_replay)
-# The programs' command lines (CLI11) refuse bad values and unknown options: the parser's own error (which
-# CLI11_PARSE follows with a non-zero exit), not a later failure (the folder given is no ASL sequence, so
-# an accepted command line would fail too, with another message).
+# The programs' command lines (CLI11 through plv::cli) refuse bad values and unknown options: the parser's
+# own error ("Run 'PROGRAM --help' for the options.", exit status 2), not a later failure (the folder given
+# is no ASL sequence, so an accepted command line would fail too, with another message).
 if(TARGET plv_replay AND TARGET plv_latency)
   set(_cli_cases "max_frames_text\;--max-frames\;abc" "max_frames_negative\;--max-frames\;-1"
                  "unknown_variant\;--variant\;plv-ekf" "unknown_init\;--init\;vicon" "unknown_option\;--bogus")
@@ -38,11 +38,11 @@ if(TARGET plv_replay AND TARGET plv_latency)
     foreach(_case IN LISTS _cli_cases)
       list(POP_FRONT _case _name)
       add_test(NAME ${_app}_cli_refuses_${_name} COMMAND $<TARGET_FILE:${_app}> --dataset ${CMAKE_CURRENT_SOURCE_DIR} ${_case})
-      set_tests_properties(${_app}_cli_refuses_${_name} PROPERTIES PASS_REGULAR_EXPRESSION "Run with --help")
+      set_tests_properties(${_app}_cli_refuses_${_name} PROPERTIES PASS_REGULAR_EXPRESSION "Run '${_app} --help' for the options")
     endforeach()
   endforeach()
   add_test(NAME plv_latency_cli_refuses_rate_zero COMMAND $<TARGET_FILE:plv_latency> --dataset ${CMAKE_CURRENT_SOURCE_DIR} --rate-hz 0)
-  set_tests_properties(plv_latency_cli_refuses_rate_zero PROPERTIES PASS_REGULAR_EXPRESSION "Run with --help")
+  set_tests_properties(plv_latency_cli_refuses_rate_zero PROPERTIES PASS_REGULAR_EXPRESSION "Run 'plv_latency --help' for the options")
   add_test(NAME plv_replay_cli_help COMMAND $<TARGET_FILE:plv_replay> --help)
   set_tests_properties(plv_replay_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "--max-frames.*=0")
   # --start is plv_replay's; --init defaults to auto in both (gt is never the default).
@@ -50,7 +50,7 @@ if(TARGET plv_replay AND TARGET plv_latency)
   foreach(_case IN LISTS _start_cases)
     list(POP_FRONT _case _name)
     add_test(NAME plv_replay_cli_refuses_${_name} COMMAND $<TARGET_FILE:plv_replay> --dataset ${CMAKE_CURRENT_SOURCE_DIR} ${_case})
-    set_tests_properties(plv_replay_cli_refuses_${_name} PROPERTIES PASS_REGULAR_EXPRESSION "Run with --help")
+    set_tests_properties(plv_replay_cli_refuses_${_name} PROPERTIES PASS_REGULAR_EXPRESSION "Run 'plv_replay --help' for the options")
   endforeach()
   add_test(NAME plv_replay_cli_help_init_auto COMMAND $<TARGET_FILE:plv_replay> --help)
   set_tests_properties(plv_replay_cli_help_init_auto PROPERTIES PASS_REGULAR_EXPRESSION "--init.*=auto")
