@@ -567,7 +567,8 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
                  "  estimator: filter started at t=%lld ns; %zu frame estimates, %llu held at standstill, %llu "
                  "updates\n",
                  static_cast<long long>(c.t_init_ns), m.engine->trajectory().size(),
-                 static_cast<unsigned long long>(c.frames_static_hold), static_cast<unsigned long long>(c.updates));
+                 static_cast<unsigned long long>(c.frames_static_hold),
+                 static_cast<unsigned long long>(c.filter.updates));
   } else if (c.frames_static_hold > 0) {
     std::fprintf(out,
                  "  estimator: at rest, %llu frames held at the standstill estimate; the filter starts when the "

@@ -220,7 +220,7 @@ TEST(LiveVio, StaticInitializationAndAStopFromOutside) {
     }
   }
   if (live.size() > c.frames_static_hold + 5) {
-    EXPECT_GT(c.zupt_applied, 0u);
+    EXPECT_GT(c.zupt.applied, 0u);
   }
   EXPECT_GT(sys->poses_streamed(), 0u);
 
@@ -264,7 +264,7 @@ TEST(LiveVio, StaticStartThenMotionOnARenderedSequence) {
   const plv::eval::Trajectory& live = sys->engine().trajectory();
   EXPECT_GT(c.frames_static_hold, 0u) << "held at rest first";
   ASSERT_TRUE(c.filter_started) << "the filter starts when the robot moves: " << c.init_reason;
-  EXPECT_GT(c.updates, 5u);
+  EXPECT_GT(c.filter.updates, 5u);
   expect_finite(live, "trajectory");
   const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(live, seq.gt_poses);
   ASSERT_TRUE(m.ok) << m.message;

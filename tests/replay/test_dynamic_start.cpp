@@ -45,7 +45,7 @@ TEST_P(DynamicStart, Mh05StartInMotionInitializesWithinTwoSeconds) {
   ASSERT_TRUE(r.init.have_errors);
   EXPECT_LT(r.init.gravity_error_deg, 3.0);
   // The output starts at the initialization frame.
-  EXPECT_EQ(r.est.front().t_ns, r.t_init_ns);
+  EXPECT_EQ(r.est.front().t_ns, r.counters.t_init_ns);
   const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
   ASSERT_TRUE(m.ok) << m.message;
   EXPECT_LE(m.ate_se3.position_rmse_m, 0.15);

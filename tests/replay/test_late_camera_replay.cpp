@@ -79,7 +79,7 @@ TEST(LateCameraReplay, SixtySecondsOfImuBeforeTheFirstFrameCostNothing) {
   std::printf("SE3 ATE over %d frames: cropped IMU %.4f m, 60 s of IMU before the camera %.4f m\n", kFrames, ate_plain,
               ate_late);
   EXPECT_LE(std::abs(ate_late - ate_plain), 0.005);
-  EXPECT_EQ(seq_r.updates, plain.updates);
+  EXPECT_EQ(seq_r.counters.filter.updates, plain.counters.filter.updates);
 
   const plv::test::Threaded thr = plv::test::run_threaded(late, kFrames, true);
   ASSERT_TRUE(thr.result.ok) << thr.result.message;

@@ -69,7 +69,7 @@ TEST_P(RenderedMovingStart, DynamicInitWithinTwoSecondsAndTracks) {
   ASSERT_TRUE(r.init.have_errors);
   EXPECT_LT(r.init.gravity_error_deg, kGravityBoundDeg);
   ASSERT_FALSE(r.est.empty());
-  EXPECT_EQ(r.est.front().t_ns, r.t_init_ns);  // the output starts at the initialization frame
+  EXPECT_EQ(r.est.front().t_ns, r.counters.t_init_ns);  // the output starts at the initialization frame
   const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
   ASSERT_TRUE(m.ok) << m.message;
   std::printf(

@@ -41,14 +41,14 @@ TEST(Replay, Mh05PlvIekfAccuracy) {
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.est.size(), seq.images.size());
   EXPECT_EQ(r.frames_dropped, 0u);
-  EXPECT_GT(r.tracks_used, 1000u);
+  EXPECT_GT(r.counters.filter.tracks_used, 1000u);
   const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
   ASSERT_TRUE(m.ok) << m.message;
   EXPECT_GT(m.path_length_m, 15.0);
   EXPECT_LT(m.ate_se3.position_rmse_m, 0.13);
   EXPECT_LT(m.ate_se3.rotation_rmse_deg, 1.5);
-  EXPECT_EQ(r.zupt_still_frames, 0u);
-  EXPECT_EQ(r.zupt_applied, 0u);
+  EXPECT_EQ(r.counters.zupt_still_frames, 0u);
+  EXPECT_EQ(r.counters.zupt.applied, 0u);
 }
 
 TEST(Replay, V101StaticInitDrift) {
@@ -64,8 +64,8 @@ TEST(Replay, V101StaticInitDrift) {
   const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
   ASSERT_GT(m.pairs, 70);
   EXPECT_LE(m.drift_max_m, 0.02);
-  EXPECT_GT(r.zupt_applied, 50u);  // the filter runs through the standstill
-  EXPECT_LT(r.frames_static_hold, 30u);
+  EXPECT_GT(r.counters.zupt.applied, 50u);  // the filter runs through the standstill
+  EXPECT_LT(r.counters.frames_static_hold, 30u);
 }
 
 TEST(Replay, V101ZeroVelocityUpdatesFromGroundTruthStart) {
@@ -78,7 +78,7 @@ TEST(Replay, V101ZeroVelocityUpdatesFromGroundTruthStart) {
   const plv::replay::ReplayResult r = plv::replay::run_replay(seq, opt);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.est.size(), seq.images.size());
-  EXPECT_GT(r.zupt_applied, 50u);
+  EXPECT_GT(r.counters.zupt.applied, 50u);
   const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(r.est, seq.gt_poses);
   ASSERT_GT(m.pairs, 70);
   EXPECT_LE(m.drift_max_m, 0.05);

@@ -90,8 +90,8 @@ TEST(ReplayHealth, CleanClipsEndOkWithoutFindings) {
       ASSERT_EQ(r.pose_health[i].t_ns, r.est[i].t_ns) << c.clip << " pose " << i;
       ASSERT_EQ(r.pose_health[i].state, HealthState::kOk) << c.clip << " pose " << i;
     }
-    EXPECT_EQ(r.frames_frozen, 0u);
-    EXPECT_EQ(r.frames_unusable, 0u);
+    EXPECT_EQ(r.counters.frames_frozen, 0u);
+    EXPECT_EQ(r.counters.frames_unusable, 0u);
   }
 }
 
@@ -103,7 +103,7 @@ void expect_frozen_result(const plv::replay::ReplayResult& r, const char* what) 
   EXPECT_EQ(r.findings.count(Code::kCameraFrozen, Severity::kWarning), kFrozenRows - 2)
       << what << "\n"
       << plv::health::format_console(r.findings);
-  EXPECT_EQ(r.frames_frozen, kFrozenRows - 2) << what;
+  EXPECT_EQ(r.counters.frames_frozen, kFrozenRows - 2) << what;
   EXPECT_EQ(count_reason(r.pose_health, HealthReason::kCameraFrozen), static_cast<int>(kFrozenRows - 2)) << what;
   for (const auto& p : r.pose_health) {
     if ((p.reasons & plv::health::bit(HealthReason::kCameraFrozen)) != 0) {

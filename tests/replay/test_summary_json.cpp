@@ -63,8 +63,8 @@ TEST(ReplaySummaryJson, KeysInOrderStringsEscapedNullsWithoutGroundTruth) {
   r.message = "static initialization never succeeded: \"moving\"";
   r.frames_dropped = 3;
   r.imu_dropped = 7;
-  r.t_init_ns = 1403638538577829376;  // beyond double precision: must stay an exact integer
-  r.zupt_failures = 2;
+  r.counters.t_init_ns = 1403638538577829376;  // beyond double precision: must stay an exact integer
+  r.counters.zupt.failures = 2;                // summary.json "zupt_failures": failures + bad input
   plv::replay::FrameTiming t;
   t.total_ms = 1.0;
   r.timing = {t};

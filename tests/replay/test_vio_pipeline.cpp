@@ -58,15 +58,15 @@ TEST(VioPipeline, ThreadedEqualsSequentialToTheBitAndEstimatorDoesNotAllocate) {
       ASSERT_EQ(std::memcmp(a.p_I_in_W.data(), b.p_I_in_W.data(), sizeof(double) * 3), 0)
           << "position differs at " << i;
     }
-    EXPECT_EQ(thr.result.tracks_used, seq_r.tracks_used);
-    EXPECT_EQ(thr.result.updates, seq_r.updates);
+    EXPECT_EQ(thr.result.counters.filter.tracks_used, seq_r.counters.filter.tracks_used);
+    EXPECT_EQ(thr.result.counters.filter.updates, seq_r.counters.filter.updates);
     // Zero heap allocations on the estimator thread after start-up (the filter's first frame).
     EXPECT_EQ(thr.estimator_allocations, 0) << "estimator-thread heap allocations after start-up";
   }
   // The filter did work (it is not a trivially equal standstill). The short clip of the slow builds
   // (12 frames, 0.6 s) moves less than a fixed few centimetres: there the estimate must cover at least
   // half of the ground truth's path over the same frames.
-  EXPECT_GE(seq_r.updates, static_cast<std::uint64_t>(kFrames / 3));  // 5 of 12 frames, 71 of 80
+  EXPECT_GE(seq_r.counters.filter.updates, static_cast<std::uint64_t>(kFrames / 3));  // 5 of 12 frames, 71 of 80
   const plv::replay::TrajectoryMetrics m = plv::replay::evaluate_trajectory(seq_r.est, seq.gt_poses);
   ASSERT_TRUE(m.ok) << m.message;
   EXPECT_GT((seq_r.est.back().p_I_in_W - seq_r.est.front().p_I_in_W).norm(),
@@ -88,7 +88,7 @@ TEST(VioPipeline, StaticStartWithZeroVelocityUpdatesThreadedEqualsSequential) {
   opt.max_frames = frames;
   const plv::replay::ReplayResult seq_r = plv::replay::run_replay(seq, opt);
   ASSERT_TRUE(seq_r.ok) << seq_r.message;
-  ASSERT_GT(seq_r.zupt_applied, 3u);
+  ASSERT_GT(seq_r.counters.zupt.applied, 3u);
   const plv::test::Threaded thr = plv::test::run_threaded(seq, frames, true, plv::vio::InitMethod::kStatic);
   ASSERT_TRUE(thr.result.ok) << thr.result.message;
   ASSERT_EQ(thr.result.est.size(), seq_r.est.size());
@@ -99,8 +99,8 @@ TEST(VioPipeline, StaticStartWithZeroVelocityUpdatesThreadedEqualsSequential) {
     ASSERT_EQ(std::memcmp(a.R_W_I.data(), b.R_W_I.data(), sizeof(double) * 9), 0) << "rotation differs at " << i;
     ASSERT_EQ(std::memcmp(a.p_I_in_W.data(), b.p_I_in_W.data(), sizeof(double) * 3), 0) << "position differs at " << i;
   }
-  EXPECT_EQ(thr.result.zupt_applied, seq_r.zupt_applied);
-  EXPECT_EQ(thr.result.zupt_still_frames, seq_r.zupt_still_frames);
+  EXPECT_EQ(thr.result.counters.zupt.applied, seq_r.counters.zupt.applied);
+  EXPECT_EQ(thr.result.counters.zupt_still_frames, seq_r.counters.zupt_still_frames);
   EXPECT_EQ(thr.estimator_allocations, 0) << "estimator-thread heap allocations after start-up";
 }
 

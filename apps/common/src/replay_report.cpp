@@ -94,10 +94,10 @@ bool write_summary_json(const std::string& path, const RunInfo& info, const Repl
   j["message"] = r.message;
   j["frames"] = r.est.size();
   j["frames_dropped"] = r.frames_dropped;
-  j["frames_before_init"] = r.frames_before_init;
-  j["frames_static_hold"] = r.frames_static_hold;
+  j["frames_before_init"] = r.counters.frames_before_init;
+  j["frames_static_hold"] = r.counters.frames_static_hold;
   j["imu_dropped"] = r.imu_dropped;
-  j["t_init_ns"] = r.t_init_ns;
+  j["t_init_ns"] = r.counters.t_init_ns;
   j["ate_se3_m"] = metric(have ? m->ate_se3.position_rmse_m : 0.0);
   j["ate_posyaw_m"] = metric(have ? m->ate_posyaw.position_rmse_m : 0.0);
   j["rotation_rmse_deg"] = metric(have ? m->ate_se3.rotation_rmse_deg : 0.0);
@@ -107,17 +107,17 @@ bool write_summary_json(const std::string& path, const RunInfo& info, const Repl
   j["frame_ms"] = stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.total_ms; })));
   j["frontend_ms"] = stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.frontend_ms; })));
   j["backend_ms"] = stat_json(stat_of(column(r.timing, [](const FrameTiming& x) { return x.backend_ms; })));
-  j["tracks_used"] = r.tracks_used;
-  j["lines_used"] = r.lines_used;
-  j["lines_vp_dropped"] = r.lines_vp_dropped;
-  j["vp_rows"] = r.vp_rows;
-  j["updates"] = r.updates;
-  j["zupt_still_frames"] = r.zupt_still_frames;
-  j["zupt_applied"] = r.zupt_applied;
-  j["zupt_chi2"] = r.zupt_chi2;
-  j["zupt_failures"] = r.zupt_failures;
-  j["frames_unusable"] = r.frames_unusable;
-  j["frames_frozen"] = r.frames_frozen;
+  j["tracks_used"] = r.counters.filter.tracks_used;
+  j["lines_used"] = r.counters.filter.lines_used;
+  j["lines_vp_dropped"] = r.counters.filter.lines_vp_dropped;
+  j["vp_rows"] = r.counters.filter.vp_rows;
+  j["updates"] = r.counters.filter.updates;
+  j["zupt_still_frames"] = r.counters.zupt_still_frames;
+  j["zupt_applied"] = r.counters.zupt.applied;
+  j["zupt_chi2"] = r.counters.zupt.chi2;
+  j["zupt_failures"] = r.counters.zupt.failed();
+  j["frames_unusable"] = r.counters.frames_unusable;
+  j["frames_frozen"] = r.counters.frames_frozen;
   plv::app::add_health_json(j, r.findings, r.health, r.ok);
   return plv::app::write_json_file(path, j, error);
 }
@@ -161,21 +161,28 @@ void print_summary(const RunInfo& info, const ReplayResult& r, const TrajectoryM
               info.init.c_str(), info.realtime ? ", real time" : ", as fast as possible");
   std::printf("  frames processed         %zu (dropped %llu, before initialization %llu); IMU samples dropped %llu\n",
               r.est.size(), static_cast<unsigned long long>(r.frames_dropped),
-              static_cast<unsigned long long>(r.frames_before_init), static_cast<unsigned long long>(r.imu_dropped));
+              static_cast<unsigned long long>(r.counters.frames_before_init),
+              static_cast<unsigned long long>(r.imu_dropped));
   std::printf(
       "  filter                   %llu point tracks, %llu line tracks (%llu without their VP rows), %llu VP "
       "rows, %llu updates\n",
-      static_cast<unsigned long long>(r.tracks_used), static_cast<unsigned long long>(r.lines_used),
-      static_cast<unsigned long long>(r.lines_vp_dropped), static_cast<unsigned long long>(r.vp_rows),
-      static_cast<unsigned long long>(r.updates));
+      static_cast<unsigned long long>(r.counters.filter.tracks_used),
+      static_cast<unsigned long long>(r.counters.filter.lines_used),
+      static_cast<unsigned long long>(r.counters.filter.lines_vp_dropped),
+      static_cast<unsigned long long>(r.counters.filter.vp_rows),
+      static_cast<unsigned long long>(r.counters.filter.updates));
   std::printf("  zero-velocity updates    %llu applied (%llu frames at rest, %llu refused by the gate, %llu failed)\n",
-              static_cast<unsigned long long>(r.zupt_applied), static_cast<unsigned long long>(r.zupt_still_frames),
-              static_cast<unsigned long long>(r.zupt_chi2), static_cast<unsigned long long>(r.zupt_failures));
+              static_cast<unsigned long long>(r.counters.zupt.applied),
+              static_cast<unsigned long long>(r.counters.zupt_still_frames),
+              static_cast<unsigned long long>(r.counters.zupt.chi2),
+              static_cast<unsigned long long>(r.counters.zupt.failed()));
   std::printf(
       "  rejected tracks          points: %llu short, %llu chi2, %llu geometry; lines: %llu chi2, %llu geometry\n",
-      static_cast<unsigned long long>(r.tracks_too_short), static_cast<unsigned long long>(r.tracks_chi2),
-      static_cast<unsigned long long>(r.tracks_geometry), static_cast<unsigned long long>(r.lines_chi2),
-      static_cast<unsigned long long>(r.lines_geometry));
+      static_cast<unsigned long long>(r.counters.filter.tracks_too_short),
+      static_cast<unsigned long long>(r.counters.filter.tracks_chi2),
+      static_cast<unsigned long long>(r.counters.filter.tracks_geometry_total()),
+      static_cast<unsigned long long>(r.counters.filter.lines_chi2),
+      static_cast<unsigned long long>(r.counters.filter.lines_geometry_total()));
   if (r.init.mode.empty()) {
     std::printf("  initialization           never (%llu attempts)\n", static_cast<unsigned long long>(r.init.attempts));
   } else {
@@ -186,9 +193,9 @@ void print_summary(const RunInfo& info, const ReplayResult& r, const TrajectoryM
     std::printf("  at initialization        gravity %.2f deg, velocity %.3f m/s, scale %+.1f %% (vs ground truth)\n",
                 r.init.gravity_error_deg, r.init.speed_error_m_s, r.init.scale_error_pct);
   }
-  if (r.frames_static_hold > 0) {
+  if (r.counters.frames_static_hold > 0) {
     std::printf("  standstill               %llu window frames output at the static estimate before the filter\n",
-                static_cast<unsigned long long>(r.frames_static_hold));
+                static_cast<unsigned long long>(r.counters.frames_static_hold));
   }
   if (m) {
     const std::size_t poses = static_cast<std::size_t>(std::max(m->pairs, 0));

@@ -246,25 +246,11 @@ class Engine final : public VioEngine {
     c.init_attempts = init_counts_.attempts();
     c.init_refusals = init_counts_.refusals();
     c.reinitializing = reinitializing_;
-    const FilterStats& s = filter_->stats();
-    c.imu_rejected = s.imu_rejected_total();
+    c.filter = filter_->stats();
+    c.zupt = filter_->zupt_stats();
     c.filter_started = filter_->initialized();
     c.init_reason = init_reason_;
-    c.tracks_used = s.tracks_used;
-    c.lines_used = s.lines_used;
-    c.vp_rows = s.vp_rows;
-    c.updates = s.updates;
-    c.update_failures = s.update_failures;
-    c.tracks_too_short = s.tracks_too_short;
-    c.tracks_chi2 = s.tracks_chi2;
-    for (auto n : s.tracks_geometry) c.tracks_geometry += n;
-    c.lines_vp_dropped = s.lines_vp_dropped;
-    c.zupt_applied = filter_->zupt_stats().applied;
-    c.zupt_chi2 = filter_->zupt_stats().chi2;
-    c.zupt_failures = filter_->zupt_stats().failures + filter_->zupt_stats().bad_input;
-    c.lines_chi2 = s.lines_chi2;
     c.imu_pre_init_discarded = pre_init_discarded_ + pre_init_imu_->forgotten();
-    for (auto n : s.lines_geometry) c.lines_geometry += n;
     return c;
   }
 

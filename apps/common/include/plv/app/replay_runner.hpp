@@ -53,9 +53,11 @@ struct ReplayResult {
   std::uint64_t frames_read = 0;  ///< frames the camera source delivered
   /// camera-source drops (bad PNG, rows of cam0/data.csv the reader rejected) + missing frames (gaps)
   std::uint64_t frames_dropped = 0;
-  std::uint64_t frames_before_init = 0;  ///< read but not given to the filter (before initialization)
-  std::uint64_t imu_dropped = 0;         ///< rows of imu0/data.csv the reader rejected + samples the filter rejected
-  std::int64_t t_init_ns = 0;
+  std::uint64_t imu_dropped = 0;  ///< rows of imu0/data.csv the reader rejected + samples the filter rejected
+  /// The engine's counters at the end of the run (VioEngine::counters(): the filter's FilterStats and
+  /// ZuptStats as they are, and the engine's own: frames before initialization or held at the standstill,
+  /// t_init_ns, frames at rest, refused or frozen frames, ...).
+  plv::vio::EngineCounters counters;
   plv::app::InitSummary init;           ///< summary.json "init": who started the filter, when, attempts, refusals
   std::vector<std::string> warnings;    ///< drop reasons (file:line) from the reader and the sources
   std::uint64_t warnings_left_out = 0;  ///< reader reasons beyond ReadLog::kMaxMessages (counted, not kept)
@@ -65,16 +67,6 @@ struct ReplayResult {
   plv::health::Registry findings;
   plv::health::HealthSummary health;                 ///< the engine's health monitor over the run
   std::vector<plv::health::PoseHealth> pose_health;  ///< per pose of est (health.csv)
-  std::uint64_t frames_unusable = 0;                 ///< frames the image checks refused
-  std::uint64_t frames_frozen = 0;                   ///< frozen-camera frames (observations not used)
-  // Filter counters over the run.
-  std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
-  std::uint64_t tracks_too_short = 0, tracks_chi2 = 0, tracks_geometry = 0, lines_chi2 = 0, lines_geometry = 0;
-  std::uint64_t lines_vp_dropped = 0;  ///< line tracks used without their VP rows (those failed the gate)
-  /// Static init: the window's frames before the filter's start, output at the static estimate.
-  std::uint64_t frames_static_hold = 0;
-  /// Zero-velocity updates: frames found at rest, and the updates applied / refused by the gate / failed.
-  std::uint64_t zupt_still_frames = 0, zupt_applied = 0, zupt_chi2 = 0, zupt_failures = 0;
 };
 
 /// summary.json's "ok": r.ok and plv::health::run_ok(r.findings, r.health).

@@ -70,6 +70,59 @@ struct FilterStats {
     for (auto v : imu_rejected) s += v;
     return s;
   }
+  /// Point / line tracks rejected by geometry, all reasons together.
+  std::uint64_t tracks_geometry_total() const {
+    std::uint64_t s = 0;
+    for (auto v : tracks_geometry) s += v;
+    return s;
+  }
+  std::uint64_t lines_geometry_total() const {
+    std::uint64_t s = 0;
+    for (auto v : lines_geometry) s += v;
+    return s;
+  }
+};
+
+/// Outcome of one zero-velocity update (zupt_update.hpp, Filter::zero_velocity_update).
+enum class ZuptStatus : std::uint8_t {
+  kApplied,
+  kChi2,                 ///< the innovation failed the gate: the platform is probably moving
+  kBadInput,             ///< non-positive or non-finite sigma, or non-finite gyro mean
+  kNotPositiveDefinite,  ///< S not positive definite, or a non-finite correction: skipped
+  kNotInitialized,
+};
+
+inline const char* to_string(ZuptStatus s) {
+  switch (s) {
+    case ZuptStatus::kApplied: return "applied";
+    case ZuptStatus::kChi2: return "chi-square gate";
+    case ZuptStatus::kBadInput: return "bad measurement";
+    case ZuptStatus::kNotPositiveDefinite: return "innovation covariance not positive definite";
+    case ZuptStatus::kNotInitialized: return "filter not initialized";
+  }
+  return "?";
+}
+
+/// Counts by outcome (Filter::zupt_stats()).
+struct ZuptStats {
+  std::uint64_t applied = 0;
+  std::uint64_t chi2 = 0;
+  std::uint64_t bad_input = 0;
+  std::uint64_t failures = 0;
+  std::uint64_t not_initialized = 0;
+
+  /// Updates that could not be computed: bad input or an innovation covariance not positive definite.
+  std::uint64_t failed() const { return failures + bad_input; }
+
+  void count(ZuptStatus s) {
+    switch (s) {
+      case ZuptStatus::kApplied: ++applied; break;
+      case ZuptStatus::kChi2: ++chi2; break;
+      case ZuptStatus::kBadInput: ++bad_input; break;
+      case ZuptStatus::kNotPositiveDefinite: ++failures; break;
+      case ZuptStatus::kNotInitialized: ++not_initialized; break;
+    }
+  }
 };
 
 /// What one frame did: the change of FilterStats over one Filter::add_frame() (frame_report()).

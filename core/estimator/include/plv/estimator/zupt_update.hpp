@@ -15,53 +15,16 @@
 #include "plv/estimator/chi2.hpp"
 #include "plv/estimator/linalg/dense_kernels.hpp"
 #include "plv/estimator/linalg/gemm.hpp"
+#include "plv/estimator/stats.hpp"  // ZuptStatus, ZuptStats
 #include "plv/estimator/zupt_model.hpp"
 
 namespace plv {
-
-enum class ZuptStatus : std::uint8_t {
-  kApplied,
-  kChi2,                 ///< the innovation failed the gate: the platform is probably moving
-  kBadInput,             ///< non-positive or non-finite sigma, or non-finite gyro mean
-  kNotPositiveDefinite,  ///< S not positive definite, or a non-finite correction: skipped
-  kNotInitialized,
-};
-
-inline const char* to_string(ZuptStatus s) {
-  switch (s) {
-    case ZuptStatus::kApplied: return "applied";
-    case ZuptStatus::kChi2: return "chi-square gate";
-    case ZuptStatus::kBadInput: return "bad measurement";
-    case ZuptStatus::kNotPositiveDefinite: return "innovation covariance not positive definite";
-    case ZuptStatus::kNotInitialized: return "filter not initialized";
-  }
-  return "?";
-}
 
 struct ZuptResult {
   ZuptStatus status = ZuptStatus::kNotInitialized;
   int rows = 0;
   double chi2 = 0.0;       ///< gamma = r^T S^-1 r
   double threshold = 0.0;  ///< the gate's chi-square quantile for `rows` dof
-};
-
-/// Counts by outcome (Filter::zupt_stats()).
-struct ZuptStats {
-  std::uint64_t applied = 0;
-  std::uint64_t chi2 = 0;
-  std::uint64_t bad_input = 0;
-  std::uint64_t failures = 0;
-  std::uint64_t not_initialized = 0;
-
-  void count(ZuptStatus s) {
-    switch (s) {
-      case ZuptStatus::kApplied: ++applied; break;
-      case ZuptStatus::kChi2: ++chi2; break;
-      case ZuptStatus::kBadInput: ++bad_input; break;
-      case ZuptStatus::kNotPositiveDefinite: ++failures; break;
-      case ZuptStatus::kNotInitialized: ++not_initialized; break;
-    }
-  }
 };
 
 template <int kDim>

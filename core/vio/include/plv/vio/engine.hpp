@@ -28,6 +28,7 @@
 
 #include "plv/estimator/robot_window.hpp"
 #include "plv/estimator/state.hpp"
+#include "plv/estimator/stats.hpp"
 #include "plv/eval/trajectory.hpp"
 #include "plv/frontend/packet.hpp"
 #include "plv/health/health_monitor.hpp"
@@ -109,8 +110,12 @@ struct BackendTime {
   double backend_ms = 0;
 };
 
-/// Filter and initialization counters (valid once the run is over).
+/// Filter and initialization counters (valid once the run is over): the filter's own counters as the filter
+/// keeps them (filter, zupt: one source, FilterStats and ZuptStats) and the engine's.
 struct EngineCounters {
+  plv::FilterStats filter;  ///< Filter::stats(): IMU, frames, tracks, lines, VPs, updates
+  plv::ZuptStats zupt;      ///< Filter::zupt_stats(): zero-velocity updates by outcome
+
   InitMethod init = InitMethod::kGroundTruth;
   InitMethod init_started_by = InitMethod::kGroundTruth;             ///< kStatic, kDynamic or kGroundTruth once started
   std::int64_t t_first_frame_ns = 0;                                 ///< the first frame the estimator half received
@@ -123,16 +128,11 @@ struct EngineCounters {
   bool reinitializing = false;           ///< a reset is not yet followed by a re-initialization (run ended lost)
   std::uint64_t frames_before_init = 0;  ///< frames never given to the filter (before initialization)
   std::uint64_t frames_static_hold = 0;  ///< static init: window frames output at the static estimate
-  std::uint64_t imu_rejected = 0;        ///< samples the filter rejected
   std::uint64_t poses_not_recorded = 0;  ///< frames beyond the preallocated max_frames
   std::int64_t t_init_ns = 0;
   bool filter_started = false;
-  std::string init_reason;  ///< why initialization has not happened (yet)
-  std::uint64_t tracks_used = 0, lines_used = 0, vp_rows = 0, updates = 0, update_failures = 0;
-  std::uint64_t tracks_too_short = 0, tracks_chi2 = 0, tracks_geometry = 0, lines_chi2 = 0, lines_geometry = 0;
-  std::uint64_t lines_vp_dropped = 0;   ///< line tracks used without their VP rows (those failed the gate)
+  std::string init_reason;              ///< why initialization has not happened (yet)
   std::uint64_t zupt_still_frames = 0;  ///< frames the standstill detector found at rest
-  std::uint64_t zupt_applied = 0, zupt_chi2 = 0, zupt_failures = 0;  ///< zero-velocity updates by outcome
   /// Pre-initialization IMU samples no longer needed (older than the newest one at or before the latest
   /// frame) or beyond the buffer before the first frame: the start needs none of them (info, no finding).
   std::uint64_t imu_pre_init_discarded = 0;
