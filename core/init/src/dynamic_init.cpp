@@ -17,6 +17,7 @@
 #include "dynamic_init_workspace.hpp"
 #include "plv/estimator/chi2.hpp"
 #include "plv/estimator/so3.hpp"
+#include "plv/init/gravity_alignment.hpp"
 
 namespace plv::init {
 
@@ -291,7 +292,7 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
   }
 
   // Into G: gravity along -z, the heading of the most horizontal body axis zero.
-  Mat3 R_G_I0 = detail::rotation_between(lin.g_in_I0.normalized(), filter_.gravity_in_G.normalized());
+  Mat3 R_G_I0 = gravity_alignment(lin.g_in_I0.normalized(), filter_.gravity_in_G.normalized());
   int axis = 0;
   for (int j = 1; j < 3; ++j) {
     if (std::abs(R_G_I0(2, j)) < std::abs(R_G_I0(2, axis))) axis = j;

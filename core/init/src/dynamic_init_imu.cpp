@@ -92,19 +92,6 @@ bool gyro_rotations(const DynamicInitWorkspace& ws, const Vec3& b_g, Mat3* R_out
   return true;
 }
 
-Mat3 rotation_between(const Vec3& a, const Vec3& b) {
-  // Rodrigues with axis a x b (as in static_init.cpp); a = -b: a half turn about an axis orthogonal to a.
-  const Vec3 v = a.cross(b);
-  const double c = a.dot(b);
-  if (c > -1.0 + 1e-9) {
-    const Mat3 V = so3::hat(v);
-    return Mat3::Identity() + V + V * V / (1.0 + c);
-  }
-  const Vec3 e = std::abs(a.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-  const Vec3 u = a.cross(e).normalized();
-  return 2.0 * u * u.transpose() - Mat3::Identity();
-}
-
 ExcitationResult measure_excitation(const DynamicInitWorkspace& ws, const Vec3& b_g, const ImuNoise& noise,
                                     double gravity_m_s2, double probability) {
   ExcitationResult res;

@@ -89,9 +89,6 @@ void add_imu_noise_covariance(DynamicInitWorkspace& ws, const FilterConfig& filt
 /// Gyro-only rotations R_I0_Ik with bias b_g.
 bool gyro_rotations(const DynamicInitWorkspace& ws, const Vec3& b_g, Mat3* R_out);
 
-/// The smallest rotation R with R a = b (unit vectors).
-Mat3 rotation_between(const Vec3& a, const Vec3& b);
-
 struct RotationOnlyInput {
   Vec3 b_g_prior = Vec3::Zero();
   double sigma_b_g_prior = 0.1;

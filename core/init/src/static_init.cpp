@@ -3,27 +3,9 @@
 #include <cmath>
 
 #include "plv/estimator/so3.hpp"
+#include "plv/init/gravity_alignment.hpp"
 
 namespace plv::init {
-namespace {
-
-/// The smallest rotation R with R a = b for unit vectors a, b (what Eigen's
-/// Quaternion::FromTwoVectors computes, without its SVD: ~25 s of compile time per build).
-/// Rodrigues with axis a x b: R = I + [v]x + [v]x^2 / (1 + c), v = a x b, c = a . b. For a = -b
-/// every axis orthogonal to a gives a half turn R = 2 u u^T - I; one is chosen.
-Mat3 rotation_between(const Vec3& a, const Vec3& b) {
-  const Vec3 v = a.cross(b);
-  const double c = a.dot(b);
-  if (c > -1.0 + 1e-9) {
-    const Mat3 V = so3::hat(v);
-    return Mat3::Identity() + V + V * V / (1.0 + c);
-  }
-  const Vec3 e = std::abs(a.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-  const Vec3 u = a.cross(e).normalized();
-  return 2.0 * u * u.transpose() - Mat3::Identity();
-}
-
-}  // namespace
 
 const char* to_string(StaticInitStatus s) {
   switch (s) {
@@ -56,7 +38,7 @@ StaticInitResult StaticInitializer::try_initialize(TimeNs t_init, double gravity
   }
   r.x0 = ImuState{};
   r.x0.t_ns = t_init;
-  r.x0.R_G_I = so3::normalized(rotation_between(f_mean.normalized(), Vec3::UnitZ()));
+  r.x0.R_G_I = so3::normalized(gravity_alignment(f_mean.normalized(), Vec3::UnitZ()));  // specific force is up
   r.x0.b_g = w_mean;
   Vec<15> sig;
   sig << cfg_.sigma_tilt_rad, cfg_.sigma_tilt_rad, cfg_.sigma_yaw_rad, Vec3::Constant(cfg_.sigma_velocity_m_s),
