@@ -1,28 +1,27 @@
-# Each program group lives in its own folder with its own CMakeLists.txt (apps/<name>/CMakeLists.txt).
-# common/ (code shared by the programs) comes first; any other folder with a CMakeLists.txt is added
-# after it, alphabetically.
-# No program links another program's folder: shared code is in common/ (plv_app_rt, plv_app_replay).
-set(PLV_APP_DIRS common)
+# The programs, one folder each (apps/<name>/CMakeLists.txt); a new program adds its line here.
+# No program links another program's folder: shared code is in common/ (plv_app_rt, plv_app_replay),
+# which comes first.
+add_subdirectory(common)
+# plv_live_lib (and plv_live_vio where the engine is built) are libraries the tests link too.
+add_subdirectory(live)
 if(PLV_APPS_LIBRARIES_ONLY)
   # PLV_BUILD_APPS=OFF with tests (top-level CMakeLists.txt): only the libraries the tests link, no
-  # program (apps/common has libraries only; apps/live skips its executable).
-  list(APPEND PLV_APP_DIRS live)
+  # program (apps/live then skips its executable).
+  return()
 endif()
 
-file(GLOB _plv_app_lists RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
-foreach(_list IN LISTS _plv_app_lists)
-  if(PLV_APPS_LIBRARIES_ONLY)
-    break()
-  endif()
-  get_filename_component(_dir ${_list} DIRECTORY)
-  if(NOT _dir IN_LIST PLV_APP_DIRS)
-    list(APPEND PLV_APP_DIRS ${_dir})
-  endif()
-endforeach()
+# What runs on the robot (the aarch64 bundle installs these: docs/deploy.md).
+add_subdirectory(can_sender)
+add_subdirectory(platform_check)
+add_subdirectory(replay)
+add_subdirectory(latency)
 
-foreach(_dir IN LISTS PLV_APP_DIRS)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
-    add_subdirectory(${_dir})
-  endif()
-endforeach()
+# Development tools of the host: the renderer and the simulation study (they make data and figures, a
+# board does not need them), the front-end benchmark (OpenCV imgcodecs, which the arm64 OpenCV subset
+# lacks) and the Google Benchmark programs.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(render)
+  add_subdirectory(sim)
+  add_subdirectory(frontend)
+  add_subdirectory(bench)
+endif()

@@ -27,6 +27,10 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 if(NOT DEFINED Eigen3_DIR AND EXISTS /usr/share/eigen3/cmake/Eigen3Config.cmake)
   set(Eigen3_DIR /usr/share/eigen3/cmake CACHE PATH "Eigen3 package config (header-only, host copy)")
 endif()
+# The same for nlohmann-json (header-only; the programs' summary.json writer).
+if(NOT DEFINED nlohmann_json_DIR AND EXISTS /usr/share/cmake/nlohmann_json/nlohmann_jsonConfig.cmake)
+  set(nlohmann_json_DIR /usr/share/cmake/nlohmann_json CACHE PATH "nlohmann-json package config (header-only, host copy)")
+endif()
 
 # pkg-config must not hand out the host's x86_64 .pc files either.
 set(ENV{PKG_CONFIG_LIBDIR} "${PLV_CROSS_MULTIARCH_LIBDIR}/pkgconfig:/usr/share/pkgconfig")
