@@ -74,10 +74,14 @@ if(PLV_BUILD_TESTS)
   endif()
   include(GoogleTest)
   
-  # plv_add_test(NAME SOURCES... LIBS ... [TIMEOUT s] [LABELS l...]): one GoogleTest executable,
+  # plv_add_test(NAME SOURCES... LIBS ... [TIMEOUT s] [COST s] [LABELS l...]): one GoogleTest executable,
   # registered test by test. Label "threads" marks the tests the ThreadSanitizer preset runs.
+  # COST: the longest test's run time in the slowest preset, in seconds (ctest's COST property). With
+  # no timing history (a fresh clone, i.e. CI) ctest -j runs tests in descending COST, so a test that
+  # takes minutes under the sanitizers or the emulator starts first and overlaps the short ones instead
+  # of running alone at the end; afterwards ctest's own measured costs (Testing/Temporary) take over.
   function(plv_add_test name)
-    cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+    cmake_parse_arguments(ARG "" "TIMEOUT;COST" "SOURCES;LIBS;LABELS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     set_target_properties(${name} PROPERTIES PLV_IS_TEST ON)  # the tests' precompiled header (cmake/pch.cmake)
     plv_set_warnings(${name})
@@ -95,6 +99,9 @@ if(PLV_BUILD_TESTS)
     set(_props TIMEOUT ${ARG_TIMEOUT})
     if(ARG_LABELS)
       list(APPEND _props LABELS "${ARG_LABELS}")
+    endif()
+    if(ARG_COST)
+      list(APPEND _props COST ${ARG_COST})
     endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES ${_props})
   endfunction()

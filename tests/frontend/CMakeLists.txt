@@ -25,8 +25,9 @@ target_include_directories(plv_test_png PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(plv_test_png PUBLIC ${_zlib} opencv_core)
 plv_set_warnings(plv_test_png)
 
+# COST: CameraYaml.FuzzMutationsGiveErrorsNotCrashes takes ~27 s under qemu-aarch64 (plv_add_test).
 plv_add_test(test_frontend_camera SOURCES test_camera_model.cpp test_camera_yaml.cpp test_kalibr_camchain.cpp
-             LIBS plv::frontend opencv_calib3d)
+             LIBS plv::frontend opencv_calib3d COST 30)
 plv_add_test(test_frontend_units SOURCES test_point_tracker.cpp test_line_descriptor.cpp test_line_matcher.cpp
              test_vanishing_points.cpp test_estimator_adapter.cpp test_line_tracker.cpp test_png_gray.cpp
              test_level_line_detector.cpp
