@@ -2,7 +2,6 @@
 # cam0, a smooth trajectory with an exact IMU, and the writer of complete ASL / EuRoC folders
 # (with its own stored-deflate PNG encoder). The program is apps/render/plv_render.
 add_library(plv_render_core STATIC
-  src/camera.cpp
   src/material.cpp
   src/scene.cpp
   src/room_trajectory.cpp

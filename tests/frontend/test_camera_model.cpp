@@ -8,25 +8,14 @@
 #include <vector>
 
 #include "plv/camera/camera_model.hpp"
+#include "plv/camera/euroc_cam0.hpp"
 #include "plv/frontend/undistort.hpp"
 
 namespace {
 
 using plv::CameraModel;
 using plv::Distortion;
-
-CameraModel euroc_cam0() {
-  CameraModel c;
-  c.width = 752;
-  c.height = 480;
-  c.fx = 458.654;
-  c.fy = 457.296;
-  c.cx = 367.215;
-  c.cy = 248.375;
-  c.distortion = Distortion::kRadialTangential;
-  c.coeffs = {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05};
-  return c;
-}
+using plv::euroc_cam0;  // the renderer's camera (intrinsics and distortion of EuRoC cam0)
 
 // TUM-VI-like fisheye (Kalibr equidistant), 512x512.
 CameraModel fisheye_cam() {

@@ -10,7 +10,7 @@
 #include "common/temp_dir.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/frontend/camera_yaml.hpp"
-#include "plv/render/camera.hpp"
+#include "plv/camera/euroc_cam0.hpp"
 #include "plv/render/sequence.hpp"
 
 namespace plv::render {

@@ -5,7 +5,7 @@
 #include <functional>
 #include <vector>
 
-#include "plv/render/camera.hpp"
+#include "plv/camera/euroc_cam0.hpp"
 #include "plv/render/renderer.hpp"
 #include "plv/render/scene.hpp"
 

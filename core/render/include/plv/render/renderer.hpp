@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "plv/estimator/types.hpp"
-#include "plv/render/camera.hpp"
+#include "plv/camera/euroc_cam0.hpp"
 #include "plv/render/scene.hpp"
 
 namespace plv::render {

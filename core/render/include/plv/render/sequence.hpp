@@ -14,7 +14,7 @@
 
 #include "plv/estimator/imu.hpp"
 #include "plv/estimator/types.hpp"
-#include "plv/render/camera.hpp"
+#include "plv/camera/euroc_cam0.hpp"
 #include "plv/render/room_trajectory.hpp"
 #include "plv/sim/imu_sim.hpp"
 

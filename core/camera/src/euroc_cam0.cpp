@@ -1,8 +1,8 @@
-#include "plv/render/camera.hpp"
+#include "plv/camera/euroc_cam0.hpp"
 
 #include <Eigen/SVD>
 
-namespace plv::render {
+namespace plv {
 
 CameraModel euroc_cam0() {
   CameraModel c;
@@ -26,4 +26,4 @@ CameraModel euroc_cam0() {
   return c;
 }
 
-}  // namespace plv::render
+}  // namespace plv
