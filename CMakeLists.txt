@@ -115,6 +115,8 @@ add_subdirectory(platform)
 add_subdirectory(drivers)
 if(PLV_BUILD_APPS)
   add_subdirectory(apps)
+  # Install rules, CPack and the bundle test (docs/deploy.md).
+  add_subdirectory(packaging)
 elseif(PLV_BUILD_TESTS AND PLV_HAVE_EUROC_REPLAY)
   # Without the programs (the sanitizer presets) the libraries of apps/common and apps/live are still
   # built where the VIO engine and the replay sources are (host), so that the VIO pipeline tests

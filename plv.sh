@@ -5,6 +5,8 @@
 #   ./plv.sh sim     setup, build and run the paper's simulation study (plv_sim; options pass through)
 #   ./plv.sh test    setup, then build and run the whole test suite: host, host-debug (ASan+UBSan),
 #                    host-tsan (ThreadSanitizer, the multi-threaded code), aarch64 (under qemu)
+#   ./plv.sh bundle  setup, build the aarch64 preset's programs and pack the board's tarball
+#                    (plv-<version>-Linux-aarch64.tar.gz, docs/deploy.md); prints its path
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -119,8 +121,17 @@ case "$cmd" in
     fi
     echo "=== all presets passed"
     ;;
+  bundle)
+    # The deploy bundle: only the programs it installs (target plv_bundle), not the tests; then CPack.
+    setup
+    cmake --preset aarch64 >/dev/null
+    cmake --build build/aarch64 -j "$(jobs)" --target plv_bundle
+    (cd build/aarch64 && cpack --config CPackConfig.cmake >/dev/null)
+    tarball="$(ls -t build/aarch64/package/plv-*-Linux-aarch64.tar.gz | head -n 1)"
+    echo "bundle: $(pwd)/$tarball"
+    ;;
   *)
-    sed -n '2,8p' "$0"
+    sed -n '2,10p' "$0"
     exit 2
     ;;
 esac

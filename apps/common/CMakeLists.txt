@@ -39,22 +39,34 @@ if(TARGET plv_plot)
 endif()
 plv_set_warnings(plv_app_rt)
 
-# plv_app_replay (plv::app_replay): the replay of an ASL folder through the VIO engine (core/vio):
-# EurocSequence -> Calibration / ground truth (euroc_vio), the replay-source wiring (euroc_replay,
-# replay_sources), run_replay / collect_result (replay_runner), loading and option checks
-# (load_sequence), trajectory metrics and plv_replay's outputs (replay_report). Host only: it needs the
-# replay sources (PNG decoding) and the engine (front end).
-if(NOT TARGET plv_vio OR NOT PLV_HAVE_EUROC_REPLAY)
-  message(STATUS "apps/common: plv::vio or the EuRoC replay sources not built, plv_app_replay skipped")
+# plv_app_vio (plv::app_vio): the VIO engine (core/vio) as the programs wire it, without the replay
+# sources: EurocSequence -> Calibration / ground truth (euroc_vio, calibration_loader), loading and option
+# checks (load_sequence, sequence_checks), trajectory metrics and the reports (replay_report,
+# init_report). Built wherever the engine is (host and aarch64: OpenCV core/imgproc/video), so plv_live
+# has its estimator mode on the board.
+if(NOT TARGET plv_vio)
+  message(STATUS "apps/common: plv::vio not built, plv_app_vio / plv_app_replay skipped")
   return()
 endif()
-add_library(plv_app_replay STATIC src/euroc_vio.cpp src/euroc_replay.cpp src/replay_runner.cpp src/load_sequence.cpp
-                                  src/calibration_loader.cpp src/sequence_checks.cpp
-                                  src/trajectory_metrics.cpp src/replay_report.cpp src/init_report.cpp)
-add_library(plv::app_replay ALIAS plv_app_replay)
-target_link_libraries(plv_app_replay PUBLIC plv_app_rt plv::vio plv::drivers_euroc plv::eval plv::platform plv::health)
+add_library(plv_app_vio STATIC src/euroc_vio.cpp src/load_sequence.cpp src/calibration_loader.cpp
+                               src/sequence_checks.cpp src/trajectory_metrics.cpp src/replay_report.cpp
+                               src/init_report.cpp)
+add_library(plv::app_vio ALIAS plv_app_vio)
+target_link_libraries(plv_app_vio PUBLIC plv_app_rt plv::vio plv::drivers_euroc plv::eval plv::platform plv::health)
 if(TARGET plv_plot)
-  target_link_libraries(plv_app_replay PRIVATE plv_plot)
-  target_compile_definitions(plv_app_replay PRIVATE PLV_HAVE_PLOT=1)
+  target_link_libraries(plv_app_vio PRIVATE plv_plot)
+  target_compile_definitions(plv_app_vio PRIVATE PLV_HAVE_PLOT=1)
 endif()
+plv_set_warnings(plv_app_vio)
+
+# plv_app_replay (plv::app_replay): the replay of an ASL folder through the VIO engine: plv_app_vio and
+# the replay-source wiring (euroc_replay, replay_sources), run_replay / collect_result (replay_runner).
+# Only where drivers/euroc has its replay sources (PNG decoding).
+if(NOT PLV_HAVE_EUROC_REPLAY)
+  message(STATUS "apps/common: the EuRoC replay sources not built, plv_app_replay skipped")
+  return()
+endif()
+add_library(plv_app_replay STATIC src/euroc_replay.cpp src/replay_runner.cpp)
+add_library(plv::app_replay ALIAS plv_app_replay)
+target_link_libraries(plv_app_replay PUBLIC plv_app_vio)
 plv_set_warnings(plv_app_replay)

@@ -1,7 +1,9 @@
 # The programs' command lines and JSON files (apps/): the shared parser helper plv::cli, plv_render's
 # parser in-process, plv_sim's summary.json, and every program run as a process, with --help and bad
-# arguments and with small good runs. Only where the programs are built (PLV_BUILD_APPS, host preset).
-if(NOT PLV_BUILD_APPS OR NOT TARGET plv_cli)
+# arguments and with small good runs. Only where the programs are built (PLV_BUILD_APPS) and run natively:
+# under qemu-aarch64 a test cannot spawn another aarch64 program (no binfmt_misc on the build machines),
+# so the aarch64 preset, which builds the programs for its bundle, leaves these to the host preset.
+if(NOT PLV_BUILD_APPS OR NOT TARGET plv_cli OR CMAKE_CROSSCOMPILING)
   return()
 endif()
 find_package(nlohmann_json 3 REQUIRED)
