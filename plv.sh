@@ -126,9 +126,10 @@ case "$cmd" in
     setup
     cmake --preset aarch64 >/dev/null
     cmake --build build/aarch64 -j "$(jobs)" --target plv_bundle
-    (cd build/aarch64 && cpack --config CPackConfig.cmake >/dev/null)
-    tarball="$(ls -t build/aarch64/package/plv-*-Linux-aarch64.tar.gz | head -n 1)"
-    echo "bundle: $(pwd)/$tarball"
+    log="$(cd build/aarch64 && cpack --config CPackConfig.cmake)" || { echo "$log"; exit 1; }
+    tarball="$(sed -n 's/^CPack: - package: \(.*\) generated\.$/\1/p' <<<"$log")"
+    [ -f "$tarball" ] || { echo "$log"; echo "bundle: cpack made no tarball" >&2; exit 1; }
+    echo "bundle: $tarball"
     ;;
   *)
     sed -n '2,10p' "$0"
