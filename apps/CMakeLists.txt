@@ -1,5 +1,5 @@
 # The programs, one folder each (apps/<name>/CMakeLists.txt); a new program adds its line here.
-# No program links another program's folder: shared code is in common/ (plv_app_rt, plv_app_replay),
+# No program links another program's folder: shared code is in common/ (plv_app_rt, plv_app_engine, plv_app_replay),
 # which comes first.
 add_subdirectory(common)
 # plv_live_lib (and plv_live_vio where the engine is built) are libraries the tests link too.

@@ -39,20 +39,33 @@ if(TARGET plv_plot)
 endif()
 plv_set_warnings(plv_app_rt)
 
-# plv_app_replay (plv::app_replay): the replay of an ASL folder through the VIO engine (core/vio):
-# EurocSequence -> Calibration / ground truth (euroc_vio), the replay-source wiring (euroc_replay,
-# replay_sources), run_replay / collect_result (replay_runner), loading and option checks
-# (load_sequence), trajectory metrics and plv_replay's outputs (replay_report). Host only: it needs the
-# replay sources (PNG decoding) and the engine (front end).
-if(NOT TARGET plv_vio OR NOT PLV_HAVE_EUROC_REPLAY)
-  message(STATUS "apps/common: plv::vio or the EuRoC replay sources not built, plv_app_replay skipped")
+# plv_app_engine (plv::app_engine): what the VIO engine (core/vio) takes from the ASL readers of
+# drivers/euroc and gives back, without the replay sources: the calibration from sensor.yaml files and its
+# checks (calibration_loader, euroc_vio: Calibration / ground truth of an EurocSequence, engine options)
+# and the "init" summary (init_report). Built wherever plv::vio and the ASL readers are, the aarch64
+# cross build included: plv_live's estimator mode needs only this (apps/live).
+if(NOT TARGET plv_vio OR NOT TARGET plv_drivers_euroc)
+  message(STATUS "apps/common: plv::vio or the EuRoC readers not built, plv_app_engine and plv_app_replay skipped")
   return()
 endif()
-add_library(plv_app_replay STATIC src/euroc_vio.cpp src/euroc_replay.cpp src/replay_runner.cpp src/load_sequence.cpp
-                                  src/calibration_loader.cpp src/sequence_checks.cpp
-                                  src/trajectory_metrics.cpp src/replay_report.cpp src/init_report.cpp)
+add_library(plv_app_engine STATIC src/euroc_vio.cpp src/calibration_loader.cpp src/init_report.cpp)
+add_library(plv::app_engine ALIAS plv_app_engine)
+target_link_libraries(plv_app_engine PUBLIC plv_app_rt plv::vio plv::drivers_euroc plv::health)
+plv_set_warnings(plv_app_engine)
+
+# plv_app_replay (plv::app_replay): the replay of an ASL folder through the VIO engine (core/vio):
+# the replay-source wiring (euroc_replay, replay_sources), run_replay / collect_result (replay_runner),
+# loading and option checks (load_sequence, sequence_checks), trajectory metrics and plv_replay's outputs
+# (replay_report), over plv_app_engine. Host only: it needs the replay sources (PNG decoding).
+if(NOT PLV_HAVE_EUROC_REPLAY)
+  message(STATUS "apps/common: the EuRoC replay sources not built, plv_app_replay skipped")
+  return()
+endif()
+add_library(plv_app_replay STATIC src/euroc_replay.cpp src/replay_runner.cpp src/load_sequence.cpp
+                                  src/sequence_checks.cpp src/trajectory_metrics.cpp src/replay_report.cpp)
 add_library(plv::app_replay ALIAS plv_app_replay)
-target_link_libraries(plv_app_replay PUBLIC plv_app_rt plv::vio plv::drivers_euroc plv::eval plv::platform plv::health)
+target_link_libraries(plv_app_replay PUBLIC plv_app_engine plv_app_rt plv::vio plv::drivers_euroc plv::eval plv::platform
+                                            plv::health)
 if(TARGET plv_plot)
   target_link_libraries(plv_app_replay PRIVATE plv_plot)
   target_compile_definitions(plv_app_replay PRIVATE PLV_HAVE_PLOT=1)

@@ -12,17 +12,18 @@ if(NOT PLV_APPS_LIBRARIES_ONLY)  # the libraries only, for the tests (apps/CMake
   plv_set_warnings(plv_live)
   set_target_properties(plv_live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/apps)
 endif()
-# The estimator mode: the live sources through platform::Pipeline with the VIO engine of core/vio (host
-# only, like plv_latency; apps/common gives the calibration conversion, the RT setup and the latency
-# report). Without it plv_live is record-only.
-if(TARGET plv_app_replay)
+# The estimator mode: the live sources through platform::Pipeline with the VIO engine of core/vio
+# (apps/common's plv_app_engine gives the calibration loading and the init summary, plv_app_rt the RT setup
+# and the latency report). Built wherever the engine is, aarch64 included (no replay sources, no PNG
+# decoding). Without it plv_live is record-only.
+if(TARGET plv_app_engine)
   add_library(plv_live_vio STATIC live_vio.cpp)
-  target_link_libraries(plv_live_vio PUBLIC plv_live_lib plv_app_replay plv_app_rt plv::vio)
+  target_link_libraries(plv_live_vio PUBLIC plv_live_lib plv_app_engine plv_app_rt plv::vio)
   plv_set_warnings(plv_live_vio)
   if(TARGET plv_live)
     target_link_libraries(plv_live PRIVATE plv_live_vio)
     target_compile_definitions(plv_live PRIVATE PLV_LIVE_HAVE_ESTIMATOR=1)
   endif()
 else()
-  message(STATUS "apps/live: plv_app_replay (the VIO engine) not built, plv_live is record-only")
+  message(STATUS "apps/live: plv_app_engine (the VIO engine) not built, plv_live is record-only")
 endif()

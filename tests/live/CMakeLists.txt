@@ -11,8 +11,8 @@ plv_add_test(test_live SOURCES test_live.cpp LIBS plv_live_lib opencv_core openc
 target_include_directories(test_live SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(test_live PRIVATE PLV_LIVE_EXAMPLE="${PROJECT_SOURCE_DIR}/apps/live/config/live_example.yaml")
 # plv_live's estimator wiring fed by the EuRoC replay sources (real time, a few seconds per clip).
-if(TARGET plv_live_vio)
-  plv_add_test(test_live_vio SOURCES test_live_vio.cpp LIBS plv_live_vio TIMEOUT 180 LABELS threads)
+if(TARGET plv_live_vio AND TARGET plv_app_replay)
+  plv_add_test(test_live_vio SOURCES test_live_vio.cpp LIBS plv_live_vio plv_app_replay TIMEOUT 180 LABELS threads)
   target_compile_definitions(test_live_vio PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
   if(TARGET plv_render_core)
     target_link_libraries(test_live_vio PRIVATE plv::render)
