@@ -265,7 +265,9 @@ struct LiveSystem::Impl {
   std::unique_ptr<AslRecorder> recorder;
   RecordCounters rec;
   std::FILE* poses = nullptr;
+  std::FILE* poses_health = nullptr;  ///< poses_health.csv: the health of every poses.tum line
   std::uint64_t poses_streamed = 0;
+  std::uint64_t poses_by_state[3] = {0, 0, 0};  ///< streamed poses by HealthState (ok, degraded, lost)
   std::unique_ptr<plv::platform::JitterResult> jitter = std::make_unique<plv::platform::JitterResult>();
   std::int64_t jitter_interval_ns = plv::kNsPerMs;
   plv::platform::RtConfig jitter_rt;  ///< the jitter thread's priority and CPU
@@ -279,6 +281,7 @@ struct LiveSystem::Impl {
       : opt(o), calib(c), imu(i), camera(cam), watched_imu(i, c.imu_rate_hz), watched_camera(cam, watched_imu) {}
   ~Impl() {
     if (poses != nullptr) std::fclose(poses);
+    if (poses_health != nullptr) std::fclose(poses_health);
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -329,8 +332,28 @@ struct LiveSystem::Impl {
                    .normalized()
                    .toRotationMatrix();
     std::fprintf(poses, "%s\n", plv::eval::format_tum_line(sp).c_str());
+    // The pose's health, one row per poses.tum line (health.csv's columns).
+    const health::PoseHealth h = pose_health(p);
+    std::fprintf(poses_health, "%lld,%s,%s\n", static_cast<long long>(p.t_ns), health::to_string(h.state),
+                 plv::app::reasons_text(h).c_str());
     ++poses_streamed;
+    ++poses_by_state[static_cast<int>(h.state)];
     last_pose_ = p;
+  }
+
+  /// PoseStamped's health codes (plv::vio's engine writes a HealthState and HealthReasons) as a PoseHealth;
+  /// a code out of range is shown as lost (never as ok).
+  static health::PoseHealth pose_health(const plv::platform::PoseStamped& p) {
+    health::PoseHealth h;
+    h.t_ns = p.t_ns;
+    h.state = p.health <= static_cast<std::uint8_t>(health::HealthState::kLost)
+                  ? static_cast<health::HealthState>(p.health)
+                  : health::HealthState::kLost;
+    h.reason = p.health_reason < static_cast<std::uint8_t>(health::HealthReason::kCount)
+                   ? static_cast<health::HealthReason>(p.health_reason)
+                   : health::HealthReason::kCount;
+    h.reasons = p.health_reasons;
+    return h;
   }
 
   void print_status(double t_s) const {
@@ -338,9 +361,12 @@ struct LiveSystem::Impl {
     if (last_pose_t_ == 0) {
       std::fprintf(opt.status, "t=%6.1f s  no estimate yet (static initialization: keep the robot at rest)\n", t_s);
     } else {
-      std::fprintf(opt.status, "t=%6.1f s  %llu frames updated  p_I_in_G = (%.3f, %.3f, %.3f) m", t_s,
+      const health::PoseHealth h = pose_health(last_pose_);
+      const std::string why = plv::app::reasons_text(h);
+      std::fprintf(opt.status, "t=%6.1f s  %llu frames updated  p_I_in_G = (%.3f, %.3f, %.3f) m  health %s%s%s%s", t_s,
                    static_cast<unsigned long long>(last_pose_.frames), last_pose_.p_I_in_G[0], last_pose_.p_I_in_G[1],
-                   last_pose_.p_I_in_G[2]);
+                   last_pose_.p_I_in_G[2], health::to_string(h.state), why.empty() ? "" : " (", why.c_str(),
+                   why.empty() ? "" : ")");
       if (recorder) {
         std::fprintf(opt.status, "  record drops %llu frames %llu IMU",
                      static_cast<unsigned long long>(tee->frame_drops()),
@@ -384,6 +410,13 @@ std::unique_ptr<LiveSystem> LiveSystem::create(const vio::Calibration& calib, pl
     return nullptr;
   }
   std::fprintf(impl->poses, "# timestamp tx ty tz qx qy qz qw (published pose stream, sampled every 5 ms)\n");
+  const std::string poses_health_path = opt.out_dir + "/poses_health.csv";
+  impl->poses_health = std::fopen(poses_health_path.c_str(), "w");
+  if (impl->poses_health == nullptr) {
+    *error = "cannot write " + poses_health_path + ": " + std::strerror(errno);
+    return nullptr;
+  }
+  std::fprintf(impl->poses_health, "t_ns,state,reason\n");
   if (!opt.record_path.empty()) {
     impl->recorder = AslRecorder::create(opt.record_path, write_grey_png, opt.cam_yaml, opt.imu_yaml, error);
     if (!impl->recorder) return nullptr;
@@ -501,6 +534,10 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
     if (std::fclose(m.poses) != 0) fail("cannot write " + m.opt.out_dir + "/poses.tum");
     m.poses = nullptr;
   }
+  if (m.poses_health != nullptr) {
+    if (std::fclose(m.poses_health) != 0) fail("cannot write " + m.opt.out_dir + "/poses_health.csv");
+    m.poses_health = nullptr;
+  }
   std::string err;
   if (m.recorder && !m.recorder->finish(&err)) fail(err);
   if (!m.rec.error.empty()) fail("recording: " + m.rec.error);
@@ -582,8 +619,11 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
     std::fprintf(out, "  %llu frame estimates beyond the %zu preallocated records are only in poses.tum\n",
                  static_cast<unsigned long long>(c.poses_not_recorded), m.opt.max_frames);
   }
-  std::fprintf(out, "  pose stream: %llu poses in %s/poses.tum\n", static_cast<unsigned long long>(m.poses_streamed),
-               dir.c_str());
+  std::fprintf(
+      out, "  pose stream: %llu poses in %s/poses.tum, health in poses_health.csv: %llu ok, %llu degraded, %llu lost\n",
+      static_cast<unsigned long long>(m.poses_streamed), dir.c_str(),
+      static_cast<unsigned long long>(m.poses_by_state[0]), static_cast<unsigned long long>(m.poses_by_state[1]),
+      static_cast<unsigned long long>(m.poses_by_state[2]));
   if (m.recorder) {
     std::fprintf(out, "  recorded %s: %llu IMU rows, %llu images; not recorded %llu IMU samples, %llu frames%s\n",
                  m.opt.record_path.c_str(), static_cast<unsigned long long>(m.rec.imu_rows),
@@ -592,8 +632,9 @@ bool LiveSystem::finish(std::FILE* out, std::string* error) {
                  m.rec.imu_dropped + m.rec.frames_dropped == 0 ? " (replays this run exactly)"
                                                                : " (the replay will differ from this run)");
   }
-  std::fprintf(out, "  outputs in %s/ (poses.tum, trajectory.tum, health.csv, latency.csv, summary.json)\n",
-               dir.c_str());
+  std::fprintf(
+      out, "  outputs in %s/ (poses.tum, poses_health.csv, trajectory.tum, health.csv, latency.csv, summary.json)\n",
+      dir.c_str());
   if (st.imu_end == SourceStatus::kError) fail(std::string("IMU: ") + m.imu.last_error());
   if (st.camera_end == SourceStatus::kError) fail(std::string("camera: ") + m.camera.last_error());
   return ok;

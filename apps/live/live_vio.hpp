@@ -8,6 +8,9 @@
 // Outputs, in LiveOptions::out_dir:
 //   poses.tum       the published pose stream (IMU pose predicted to the newest sample), sampled every
 //                   5 ms by the monitoring thread and written while the run goes on
+//   poses_health.csv the health state of each poses.tum pose (t_ns, state, reason: health.csv's columns),
+//                   the engine's verdict on the frame estimate the pose is predicted from
+//                   (platform::PoseStamped::health); the status lines show it too
 //   trajectory.tum  the filter's estimate per processed frame (what plv_replay writes)
 //   health.csv      the health state of each trajectory.tum pose (t_ns, state, reason)
 //   latency.csv, summary.json (and latency.png where plots are built): plv_latency's latency report

@@ -78,9 +78,6 @@ void print_health(std::FILE* out, const plv::health::Registry& findings, const p
   if (!lines.empty()) std::fprintf(out, "%s%s", lines.c_str(), lines.back() == '\n' ? "" : "\n");
 }
 
-namespace {
-
-/// The pose's reasons, the worst state's first reason leading, joined by '|'.
 std::string reasons_text(const plv::health::PoseHealth& p) {
   std::string s;
   if (p.reason != HealthReason::kCount) s = plv::health::to_string(p.reason);
@@ -92,8 +89,6 @@ std::string reasons_text(const plv::health::PoseHealth& p) {
   }
   return s;
 }
-
-}  // namespace
 
 bool write_health_csv(const std::string& path, const std::vector<plv::health::PoseHealth>& poses, std::string* error) {
   std::FILE* f = std::fopen(path.c_str(), "w");

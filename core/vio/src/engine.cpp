@@ -224,6 +224,11 @@ class Engine final : public VioEngine {
     for (int i = 0; i < since_->size(); ++i) step(since_->at(i));
     for (std::size_t i = 0; i < n; ++i) step(to_estimator(newer[i]));
     write_pose(x.t_ns, x.R_G_I, x.p_I_in_G, out);
+    // The health of the newest frame's estimate (plv::platform::PoseStamped::health's codes).
+    const plv::health::HealthStatus& h = health_->status();
+    out->health = static_cast<std::uint8_t>(h.state);
+    out->health_reason = static_cast<std::uint8_t>(h.reason);
+    out->health_reasons = h.reasons;
     return true;
   }
 

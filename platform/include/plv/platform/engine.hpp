@@ -20,6 +20,14 @@ struct PoseStamped {
   std::array<double, 3> p_I_in_G{};
   std::array<double, 4> q_G_I_xyzw{0.0, 0.0, 0.0, 1.0};
   std::uint64_t frames = 0;  ///< filter updates behind this pose
+  /// The engine's health verdict on the estimate this pose is predicted from (its newest frame's), in
+  /// the engine's own codes: the platform carries them and does not interpret them. plv::vio's engine
+  /// writes plv::health::HealthState (0 ok, 1 degraded, 2 lost), the state's first HealthReason
+  /// (HealthReason::kCount when ok) and the bit mask of all its reasons (plv::health::bit) -- a
+  /// plv::health::PoseHealth; plv_live's pose stream writes them (docs/drivers.md, "plv_live").
+  std::uint8_t health = 0;
+  std::uint8_t health_reason = 0;
+  std::uint32_t health_reasons = 0;
 };
 
 template <typename Packet>

@@ -34,6 +34,10 @@ void add_health_json(Json& j, const plv::health::Registry& findings, const plv::
 void print_health(std::FILE* out, const plv::health::Registry& findings, const plv::health::HealthSummary& health,
                   int max_lines = 32);
 
+/// A pose's reasons as health.csv writes them: the worst state's first reason leading, then the others,
+/// joined by '|' (empty when ok).
+std::string reasons_text(const plv::health::PoseHealth& p);
+
 /// health.csv: "t_ns,state,reason" then one row per pose (reason empty when ok; several reasons joined
 /// by '|', the worst state's first). False with *error naming the file.
 bool write_health_csv(const std::string& path, const std::vector<plv::health::PoseHealth>& poses, std::string* error);
