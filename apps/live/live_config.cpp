@@ -6,6 +6,7 @@
 #include <exception>
 #include <initializer_list>
 #include <sstream>
+#include <vector>
 
 #include "plv/yaml/yaml_file.hpp"
 
@@ -80,10 +81,11 @@ class Reader {
 };
 
 const char* const kKnown[] = {
-    "camera.device",     "camera.width",   "camera.height",      "camera.fps",  "camera.format",   "camera.exposure_us",
-    "camera.readout_us", "camera.buffers", "camera.calibration", "imu.type",    "imu.interface",   "imu.fd",
-    "imu.base_id",       "imu.spi_device", "imu.spi_speed_hz",   "imu.rate_hz", "imu.calibration", "record.path",
-    "run.duration_s",    "run.variant",    "run.rate_hz",        "run.out",
+    "camera.device",      "camera.width",      "camera.height",   "camera.fps",         "camera.format",
+    "camera.exposure_us", "camera.readout_us", "camera.buffers",  "camera.calibration", "camera.controls",
+    "imu.type",           "imu.interface",     "imu.fd",          "imu.base_id",        "imu.spi_device",
+    "imu.spi_speed_hz",   "imu.rate_hz",       "imu.calibration", "record.path",        "run.duration_s",
+    "run.variant",        "run.rate_hz",       "run.out",
 };
 
 }  // namespace
@@ -165,6 +167,14 @@ bool parse_live_config(const std::string& text, const std::string& name, LiveCon
     }
   }
   r.str("camera.calibration", &c.camera_calibration);
+  if (r.has("camera.controls") && r.ok()) {
+    r.str("camera.controls", &c.camera.controls);
+    std::vector<drivers::v4l2::ControlSetting> controls;
+    std::string why;
+    if (!drivers::v4l2::parse_controls(c.camera.controls, &controls, &why)) {
+      r.fail(m.at("camera.controls").line, "camera.controls: " + why);
+    }
+  }
   std::string type = "can";
   r.str("imu.type", &type);
   if (type == "can") {

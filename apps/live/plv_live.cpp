@@ -170,6 +170,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
+  if (!src.camera->controls_applied().empty()) {
+    std::printf("plv_live: camera controls set: %s\n", src.camera->controls_applied().c_str());
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 #ifdef PLV_LIVE_HAVE_ESTIMATOR

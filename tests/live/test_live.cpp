@@ -33,6 +33,7 @@ camera:
   fps: 20
   format: Y10
   exposure_us: 2000   # 2 ms
+  controls: Gain=5; Test Pattern=16x16 Checkers
 imu:
   type: adis16448
   spi_device: "/dev/spidev1.0"
@@ -55,6 +56,7 @@ TEST(LiveConfig, ReadsAllSections) {
   EXPECT_EQ(c.camera.n_formats, 1U);
   EXPECT_EQ(c.camera.formats[0], plv::drivers::v4l2::PixelFormat::kY10);
   EXPECT_EQ(c.camera.exposure_ns, 2'000'000);
+  EXPECT_EQ(c.camera.controls, "Gain=5; Test Pattern=16x16 Checkers");
   EXPECT_EQ(c.imu, ImuKind::kAdis16448);
   EXPECT_EQ(c.spi.path, "/dev/spidev1.0");
   EXPECT_EQ(c.adis.poll_period_ns, 2'500'000);
@@ -75,6 +77,7 @@ TEST(LiveConfig, ErrorsNameFileLineAndKey) {
       {"camera:\n  width: ten\n", "bad.yaml:2: camera.width: expected a number"},
       {"camera:\n  width: 0\n", "camera.width: expected a number in [1, 16384]"},
       {"camera:\n  format: RGB3\n", "camera.format: expected GREY, Y10, YUYV or auto"},
+      {"camera:\n  controls: Gain\n", "bad.yaml:2: camera.controls: control 'Gain': expected Name=value"},
       {"imu:\n  type: serial\n", "imu.type: expected can or adis16448"},
       {"imu:\n  fd: yes\n", "imu.fd: expected true or false"},
       {"imu:\n  base_id: 0x800\n", "imu.base_id: expected a number"},

@@ -6,6 +6,7 @@ camera:
   fps: 20
   format: auto        # GREY, then Y10, then YUYV
   exposure_us: 5000   # used when the device has no V4L2_CID_EXPOSURE_ABSOLUTE
+  # controls: Gain=16; Exposure Time, Absolute=50   # V4L2 controls by name (integer or menu item), set at open
   # Kalibr/EuRoC cam0 sensor.yaml: intrinsics, distortion, T_BS = camera to IMU. Needed by the estimator
   # (not by --record-only); copied into a recording.
   calibration: ../shared/data/euroc/V1_01_easy_clip/mav0/cam0/sensor.yaml

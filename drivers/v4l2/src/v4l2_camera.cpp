@@ -7,8 +7,11 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <strings.h>
+
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 namespace plv::drivers {
@@ -33,7 +36,68 @@ std::string fourcc_text(std::uint32_t f) {
   return s;
 }
 
+std::string trimmed(const std::string& s) {
+  const std::size_t b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return {};
+  const std::size_t e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+/// The control's name from QUERYCTRL (a fixed 32-byte field, not necessarily terminated).
+std::string control_name(const v4l2_queryctrl& q) {
+  const char* n = reinterpret_cast<const char*>(q.name);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  return std::string(n, strnlen(n, sizeof q.name));
+}
+
+/// A whole-string decimal integer (with sign) into *v.
+bool parse_int(const std::string& s, long long* v) {
+  if (s.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  *v = std::strtoll(s.c_str(), &end, 10);
+  return errno == 0 && end != s.c_str() && *end == '\0';
+}
+
 }  // namespace
+
+namespace v4l2 {
+
+bool parse_controls(const std::string& text, std::vector<ControlSetting>* out, std::string* error) {
+  std::vector<ControlSetting> list;
+  std::size_t pos = 0;
+  const std::string all = trimmed(text);
+  while (!all.empty() && pos <= all.size()) {
+    const std::size_t semi = all.find(';', pos);
+    const std::string entry = all.substr(pos, semi == std::string::npos ? std::string::npos : semi - pos);
+    pos = semi == std::string::npos ? all.size() + 1 : semi + 1;
+    const std::size_t eq = entry.find('=');
+    ControlSetting c;
+    if (eq != std::string::npos) {
+      c.name = trimmed(entry.substr(0, eq));
+      c.value = trimmed(entry.substr(eq + 1));
+    }
+    const std::string shown = "'" + trimmed(entry) + "'";
+    if (eq == std::string::npos || c.name.empty() || c.value.empty()) {
+      *error = "control " + shown + ": expected Name=value (entries separated by ';')";
+      return false;
+    }
+    if (c.name.size() > 31) {
+      *error = "control " + shown + ": a V4L2 control name has at most 31 characters";
+      return false;
+    }
+    for (const ControlSetting& o : list) {
+      if (strcasecmp(o.name.c_str(), c.name.c_str()) == 0) {
+        *error = "control '" + c.name + "' is given twice";
+        return false;
+      }
+    }
+    list.push_back(c);
+  }
+  *out = std::move(list);
+  return true;
+}
+
+}  // namespace v4l2
 
 std::unique_ptr<V4l2Camera> V4l2Camera::open(const V4l2Config& config, std::string* error) {
   std::unique_ptr<V4l2Camera> cam(new V4l2Camera(config));
@@ -124,6 +188,8 @@ bool V4l2Camera::start(std::string* error) {
                         static_cast<double>(parm.parm.capture.timeperframe.denominator);
   }
 
+  if (!set_controls(error)) return false;
+
   // Exposure (100 us units) if the device reports it.
   v4l2_control ctrl{};
   ctrl.id = V4L2_CID_EXPOSURE_ABSOLUTE;
@@ -156,6 +222,91 @@ bool V4l2Camera::start(std::string* error) {
   v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   if (xioctl(fd_, VIDIOC_STREAMON, &type) < 0) return fail("VIDIOC_STREAMON");
   streaming_ = true;
+  return true;
+}
+
+std::string V4l2Camera::menu_item(std::uint32_t id, long long index) const {
+  v4l2_querymenu qm{};
+  qm.id = id;
+  qm.index = static_cast<std::uint32_t>(index);
+  if (index < 0 || xioctl(fd_, VIDIOC_QUERYMENU, &qm) < 0) return {};
+  const char* n = reinterpret_cast<const char*>(qm.name);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  return std::string(n, strnlen(n, sizeof qm.name));
+}
+
+bool V4l2Camera::set_controls(std::string* error) {
+  std::vector<v4l2::ControlSetting> list;
+  if (!v4l2::parse_controls(cfg_.controls, &list, error)) return false;
+  for (const v4l2::ControlSetting& c : list) {
+    // Find the control by name among the device's (QUERYCTRL with NEXT_CTRL walks them all).
+    v4l2_queryctrl q{};
+    q.id = V4L2_CTRL_FLAG_NEXT_CTRL;
+    bool found = false;
+    std::string names;
+    while (xioctl(fd_, VIDIOC_QUERYCTRL, &q) == 0) {
+      if (q.type != V4L2_CTRL_TYPE_CTRL_CLASS && (q.flags & V4L2_CTRL_FLAG_DISABLED) == 0U) {
+        const std::string n = control_name(q);
+        if (strcasecmp(n.c_str(), c.name.c_str()) == 0) {
+          found = true;
+          break;
+        }
+        names += (names.empty() ? "" : ", ") + n;
+      }
+      q.id |= V4L2_CTRL_FLAG_NEXT_CTRL;
+    }
+    const std::string what = "control '" + c.name + "'";
+    if (!found) {
+      *error = what + " not found; the device has: " + (names.empty() ? std::string("no controls") : names);
+      return false;
+    }
+    if ((q.flags & (V4L2_CTRL_FLAG_READ_ONLY | V4L2_CTRL_FLAG_GRABBED)) != 0U) {
+      *error = what + " is read-only or grabbed";
+      return false;
+    }
+    const bool menu = q.type == V4L2_CTRL_TYPE_MENU;
+    if (q.type != V4L2_CTRL_TYPE_INTEGER && q.type != V4L2_CTRL_TYPE_BOOLEAN && !menu) {
+      *error = what + " is not an integer, boolean or menu control";
+      return false;
+    }
+    long long value = 0;
+    if (!parse_int(c.value, &value)) {
+      if (!menu) {
+        *error = what + ": '" + c.value + "' is not an integer";
+        return false;
+      }
+      bool match = false;
+      std::string items;
+      for (long long i = q.minimum; i <= q.maximum && !match; ++i) {
+        const std::string name = menu_item(q.id, i);
+        if (name.empty()) continue;
+        if (strcasecmp(name.c_str(), c.value.c_str()) == 0) {
+          match = true;
+          value = i;
+        }
+        items += (items.empty() ? "" : ", ") + name;
+      }
+      if (!match) {
+        *error = what + ": no menu item '" + c.value + "' (items: " + items + ")";
+        return false;
+      }
+    }
+    if (value < q.minimum || value > q.maximum) {
+      *error = what + ": " + std::to_string(value) + " is outside [" + std::to_string(q.minimum) + ", " +
+               std::to_string(q.maximum) + "]";
+      return false;
+    }
+    v4l2_control ctrl{};
+    ctrl.id = q.id;
+    ctrl.value = static_cast<std::int32_t>(value);
+    if (xioctl(fd_, VIDIOC_S_CTRL, &ctrl) < 0) {
+      *error = what + ": VIDIOC_S_CTRL " + std::to_string(value) + ": " + std::strerror(errno);
+      return false;
+    }
+    if (xioctl(fd_, VIDIOC_G_CTRL, &ctrl) < 0) ctrl.value = static_cast<std::int32_t>(value);
+    const std::string item = menu ? menu_item(q.id, ctrl.value) : std::string();
+    controls_applied_ += (controls_applied_.empty() ? "" : "; ") + control_name(q) + "=" + std::to_string(ctrl.value) +
+                         (item.empty() ? "" : " (" + item + ")");
+  }
   return true;
 }
 

@@ -1,15 +1,10 @@
 // V4l2Camera against the kernel's vivid virtual capture driver: runs in the QEMU guest, skipped where
 // /dev/video0 does not exist (the host).
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <linux/videodev2.h>
-#include <sys/ioctl.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -34,36 +29,17 @@ V4l2Config config(v4l2::PixelFormat f) {
   return c;
 }
 
-// Sets vivid's private "Timestamp Source" control (0 end of frame, 1 start of exposure).
-bool set_vivid_timestamp_source(int value, std::string* seen) {
-  const int fd = open("/dev/video0", O_RDWR);
-  if (fd < 0) return false;
-  v4l2_queryctrl q{};
-  q.id = V4L2_CTRL_FLAG_NEXT_CTRL;
-  bool done = false;
-  while (ioctl(fd, VIDIOC_QUERYCTRL, &q) == 0) {
-    const char* name = reinterpret_cast<const char*>(q.name);
-    *seen += std::string(name) + "; ";
-    if (std::strstr(name, "Timestamp Source") != nullptr) {
-      v4l2_control c{q.id, value};
-      done = ioctl(fd, VIDIOC_S_CTRL, &c) == 0;
-      if (!done) *seen += std::string("S_CTRL: ") + std::strerror(errno);
-      break;
-    }
-    q.id |= V4L2_CTRL_FLAG_NEXT_CTRL;
-  }
-  close(fd);
-  return done;
-}
-
 TEST(V4l2Kernel, StreamsGreyWithMonotonicStampsAndSequence) {
   REQUIRE_VIDEO();
   std::string err;
   V4l2Config c = config(v4l2::PixelFormat::kGrey);
   c.exposure_ns = 4 * kNsPerMs;
   c.readout_ns = 1 * kNsPerMs;
+  // vivid's default, set explicitly: its controls keep what an earlier program (e2e_live.sh) set.
+  c.controls = "Timestamp Source=End of Frame";
   auto cam = V4l2Camera::open(c, &err);
   ASSERT_NE(cam, nullptr) << err;
+  EXPECT_EQ(cam->controls_applied(), "Timestamp Source=0 (End of Frame)");
   EXPECT_EQ(cam->width(), 640U);
   EXPECT_EQ(cam->height(), 480U);
   EXPECT_GE(cam->buffer_count(), 4U);
@@ -79,7 +55,7 @@ TEST(V4l2Kernel, StreamsGreyWithMonotonicStampsAndSequence) {
     EXPECT_EQ(m.width, 640U);
     EXPECT_EQ(m.stride, 640U);
     EXPECT_LE(m.t_ns, Clock::now());
-    // vivid's default stamps are end of frame: mid-exposure is readout + exposure / 2 earlier.
+    // End-of-frame stamps: mid-exposure is readout + exposure / 2 earlier.
     EXPECT_EQ(cam->stamp_source(), v4l2::StampSource::kEndOfFrame);
     if (i > 0) {
       EXPECT_EQ(m.t_ns, cam->last_buffer_stamp() - 3 * kNsPerMs);
@@ -165,13 +141,13 @@ TEST(V4l2Kernel, Y10IsUsedOrRefusedByName) {
 
 TEST(V4l2Kernel, StartOfExposureStampsAreMovedToMidExposure) {
   REQUIRE_VIDEO();
-  std::string seen;
-  ASSERT_TRUE(set_vivid_timestamp_source(1, &seen)) << "vivid's Timestamp Source control not set; controls: " << seen;
   V4l2Config c = config(v4l2::PixelFormat::kGrey);
-  c.exposure_ns = 10 * kNsPerMs;  // vivid has no exposure control: the configured value is used
+  c.exposure_ns = 10 * kNsPerMs;                        // vivid has no exposure control: the configured value is used
+  c.controls = "timestamp source = start of exposure";  // names and menu items ignore case
   std::string err;
   auto cam = V4l2Camera::open(c, &err);
   ASSERT_NE(cam, nullptr) << err;
+  EXPECT_EQ(cam->controls_applied(), "Timestamp Source=1 (Start of Exposure)");
   std::vector<std::uint8_t> img(cam->max_image_bytes());
   ImageMeta m;
   for (int i = 0; i < 3; ++i) {
@@ -181,7 +157,42 @@ TEST(V4l2Kernel, StartOfExposureStampsAreMovedToMidExposure) {
   EXPECT_EQ(cam->stamp_source(), v4l2::StampSource::kStartOfExposure);
   EXPECT_EQ(m.t_ns, cam->last_buffer_stamp() + 5 * kNsPerMs);  // start of exposure + half of it
   cam.reset();
-  EXPECT_TRUE(set_vivid_timestamp_source(0, &seen)) << seen;
+  c.controls = "Timestamp Source=0";  // back to vivid's default, by value
+  cam = V4l2Camera::open(c, &err);
+  ASSERT_NE(cam, nullptr) << err;
+  EXPECT_EQ(cam->controls_applied(), "Timestamp Source=0 (End of Frame)");
+}
+
+TEST(V4l2Kernel, ControlsAreSetByNameOrRefusedByName) {
+  REQUIRE_VIDEO();
+  V4l2Config c = config(v4l2::PixelFormat::kGrey);
+  c.controls = "Test Pattern=16x16 Checkers; Brightness=100";
+  std::string err;
+  auto cam = V4l2Camera::open(c, &err);
+  ASSERT_NE(cam, nullptr) << err;
+  EXPECT_EQ(cam->controls_applied(), "Test Pattern=10 (16x16 Checkers); Brightness=100");
+  cam.reset();
+  struct Case {
+    const char* controls;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"No Such Control=1", "control 'No Such Control' not found; the device has: "},
+      {"Test Pattern=Plaid", "control 'Test Pattern': no menu item 'Plaid' (items: 75% Colorbar, "},
+      {"Brightness=bright", "control 'Brightness': 'bright' is not an integer"},
+      {"Brightness=1000", "control 'Brightness': 1000 is outside [0, 255]"},
+      {"Brightness", "control 'Brightness': expected Name=value"},
+  };
+  for (const Case& k : cases) {
+    c.controls = k.controls;
+    EXPECT_EQ(V4l2Camera::open(c, &err), nullptr) << k.controls;
+    EXPECT_NE(err.find("V4L2 camera '/dev/video0': "), std::string::npos) << err;
+    EXPECT_NE(err.find(k.expect), std::string::npos) << "got: " << err << "\nfor: " << k.controls;
+  }
+  // A failed open released the device: it opens again (back to the default pattern).
+  c.controls = "Test Pattern=0; Brightness=128";
+  cam = V4l2Camera::open(c, &err);
+  EXPECT_NE(cam, nullptr) << err;
 }
 
 TEST(V4l2Kernel, ReopeningWorksBecauseEveryPathReleasesTheDevice) {

@@ -6,16 +6,35 @@
 // end-of-frame stamps are turned into mid-exposure times. Drops are counted from the buffers'
 // sequence numbers; buffers flagged V4L2_BUF_FLAG_ERROR are requeued and counted. STREAMOFF, munmap
 // and REQBUFS(0) run on every exit path (the destructor of a partly opened camera included).
+// Device controls (V4l2Config::controls, e.g. exposure, gain, or vivid's test pattern) are set by name
+// before streaming starts.
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "plv/drivers/error_text.hpp"
 #include "plv/drivers/frame_convert.hpp"
 #include "plv/platform/sensor_source.hpp"
 
 namespace plv::drivers {
+
+namespace v4l2 {
+
+/// One "Name=value" of a control list.
+struct ControlSetting {
+  std::string name;   ///< the control's name as the driver reports it (VIDIOC_QUERYCTRL), matched ignoring case
+  std::string value;  ///< an integer, or for a menu control one of its items' names (ignoring case)
+};
+
+/// Parses "Name=value; Name=value" (';' separates: standard control names hold commas, e.g. "Exposure
+/// Time, Absolute"; spaces around names and values are ignored; an empty text is no control). False with *error naming
+/// the entry on an empty name or value, a missing '=', a name longer than V4L2's 31 characters or a control given
+/// twice.
+bool parse_controls(const std::string& text, std::vector<ControlSetting>* out, std::string* error);
+
+}  // namespace v4l2
 
 struct V4l2Config {
   std::string device = "/dev/video0";
@@ -29,6 +48,9 @@ struct V4l2Config {
   std::uint32_t buffers = 4;  ///< MMAP buffers (>= 4)
   TimeNs exposure_ns = 0;     ///< exposure if the device does not report it (V4L2_CID_EXPOSURE_ABSOLUTE)
   TimeNs readout_ns = 0;      ///< sensor readout time (end-of-frame stamps)
+  /// Controls set after the format and before streaming (v4l2::parse_controls' syntax): each must exist,
+  /// be writable and its value in range; a control the driver refuses fails open() naming it.
+  std::string controls;
 };
 
 struct V4l2Stats {
@@ -58,6 +80,8 @@ class V4l2Camera final : public platform::CameraSource {
   std::uint32_t width() const { return width_; }
   std::uint32_t height() const { return height_; }
   double frame_interval_s() const { return frame_interval_s_; }
+  /// The controls set at open, as read back: "Name=value (menu item); ..." (empty: none configured).
+  const std::string& controls_applied() const { return controls_applied_; }
   std::uint32_t buffer_count() const { return n_buffers_; }
   /// Stamp source seen on the last buffer.
   v4l2::StampSource stamp_source() const { return stamp_source_; }
@@ -69,6 +93,9 @@ class V4l2Camera final : public platform::CameraSource {
   bool start(std::string* error);
   void stop();
   bool requeue(std::uint32_t index);
+  bool set_controls(std::string* error);
+  /// The name of menu item `index` of control `id` (empty if the driver has none there).
+  std::string menu_item(std::uint32_t id, long long index) const;
 
   static constexpr std::uint32_t kMaxBuffers = 16;
   V4l2Config cfg_;
@@ -83,6 +110,7 @@ class V4l2Camera final : public platform::CameraSource {
   std::uint32_t stride_ = 0;
   std::uint32_t image_bytes_ = 0;
   double frame_interval_s_ = 0.0;
+  std::string controls_applied_;
   TimeNs exposure_ns_ = 0;
   v4l2::StampSource stamp_source_ = v4l2::StampSource::kUnknown;
   bool have_seq_ = false;
