@@ -8,7 +8,7 @@
 // at rest, dynamic while moving), pose stream and per-frame trajectory (TUM) and plv_latency's latency report in
 // --out; --record DIR also writes an ASL folder of what the estimator processed, which plv_replay
 // replays to the same trajectory. --record-only: the sensors to the ASL folder without the estimator
-// (record_only.hpp; the only mode of the static QEMU guest build and of builds without apps/replay).
+// (record_only.hpp; the only mode of the record-only QEMU guest build and of builds without the VIO engine).
 // Ctrl-C / SIGTERM stop cleanly with the summary (frames, drops, overflows per source).
 #include <CLI/CLI.hpp>
 #include <atomic>
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
 #ifndef PLV_LIVE_HAVE_ESTIMATOR
   if (!record_only) {
     std::fprintf(stderr,
-                 "error: this plv_live is built without the estimator (no apps/replay in this build); "
+                 "error: this plv_live is built without the estimator (no VIO engine in this build); "
                  "use --record-only\n");
     return 2;
   }

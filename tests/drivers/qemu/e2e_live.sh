@@ -126,6 +126,7 @@ echo "summary.json:"; cat /tmp/est/summary.json 2>/dev/null
 [ "$rc" -eq 0 ] || fail "plv_live (estimator) exit $rc"
 grep -q "camera controls set: Test Pattern=" /tmp/est.log || fail "the camera controls were not reported"
 grep -q "estimator: filter started" /tmp/est.log || fail "the filter did not start (static initialization at rest)"
+grep -q '"mode": "static"' /tmp/est/summary.json || fail "summary.json: the start was not the static initialization"
 # Poses with their health: one poses_health.csv row (t_ns,state,reason) per poses.tum pose.
 poses=$(grep -vc '^#' /tmp/est/poses.tum)
 rows=$(($(wc -l </tmp/est/poses_health.csv) - 1))
