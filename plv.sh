@@ -14,7 +14,7 @@ PKGS=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libopencv-dev libopencv-contrib-dev zlib1g-dev
+  libopencv-dev libopencv-contrib-dev zlib1g-dev libpng-dev
   libgtest-dev googletest libbenchmark-dev
   g++-aarch64-linux-gnu qemu-user
   clang-format clang-tidy
@@ -22,14 +22,15 @@ PKGS=(
 )
 
 # The aarch64 preset's OpenCV subset, from Debian multiarch (see ../shared/notes/platform-facts.md):
-# core, imgproc (LSD), video (KLT), the features2d/calib3d runtimes, zlib (the tests' PNG reader) and
+# core, imgproc (LSD), video (KLT), the features2d/calib3d runtimes, libpng (the EuRoC replay's PNG
+# decoder; it upgrades the amd64 libpng to the same version), zlib (the PNG decoder's test) and
 # GoogleTest. The full libopencv-dev:arm64 would replace the amd64 OpenCV, so only these, without
 # recommends. No contrib and no imgcodecs on arm64. yaml-cpp: only the runtime libyaml-cpp0.7:arm64
 # (libyaml-cpp-dev:arm64 cannot be co-installed with the amd64 one; the headers are shared, see
 # cmake/yaml_cpp.cmake).
 ARM64_PKGS=(
   libopencv-core-dev:arm64 libopencv-imgproc-dev:arm64 libopencv-video-dev:arm64
-  libopencv-features2d406:arm64 libopencv-calib3d406:arm64 zlib1g-dev:arm64 libgtest-dev:arm64
+  libopencv-features2d406:arm64 libopencv-calib3d406:arm64 libpng-dev:arm64 zlib1g-dev:arm64 libgtest-dev:arm64
   libyaml-cpp0.7:arm64
 )
 

@@ -150,10 +150,22 @@ if(_plv_qemu_arch)
   set_tests_properties(drivers_qemu_${_plv_qemu_arch} PROPERTIES LABELS qemu SKIP_RETURN_CODE 77 TIMEOUT 240 COST 25)
 endif()
 
-# Drivers (drivers/). The EuRoC replay driver is host only (it needs the front end and OpenCV).
+# Drivers (drivers/). The EuRoC replay driver and its PNG decoder, on every target. The decoder's test
+# encodes its PNGs with zlib (every row filter, real deflate data).
 if(TARGET plv_drivers_euroc AND PLV_HAVE_EUROC_REPLAY)
-  find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
-  plv_add_test(test_drivers_euroc SOURCES test_euroc_dataset.cpp test_euroc_replay_source.cpp
-               LIBS plv::drivers_euroc opencv_core opencv_imgcodecs)
+  if(CMAKE_CROSSCOMPILING)
+    find_library(PLV_ZLIB_LIB NAMES z PATHS "${PLV_CROSS_MULTIARCH_LIBDIR}" NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
+    if(NOT PLV_ZLIB_LIB)
+      message(FATAL_ERROR "tests/drivers: no target zlib in ${PLV_CROSS_MULTIARCH_LIBDIR} (zlib1g-dev:arm64, ./plv.sh setup)")
+    endif()
+    add_library(plv_test_zlib SHARED IMPORTED)
+    set_target_properties(plv_test_zlib PROPERTIES IMPORTED_LOCATION "${PLV_ZLIB_LIB}")
+    set(_zlib plv_test_zlib)
+  else()
+    find_package(ZLIB REQUIRED)
+    set(_zlib ZLIB::ZLIB)
+  endif()
+  plv_add_test(test_drivers_euroc SOURCES test_euroc_dataset.cpp test_euroc_replay_source.cpp test_png_gray.cpp
+               LIBS plv::drivers_euroc plv::render opencv_core ${_zlib})
   target_compile_definitions(test_drivers_euroc PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
 endif()

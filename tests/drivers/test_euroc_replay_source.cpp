@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <vector>
 
 #include "common/temp_dir.hpp"
 #include "plv/drivers/euroc/replay_source.hpp"
+#include "plv/render/png.hpp"
 
 namespace plv::drivers::euroc {
 namespace {
@@ -41,6 +41,13 @@ cv::Mat pattern(int w, int h, int k) {
   return m;
 }
 
+// PNG bytes of an image (plv_render's encoder: no imgcodecs, so this runs on aarch64 too).
+std::string png_of(const cv::Mat& m) {
+  std::vector<std::uint8_t> png;
+  plv::render::encode_png_gray8(m.ptr<std::uint8_t>(0), m.cols, m.rows, &png);
+  return std::string(png.begin(), png.end());
+}
+
 /// Frames 0..4 at 50 ms: 0 good, 1 truncated, 2 missing, 3 wrong size, 4 good. IMU at 5 ms.
 /// In the test's own folder `tmp` (ctest runs the tests of this file in parallel).
 std::string make_folder(const plv::test::TempDir& tmp) {
@@ -51,12 +58,11 @@ std::string make_folder(const plv::test::TempDir& tmp) {
   std::string csv = "#timestamp [ns],filename\r\n";
   for (int k = 0; k < 5; ++k) csv += std::to_string(k * 50'000'000LL) + "," + std::to_string(k) + ".png\r\n";
   write(mav0 + "/cam0/data.csv", csv);
-  cv::imwrite(mav0 + "/cam0/data/0.png", pattern(32, 24, 0));
-  std::vector<std::uint8_t> png;
-  cv::imencode(".png", pattern(32, 24, 1), png);
-  write(mav0 + "/cam0/data/1.png", std::string(png.begin(), png.begin() + static_cast<std::ptrdiff_t>(png.size() / 2)));
-  cv::imwrite(mav0 + "/cam0/data/3.png", pattern(40, 24, 3));
-  cv::imwrite(mav0 + "/cam0/data/4.png", pattern(32, 24, 4));
+  write(mav0 + "/cam0/data/0.png", png_of(pattern(32, 24, 0)));
+  const std::string png = png_of(pattern(32, 24, 1));
+  write(mav0 + "/cam0/data/1.png", png.substr(0, png.size() / 2));
+  write(mav0 + "/cam0/data/3.png", png_of(pattern(40, 24, 3)));
+  write(mav0 + "/cam0/data/4.png", png_of(pattern(32, 24, 4)));
   std::string imu = "#timestamp,w_x,w_y,w_z,a_x,a_y,a_z\n";
   for (int i = 0; i <= 40; ++i)
     imu += std::to_string(i * 5'000'000LL) + ",0.01,0.02," + std::to_string(i) + ",0,0,9.8\n";
@@ -107,7 +113,8 @@ TEST(EurocReplaySource, TruncatedPngMessage) {
   EXPECT_EQ(cam.read({buf.data(), buf.size()}, &meta, 0), SourceStatus::kEnd);
   EXPECT_EQ(cam.stats().dropped, 1u);
   EXPECT_EQ(std::string(cam.last_error()),
-            dir + "/cam0/data/1.png: cannot read or decode the PNG (missing, truncated or corrupt); frame dropped");
+            dir + "/cam0/data/1.png: cannot decode the PNG: truncated: the file ends after " +
+                std::to_string(std::filesystem::file_size(dir + "/cam0/data/1.png")) + " bytes; frame dropped");
 }
 
 TEST(EurocReplaySource, SmallBufferIsAnError) {

@@ -5,44 +5,24 @@ if(NOT TARGET plv_frontend)
   return()
 endif()
 
-# The tests' own PNG reader (zlib only: the aarch64 target has no opencv_imgcodecs).
-if(CMAKE_CROSSCOMPILING)
-  find_library(PLV_ZLIB_LIB NAMES z PATHS "${PLV_CROSS_MULTIARCH_LIBDIR}" NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
-  if(NOT PLV_ZLIB_LIB)
-    message(STATUS "tests/frontend: no target zlib in ${PLV_CROSS_MULTIARCH_LIBDIR} (./plv.sh setup), "
-                   "front-end tests skipped")
-    return()
-  endif()
-  add_library(plv_test_zlib SHARED IMPORTED)
-  set_target_properties(plv_test_zlib PROPERTIES IMPORTED_LOCATION "${PLV_ZLIB_LIB}")
-  set(_zlib plv_test_zlib)
-else()
-  find_package(ZLIB REQUIRED)
-  set(_zlib ZLIB::ZLIB)
-endif()
-add_library(plv_test_png STATIC png_gray.cpp)
-target_include_directories(plv_test_png PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(plv_test_png PUBLIC ${_zlib} opencv_core)
-plv_set_warnings(plv_test_png)
-
 # COST: CameraYaml.FuzzMutationsGiveErrorsNotCrashes takes ~27 s under qemu-aarch64 (plv_add_test).
 plv_add_test(test_frontend_camera SOURCES test_camera_model.cpp test_camera_yaml.cpp test_kalibr_camchain.cpp
              LIBS plv::frontend opencv_calib3d COST 30)
 plv_add_test(test_frontend_units SOURCES test_point_tracker.cpp test_line_descriptor.cpp test_line_matcher.cpp
-             test_vanishing_points.cpp test_estimator_adapter.cpp test_line_tracker.cpp test_png_gray.cpp
+             test_vanishing_points.cpp test_estimator_adapter.cpp test_line_tracker.cpp
              test_level_line_detector.cpp
-             LIBS plv::frontend plv_test_png)
+             LIBS plv::frontend plv::drivers_euroc)
 plv_add_test(test_frontend_no_alloc SOURCES test_no_alloc.cpp LIBS plv::frontend plv::alloc_counter)
 # A few real frames through the whole front end on every target (host and aarch64 under qemu),
 # checked against invariants and the host's figures stored in data/portable_golden.txt.
-plv_add_test(test_frontend_portable SOURCES test_portable.cpp LIBS plv::frontend plv::drivers_euroc plv_test_png)
+plv_add_test(test_frontend_portable SOURCES test_portable.cpp LIBS plv::frontend plv::drivers_euroc)
 target_compile_definitions(test_frontend_portable PRIVATE
                            PLV_PORTABLE_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/data/portable_golden.txt")
 set(_euroc_tests test_frontend_camera test_frontend_portable test_frontend_units)
 if(NOT CMAKE_CROSSCOMPILING)
   # The whole clips (too slow under qemu); they read PNGs with imgcodecs, a host-only test dependency.
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
-  plv_add_test(test_frontend_euroc SOURCES test_euroc.cpp LIBS plv::frontend plv::drivers_euroc opencv_imgcodecs plv_test_png)
+  plv_add_test(test_frontend_euroc SOURCES test_euroc.cpp LIBS plv::frontend plv::drivers_euroc opencv_imgcodecs)
   list(APPEND _euroc_tests test_frontend_euroc)
 endif()
 # The real clips live next to the repository (../shared/data/euroc); tests skip when it is absent.

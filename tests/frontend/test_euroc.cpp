@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "plv/drivers/euroc/dataset.hpp"
+#include "plv/drivers/euroc/png_gray.hpp"
 #include "plv/frontend/evaluation.hpp"
 #include "plv/frontend/frontend.hpp"
-#include "png_gray.hpp"
 
 namespace {
 
@@ -422,14 +422,14 @@ TEST_P(Euroc, PointsWithoutRotationPrior) {
   EXPECT_GE(static_cast<double>(frames_100) / static_cast<double>(r->packets.size() - 1), 0.95);
 }
 
-// The tests' own PNG reader (used where imgcodecs is absent, e.g. aarch64) against cv::imread.
+// The replay's PNG decoder (plv/drivers/euroc/png_gray.hpp, libpng, every target) against cv::imread.
 TEST_P(Euroc, PngReaderMatchesImread) {
   const auto& images = run_->seq.images;
   for (std::size_t k = 0; k < images.size(); k += images.size() / 7 + 1) {
     const cv::Mat ref = cv::imread(images[k].path, cv::IMREAD_UNCHANGED);
     cv::Mat ours;
     std::string err;
-    ASSERT_TRUE(plv::frontend::test::read_png_gray(images[k].path, &ours, &err)) << err;
+    ASSERT_TRUE(plv::drivers::euroc::read_png_gray8(images[k].path, &ours, &err)) << err;
     ASSERT_EQ(ref.type(), CV_8UC1) << images[k].path;
     ASSERT_EQ(ours.size(), ref.size());
     EXPECT_EQ(cv::countNonZero(ours != ref), 0) << images[k].path;

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "plv/drivers/euroc/png_gray.hpp"
 #include "plv/frontend/level_line_detector.hpp"
-#include "png_gray.hpp"
 #include "synthetic_image.hpp"
 
 namespace {
@@ -193,7 +193,7 @@ TEST(LevelLineDetector, SameSegmentsAsOpenCvLsdOnRealFrames) {
     for (std::size_t k = 0; k < files.size(); k += files.size() / 5) {
       cv::Mat big, img;
       std::string err;
-      ASSERT_TRUE(test::read_png_gray(files[k], &big, &err)) << err;
+      ASSERT_TRUE(plv::drivers::euroc::read_png_gray8(files[k], &big, &err)) << err;
       cv::pyrDown(big, img);
       cv::pyrDown(img, img);
       const std::vector<Seg> a = ours(img, cfg), b = opencv(img, cfg);

@@ -1,5 +1,5 @@
 // The whole front end on a few real frames, on every target (the aarch64 build runs it under
-// qemu-aarch64), with frames read by the tests' own PNG reader (the target has no imgcodecs).
+// qemu-aarch64), with frames read by the EuRoC driver's PNG decoder (libpng: the target has no imgcodecs).
 // Two kinds of checks:
 //  - invariants every build must satisfy: counts (points tracked, lines, lines continuing tracks,
 //    VPs) and agreement of point tracks with the ground-truth motion;
@@ -25,9 +25,9 @@
 #include <vector>
 
 #include "plv/drivers/euroc/dataset.hpp"
+#include "plv/drivers/euroc/png_gray.hpp"
 #include "plv/frontend/evaluation.hpp"
 #include "plv/frontend/frontend.hpp"
-#include "png_gray.hpp"
 
 namespace {
 
@@ -63,7 +63,7 @@ bool run_clip(const Clip& c, ClipOutput* r, std::string* err) {
   r->f = seq.cam.focal();
   for (std::size_t k = c.first; k < c.first + kFrames; ++k) {
     cv::Mat gray;
-    if (!test::read_png_gray(seq.images[k].path, &gray, err)) return false;
+    if (!plv::drivers::euroc::read_png_gray8(seq.images[k].path, &gray, err)) return false;
     Eigen::Matrix3d R;
     const bool prior = k > c.first && seq.gyro_prior(k, &R);
     r->packets.push_back(std::make_unique<FramePacket>());

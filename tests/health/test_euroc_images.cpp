@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "plv/drivers/euroc/png_gray.hpp"
 #include "plv/health/image_monitor.hpp"
 #include "plv/health/report.hpp"
-#include "png_gray.hpp"
 
 namespace plv::health {
 namespace {
@@ -63,7 +63,7 @@ TEST_P(EurocImages, CleanFramesGiveNoFinding) {
   for (std::size_t i = 0; i < files_.size(); ++i) {
     cv::Mat img;
     std::string err;
-    ASSERT_TRUE(frontend::test::read_png_gray(files_[i], &img, &err)) << err;
+    ASSERT_TRUE(plv::drivers::euroc::read_png_gray8(files_[i], &img, &err)) << err;
     const ImageStatus st = m.feed(view(img), static_cast<TimeNs>(i), static_cast<long>(i));
     EXPECT_TRUE(st.usable);
   }
@@ -73,7 +73,7 @@ TEST_P(EurocImages, CleanFramesGiveNoFinding) {
 TEST_P(EurocImages, FrozenRealFrameAndWrongResolution) {
   cv::Mat img;
   std::string err;
-  ASSERT_TRUE(frontend::test::read_png_gray(files_[files_.size() / 2], &img, &err)) << err;
+  ASSERT_TRUE(plv::drivers::euroc::read_png_gray8(files_[files_.size() / 2], &img, &err)) << err;
   auto reg = std::make_unique<Registry>();
   ImageMonitor m(euroc_calibration(), reg.get(), "cam0");
   for (int i = 0; i < 30; ++i) m.feed(view(img), i, i);  // 30 identical frames

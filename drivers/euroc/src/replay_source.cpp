@@ -3,12 +3,10 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cstring>
 #include <filesystem>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
+#include "plv/drivers/euroc/png_gray.hpp"
 #include "plv/platform/clock.hpp"
 
 namespace plv::drivers::euroc {
@@ -74,33 +72,40 @@ EurocCameraSource::Decode EurocCameraSource::decode(std::size_t k, plv::platform
         e.path + ": no such file (listed in cam0/data.csv line " + std::to_string(e.line) + "); frame dropped";
     return Decode::kDropped;
   }
-  const cv::Mat img = cv::imread(e.path, cv::IMREAD_GRAYSCALE);
-  if (img.empty() || img.type() != CV_8UC1) {
+  std::string why;
+  if (!read_file_bytes(e.path, &file_bytes_, &why)) {
     ++stats_.dropped;
-    last_error_ = e.path + ": cannot read or decode the PNG (missing, truncated or corrupt); frame dropped";
+    last_error_ = e.path + ": " + why + "; frame dropped";
     return Decode::kDropped;
   }
-  if (img.cols != seq_.cam.width || img.rows != seq_.cam.height) {
+  // Straight into dst when it fits; the size the header declares is checked against sensor.yaml
+  // whether or not the decode went through.
+  PngSize png;
+  const bool decoded = decode_png_gray8(file_bytes_.data(), file_bytes_.size(), dst.data,
+                                        dst.data == nullptr ? 0 : dst.capacity, &png, &why);
+  const bool header = png.bytes() > 0;
+  if (header && (png.width != static_cast<std::uint32_t>(seq_.cam.width) ||
+                 png.height != static_cast<std::uint32_t>(seq_.cam.height))) {
     ++stats_.dropped;
-    last_error_ = e.path + ": image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+    last_error_ = e.path + ": image is " + std::to_string(png.width) + "x" + std::to_string(png.height) +
                   ", cam0/sensor.yaml says " + std::to_string(seq_.cam.width) + "x" + std::to_string(seq_.cam.height) +
                   "; frame dropped";
     return Decode::kDropped;
   }
-  const std::size_t bytes = static_cast<std::size_t>(img.cols) * static_cast<std::size_t>(img.rows);
-  if (dst.data == nullptr || dst.capacity < bytes) {
+  if (header && (dst.data == nullptr || dst.capacity < png.bytes())) {
     ++stats_.errors;
     last_error_ = "camera buffer of " + std::to_string(dst.capacity) + " bytes is too small for " + e.path;
     return Decode::kError;
   }
-  for (int r = 0; r < img.rows; ++r) {
-    std::memcpy(dst.data + static_cast<std::size_t>(r) * static_cast<std::size_t>(img.cols), img.ptr<std::uint8_t>(r),
-                static_cast<std::size_t>(img.cols));
+  if (!decoded) {
+    ++stats_.dropped;
+    last_error_ = e.path + ": cannot decode the PNG: " + why + "; frame dropped";
+    return Decode::kDropped;
   }
   meta->t_ns = e.t_ns;
-  meta->width = static_cast<std::uint32_t>(img.cols);
-  meta->height = static_cast<std::uint32_t>(img.rows);
-  meta->stride = static_cast<std::uint32_t>(img.cols);
+  meta->width = png.width;
+  meta->height = png.height;
+  meta->stride = png.width;
   meta->sequence = static_cast<std::uint64_t>(e.line);
   return Decode::kOk;
 }

@@ -8,9 +8,11 @@
 //   realtime: a sample is released when CLOCK_MONOTONIC has advanced as far past the first release as
 //             its stamp is past the first stamp; a read whose sample is not due within its timeout
 //             returns kTimeout (and releases it on a later call).
-// Stamps are the dataset's own (plv time in replay). The camera source decodes each PNG (OpenCV
-// imgcodecs, which allocates: the replay is a host tool); a frame that cannot be decoded or has the
-// wrong size is a counted drop with last_error() naming the file, and the source moves on to the next.
+// Stamps are the dataset's own (plv time in replay). The camera source reads each PNG into a reused
+// byte buffer and decodes it straight into the caller's image buffer (png_gray.hpp, libpng, on every
+// target; libpng allocates its own per-file state); a frame that cannot be read or decoded or has the
+// wrong size is a counted drop with last_error() naming the file and the reason, and the source moves
+// on to the next.
 //
 // Decode ahead (realtime, the default): a real camera delivers raw pixels at about the frame time; the
 // PNG decode is the replay's own cost. So a paced read first decodes the next frame into dst, then
@@ -23,6 +25,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/platform/sensor_source.hpp"
@@ -95,6 +98,7 @@ class EurocCameraSource final : public plv::platform::CameraSource {
   const std::uint8_t* ahead_dst_ = nullptr;  ///< buffer holding seq.images[next_] decoded (nullptr: none)
   std::size_t ahead_capacity_ = 0;
   plv::platform::ImageMeta ahead_meta_;
+  std::vector<std::uint8_t> file_bytes_;  ///< the current PNG file (reused: grows to the largest file)
   plv::platform::SourceStats stats_;
   std::string last_error_;
   std::int64_t wait_ns_ = 0;

@@ -1,8 +1,10 @@
-// The tests' PNG reader: images written here with every row filter (our own small encoder: zlib
-// and CRCs) decode exactly; odd sizes; each unsupported format and corruption gives its named
-// error; fuzz: every truncation and random byte edits give an error or an image of the declared
-// size, never a crash (run under ASan+UBSan in the host-debug preset). The host's EuRoC test also
-// checks it against cv::imread on real frames.
+// The EuRoC driver's PNG decoder (plv/drivers/euroc/png_gray.hpp, libpng): images written here with
+// every row filter (the test's own small encoder: zlib and CRCs) and plv_render's frames decode
+// exactly; odd sizes; each unsupported format and corruption gives its named error and a too-small
+// buffer is refused before decoding; fuzz: every truncation and random byte edits (of a deflated and
+// of a stored-block file) give an error or an image of the declared size, never a crash (run under
+// ASan+UBSan in the host-debug preset). tests/frontend's EuRoC test checks it against cv::imread on
+// real frames.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -11,11 +13,25 @@
 #include <string>
 #include <vector>
 
-#include "png_gray.hpp"
+#include <opencv2/core.hpp>
+
+#include "common/temp_dir.hpp"
+#include "plv/drivers/euroc/png_gray.hpp"
+#include "plv/render/png.hpp"
 
 namespace {
 
-using plv::frontend::test::decode_png_gray;
+using plv::drivers::euroc::PngSize;
+
+// decode_png_gray8 into a cv::Mat of the declared size (allocated after reading the header).
+bool decode_png_gray(const std::uint8_t* data, std::size_t size, cv::Mat* out, std::string* err) {
+  PngSize header;
+  if (!plv::drivers::euroc::decode_png_gray8(data, size, nullptr, 0, &header, err) && header.bytes() == 0) return false;
+  cv::Mat img(static_cast<int>(header.height), static_cast<int>(header.width), CV_8UC1);
+  if (!plv::drivers::euroc::decode_png_gray8(data, size, img.data, header.bytes(), &header, err)) return false;
+  *out = img;
+  return true;
+}
 
 void put32(std::vector<unsigned char>* v, std::uint32_t x) {
   for (int s = 24; s >= 0; s -= 8) v->push_back(static_cast<unsigned char>((x >> s) & 0xff));
@@ -122,29 +138,68 @@ TEST(PngGray, NamedErrors) {
   EXPECT_NE(error_of({1, 2, 3}).find("bad signature"), std::string::npos);
   auto bad = good;
   bad[8 + 8 + 2] ^= 0x10;  // inside IHDR's body: CRC
-  EXPECT_NE(error_of(bad).find("IHDR: CRC mismatch"), std::string::npos);
-  EXPECT_NE(error_of(encode(img, {5})).find("bad filter type 5"), std::string::npos);
+  EXPECT_NE(error_of(bad).find("IHDR: CRC error"), std::string::npos) << error_of(bad);
+  EXPECT_NE(error_of(encode(img, {5})).find("bad adaptive filter value"), std::string::npos)
+      << error_of(encode(img, {5}));
   auto no_end = good;
   no_end.resize(good.size() - 12);
-  EXPECT_NE(error_of(no_end).find("no IEND"), std::string::npos);
+  EXPECT_EQ(error_of(no_end), "truncated: the file ends after " + std::to_string(no_end.size()) + " bytes");
   EXPECT_NE(error_of(std::vector<unsigned char>(good.begin(), good.begin() + 20)).find("truncated"), std::string::npos);
+  // A corrupt length of an ancillary chunk (the tEXt after IHDR): 2 GB declared, skipped unread
+  // (libpng would otherwise allocate and clear it before finding the file short).
+  std::vector<unsigned char> huge(good.begin(), good.begin() + 8 + 25);  // signature, IHDR
+  put32(&huge, 0x7fffffffU);
+  huge.insert(huge.end(), {'t', 'E', 'X', 't', 'a', 0, 'b'});
+  EXPECT_EQ(error_of(huge), "truncated: the file ends after " + std::to_string(huge.size()) + " bytes");
   std::string err;
   cv::Mat out;
-  EXPECT_FALSE(plv::frontend::test::read_png_gray("/nonexistent/x.png", &out, &err));
-  EXPECT_NE(err.find("/nonexistent/x.png: cannot open"), std::string::npos);
+  EXPECT_FALSE(plv::drivers::euroc::read_png_gray8("/nonexistent/x.png", &out, &err));
+  EXPECT_EQ(err, "/nonexistent/x.png: cannot open: No such file or directory");
 }
 
-TEST(PngGray, FuzzTruncationsAndEdits) {
-  const cv::Mat img = random_image(24, 12, 5);
-  const auto good = encode(img, {0, 1, 2, 3, 4});
+TEST(PngGray, RenderFramesDecodeExactly) {
+  const cv::Mat img = random_image(61, 17, 4);
+  std::vector<std::uint8_t> png;
+  plv::render::encode_png_gray8(img.ptr<std::uint8_t>(0), img.cols, img.rows, &png);
   cv::Mat out;
   std::string err;
+  ASSERT_TRUE(decode_png_gray(png.data(), png.size(), &out, &err)) << err;
+  EXPECT_TRUE(same(out, img));
+  const plv::test::TempDir tmp;
+  std::string error;
+  ASSERT_TRUE(
+      plv::render::write_png_gray8(tmp.file("f.png"), img.ptr<std::uint8_t>(0), img.cols, img.rows, &png, &error))
+      << error;
+  cv::Mat from_file;
+  ASSERT_TRUE(plv::drivers::euroc::read_png_gray8(tmp.file("f.png"), &from_file, &err)) << err;
+  EXPECT_TRUE(same(from_file, img));
+}
+
+TEST(PngGray, SmallBufferRefusedBeforeDecoding) {
+  const cv::Mat img = random_image(16, 8, 2);
+  const auto png = encode(img, {2});
+  std::vector<std::uint8_t> buf(16 * 8 - 1, 0xab);
+  PngSize header;
+  std::string err;
+  EXPECT_FALSE(plv::drivers::euroc::decode_png_gray8(png.data(), png.size(), buf.data(), buf.size(), &header, &err));
+  EXPECT_EQ(header.width, 16u);
+  EXPECT_EQ(header.height, 8u);
+  EXPECT_EQ(err, "the 16x8 image needs 128 bytes, the buffer holds 127");
+  for (const std::uint8_t b : buf) ASSERT_EQ(b, 0xab) << "nothing decoded";
+}
+
+// Every truncation of `good` fails; random edits (replace, delete, insert 1-4 bytes) decode to an
+// image that fits the buffer or fail, never writing past the buffer (guard bytes) or crashing.
+void fuzz(const std::vector<std::uint8_t>& good, std::size_t capacity, unsigned seed, int* decoded) {
+  constexpr std::size_t kGuard = 64;
+  std::vector<std::uint8_t> buf(capacity + kGuard, 0x5a);
+  PngSize header;
+  std::string err;
   for (std::size_t n = 0; n < good.size(); ++n) {
-    std::vector<unsigned char> t(good.begin(), good.begin() + static_cast<long>(n));
-    EXPECT_FALSE(decode_png_gray(t.data(), t.size(), &out, &err)) << "truncated to " << n;
+    EXPECT_FALSE(plv::drivers::euroc::decode_png_gray8(good.data(), n, buf.data(), capacity, &header, &err))
+        << "truncated to " << n;
   }
-  std::mt19937 rng(11);
-  int decoded = 0;
+  std::mt19937 rng(seed);
   for (int it = 0; it < 3000; ++it) {
     auto v = good;
     const int edits = 1 + static_cast<int>(rng() % 4);
@@ -157,13 +212,27 @@ TEST(PngGray, FuzzTruncationsAndEdits) {
       }
       if (v.empty()) v.push_back(0);
     }
-    cv::Mat o;
-    if (decode_png_gray(v.data(), v.size(), &o, &err)) {
-      ++decoded;
-      EXPECT_EQ(o.type(), CV_8UC1);
-      EXPECT_GT(o.rows, 0);
+    if (plv::drivers::euroc::decode_png_gray8(v.data(), v.size(), buf.data(), capacity, &header, &err)) {
+      ++*decoded;
+      EXPECT_GT(header.width, 0u);
+      EXPECT_GT(header.height, 0u);
+      EXPECT_LE(header.bytes(), capacity);
+    } else {
+      EXPECT_FALSE(err.empty());
     }
+    for (std::size_t g = capacity; g < buf.size(); ++g) ASSERT_EQ(buf[g], 0x5a) << "write past the buffer";
   }
+}
+
+TEST(PngGray, FuzzTruncationsAndEdits) {
+  const cv::Mat img = random_image(24, 12, 5);
+  int decoded = 0;
+  fuzz(encode(img, {0, 1, 2, 3, 4}), 24 * 12, 11, &decoded);  // deflated (zlib), every filter
+  EXPECT_LT(decoded, 300) << "CRCs make almost every edit an error";
+  std::vector<std::uint8_t> stored;
+  plv::render::encode_png_gray8(img.ptr<std::uint8_t>(0), img.cols, img.rows, &stored);
+  decoded = 0;
+  fuzz(stored, 24 * 12, 12, &decoded);  // plv_render's stored blocks
   EXPECT_LT(decoded, 300) << "CRCs make almost every edit an error";
 }
 
