@@ -61,7 +61,7 @@ plv_set_warnings(plv_app_vio)
 
 # plv_app_replay (plv::app_replay): the replay of an ASL folder through the VIO engine: plv_app_vio and
 # the replay-source wiring (euroc_replay, replay_sources), run_replay / collect_result (replay_runner).
-# Only where drivers/euroc has its replay sources (PNG decoding).
+# Wherever drivers/euroc has its replay sources (PNG decoding with libpng): host and aarch64.
 if(NOT PLV_HAVE_EUROC_REPLAY)
   message(STATUS "apps/common: the EuRoC replay sources not built, plv_app_replay skipped")
   return()

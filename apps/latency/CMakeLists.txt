@@ -1,5 +1,5 @@
 # plv_latency: the threaded runtime with the VIO engine on a dataset, paced in real time; latency table,
-# latency.csv, summary.json, latency.png (docs/platform.md). Host only (needs the replay library).
+# latency.csv, summary.json, latency.png (docs/platform.md). Where the replay library is (host, aarch64).
 if(NOT TARGET plv_app_replay)
   message(STATUS "apps/latency: plv_app_replay not built, plv_latency skipped")
   return()

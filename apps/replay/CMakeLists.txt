@@ -1,6 +1,6 @@
 # plv_replay (EuRoC / ASL replay through drivers -> front end -> filter, with evaluation) and plv_eval
-# (the same metrics for any TUM trajectory). Host only: the replay needs the EuRoC replay sources and the
-# VIO engine (apps/common's plv_app_replay, core/vio).
+# (the same metrics for any TUM trajectory). Where the EuRoC replay sources and the VIO engine are
+# (apps/common's plv_app_replay, core/vio): host and aarch64.
 if(NOT TARGET plv_app_replay)
   message(STATUS "apps/replay: plv_app_replay not built, plv_replay / plv_eval skipped")
   return()
