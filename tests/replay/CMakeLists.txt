@@ -72,5 +72,31 @@ endif()
 plv_add_test(test_recovery SOURCES test_recovery.cpp LIBS plv_app_replay TIMEOUT 600)
 target_compile_definitions(test_recovery PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
 # Issue 14: --init dynamic from starts in motion on MH_05 (--start), --init auto on V1_01 = static.
-plv_add_test(test_dynamic_start SOURCES test_dynamic_start.cpp LIBS plv_app_replay TIMEOUT 600)
+# COST: its two MH_05 starts took ~75 and ~120 s wall under qemu-aarch64 on a loaded 2-core machine.
+plv_add_test(test_dynamic_start SOURCES test_dynamic_start.cpp LIBS plv_app_replay TIMEOUT 600 COST 100)
 target_compile_definitions(test_dynamic_start PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
+
+# Issue 15: the same replay on x86-64 and aarch64 (cross builds only; docs/replay.md "Across
+# architectures"): the host build's plv_replay and plv_render (PLV_HOST_BUILD_DIR; ./plv.sh test builds
+# the host preset first) against this build's plv_replay under the emulator, on a rendered sequence
+# and the first frames of MH_05; skips (77) without the host binaries. The aarch64 preset builds no
+# programs (PLV_BUILD_APPS=OFF), so the test builds its own plv_replay from apps/replay's source then.
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  set(PLV_HOST_BUILD_DIR "${PROJECT_SOURCE_DIR}/build/host" CACHE PATH
+      "host build holding apps/plv_replay and apps/plv_render for the cross-architecture replay test")
+  if(TARGET plv_replay)
+    set(_cross_replay plv_replay)
+  else()
+    add_executable(plv_replay_cross_arch ${PROJECT_SOURCE_DIR}/apps/replay/plv_replay.cpp)
+    target_link_libraries(plv_replay_cross_arch PRIVATE plv_app_replay plv::cli)
+    plv_set_warnings(plv_replay_cross_arch)
+    set(_cross_replay plv_replay_cross_arch)
+  endif()
+  # Tolerance 1 cm / 0.1 deg (see docs/replay.md for what differs and the differences seen); 6 s
+  # rendered (120 frames) and 60 MH_05 frames keep the emulated run short.
+  add_test(NAME replay_cross_arch
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cross_arch_replay.sh ${PLV_HOST_BUILD_DIR}
+                   ${PLV_SHARED_DIR}/data/euroc 0.01 0.1 6 60 -- ${CMAKE_CROSSCOMPILING_EMULATOR}
+                   $<TARGET_FILE:${_cross_replay}>)
+  set_tests_properties(replay_cross_arch PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS qemu COST 30)
+endif()
