@@ -10,8 +10,10 @@ plv_add_test(test_vio_pipeline SOURCES test_vio_pipeline.cpp LIBS plv_app_replay
              LABELS threads)
 target_compile_definitions(test_vio_pipeline PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc")
 # The engine's health wiring and its outputs: clean clips ok, frozen camera, forced divergence, tiny images;
-# runs plv_replay for the exit status and the files.
-if(TARGET plv_replay)
+# runs plv_replay for the exit status and the files. Not in cross builds (nor test_load_checks below): the
+# test, itself under qemu-aarch64, starts plv_replay with std::system, and the build machines have no
+# binfmt_misc to run an aarch64 child.
+if(TARGET plv_replay AND NOT CMAKE_CROSSCOMPILING)
   plv_add_test(test_replay_health SOURCES test_replay_health.cpp LIBS plv_app_replay plv::alloc_counter TIMEOUT 600
                LABELS threads)
   target_compile_definitions(test_replay_health PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc"
@@ -28,6 +30,7 @@ endif()
 plv_add_test(test_vio_library SOURCES test_vio_library.cpp LIBS plv_app_replay)
 # plv_replay's summary.json writer (nlohmann-json): keys, escaping, nulls.
 plv_add_test(test_summary_json SOURCES test_summary_json.cpp LIBS plv_app_replay)
+# COMMAND names the targets (not $<TARGET_FILE:...>) so that cross builds run them under the emulator.
 # The programs' command lines (CLI11 through plv::cli) refuse bad values and unknown options: the parser's
 # own error ("Run 'PROGRAM --help' for the options.", exit status 2), not a later failure (the folder given
 # is no ASL sequence, so an accepted command line would fail too, with another message).
@@ -37,22 +40,22 @@ if(TARGET plv_replay AND TARGET plv_latency)
   foreach(_app plv_replay plv_latency)
     foreach(_case IN LISTS _cli_cases)
       list(POP_FRONT _case _name)
-      add_test(NAME ${_app}_cli_refuses_${_name} COMMAND $<TARGET_FILE:${_app}> --dataset ${CMAKE_CURRENT_SOURCE_DIR} ${_case})
+      add_test(NAME ${_app}_cli_refuses_${_name} COMMAND ${_app} --dataset ${CMAKE_CURRENT_SOURCE_DIR} ${_case})
       set_tests_properties(${_app}_cli_refuses_${_name} PROPERTIES PASS_REGULAR_EXPRESSION "Run '${_app} --help' for the options")
     endforeach()
   endforeach()
-  add_test(NAME plv_latency_cli_refuses_rate_zero COMMAND $<TARGET_FILE:plv_latency> --dataset ${CMAKE_CURRENT_SOURCE_DIR} --rate-hz 0)
+  add_test(NAME plv_latency_cli_refuses_rate_zero COMMAND plv_latency --dataset ${CMAKE_CURRENT_SOURCE_DIR} --rate-hz 0)
   set_tests_properties(plv_latency_cli_refuses_rate_zero PROPERTIES PASS_REGULAR_EXPRESSION "Run 'plv_latency --help' for the options")
-  add_test(NAME plv_replay_cli_help COMMAND $<TARGET_FILE:plv_replay> --help)
+  add_test(NAME plv_replay_cli_help COMMAND plv_replay --help)
   set_tests_properties(plv_replay_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "--max-frames.*=0")
   # --start is plv_replay's; --init defaults to auto in both (gt is never the default).
   set(_start_cases "start_negative\;--start\;-1" "start_text\;--start\;abc")
   foreach(_case IN LISTS _start_cases)
     list(POP_FRONT _case _name)
-    add_test(NAME plv_replay_cli_refuses_${_name} COMMAND $<TARGET_FILE:plv_replay> --dataset ${CMAKE_CURRENT_SOURCE_DIR} ${_case})
+    add_test(NAME plv_replay_cli_refuses_${_name} COMMAND plv_replay --dataset ${CMAKE_CURRENT_SOURCE_DIR} ${_case})
     set_tests_properties(plv_replay_cli_refuses_${_name} PROPERTIES PASS_REGULAR_EXPRESSION "Run 'plv_replay --help' for the options")
   endforeach()
-  add_test(NAME plv_replay_cli_help_init_auto COMMAND $<TARGET_FILE:plv_replay> --help)
+  add_test(NAME plv_replay_cli_help_init_auto COMMAND plv_replay --help)
   set_tests_properties(plv_replay_cli_help_init_auto PROPERTIES PASS_REGULAR_EXPRESSION "--init.*=auto")
 endif()
 # Issue 13: 30 s of IMU before the first frame (sequential and threaded) on the real engine.
@@ -62,7 +65,7 @@ target_compile_definitions(test_late_camera_replay PRIVATE PLV_EUROC_DIR="${PLV_
 
 # Issue 13: load-time stream and calibration checks, the load step and plv_replay as a process, on cases
 # built from the shared clips in per-test temporary folders.
-if(TARGET plv_replay)
+if(TARGET plv_replay AND NOT CMAKE_CROSSCOMPILING)
   plv_add_test(test_load_checks SOURCES test_load_checks.cpp LIBS plv_app_replay TIMEOUT 300)
   target_compile_definitions(test_load_checks PRIVATE PLV_EUROC_DIR="${PLV_SHARED_DIR}/data/euroc"
                                                       PLV_REPLAY_BIN="$<TARGET_FILE:plv_replay>")
