@@ -2,7 +2,7 @@
 // gated update against a dense textbook EKF update, the gate, and a filter at rest with and without ZUPT.
 #include <gtest/gtest.h>
 
-#include <Eigen/LU>
+#include <Eigen/LU>  // the dense reference's inverse
 #include <memory>
 #include <random>
 
@@ -70,35 +70,40 @@ TEST_P(ZuptForms, GyroJacobianMatchesFiniteDifferences) {
       1e-7, "H_w");
 }
 
-/// A random SPD covariance of dimension D.
-template <int D>
-Mat<D, D> random_spd(unsigned seed) {
+// The reference math below is in dynamic-size Eigen: the same numbers to the tests' tolerances, a
+// fraction of the fixed-size instantiations (a 27x27 fixed-size inverse and products cost ~15 s of CPU
+// to compile at -O3, more under the sanitizers).
+
+/// A random SPD covariance of dimension d.
+Eigen::MatrixXd random_spd(int d, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
-  Mat<D, D> A;
-  for (int i = 0; i < D; ++i)
-    for (int j = 0; j < D; ++j) A(i, j) = 0.05 * n(rng);
-  return A * A.transpose() + 1e-4 * Mat<D, D>::Identity();
+  Eigen::MatrixXd A(d, d);
+  for (int i = 0; i < d; ++i)
+    for (int j = 0; j < d; ++j) A(i, j) = 0.05 * n(rng);
+  return A * A.transpose() + 1e-4 * Eigen::MatrixXd::Identity(d, d);
 }
 
-/// Textbook EKF update with M whitened-or-not rows on a D-dim covariance: K = P H^T (H P H^T + R)^-1,
+/// Textbook EKF update with whitened-or-not rows on a covariance P0: K = P H^T (H P H^T + R)^-1,
 /// dx = K r, P - K H P; gamma = r^T S^-1 r.
-template <int M, int D>
-void dense_ekf(const Mat<D, D>& P0, const Mat<M, D>& H, const Vec<M>& r, const Vec<M>& sigma, Vec<D>& dx, Mat<D, D>& P,
-               double& gamma) {
-  const Mat<M, M> S = H * P0 * H.transpose() + Mat<M, M>(sigma.cwiseProduct(sigma).asDiagonal());
-  const Mat<D, M> K = P0 * H.transpose() * S.inverse();
+void dense_ekf(const Eigen::MatrixXd& P0, const Eigen::MatrixXd& H, const Eigen::VectorXd& r,
+               const Eigen::VectorXd& sigma, Eigen::VectorXd& dx, Eigen::MatrixXd& P, double& gamma) {
+  const Eigen::MatrixXd S = H * P0 * H.transpose() + Eigen::MatrixXd(sigma.cwiseProduct(sigma).asDiagonal());
+  const Eigen::MatrixXd K = P0 * H.transpose() * S.inverse();
   dx = K * r;
   P = P0 - K * H * P0;
   gamma = r.dot(S.inverse() * r);
 }
 
+// One instantiation of the update for the tests below (IMU + two clones).
+constexpr int kZuptTestDim = 27;
+
 TEST_P(ZuptForms, UpdateEqualsTheDenseEkfUpdate) {
-  constexpr int D = 27;  // IMU + two clones
+  constexpr int D = kZuptTestDim;
   const ErrorForm form = GetParam();
   ImuState x = moving_state();
   x.v_I_in_G *= 0.01;  // within the gate
-  const Mat<D, D> P0 = random_spd<D>(7);
+  const Eigen::MatrixXd P0 = random_spd(D, 7);
   for (const bool gyro : {false, true}) {
     ZuptMeasurement z;
     z.sigma_velocity_m_s = 0.05;
@@ -116,31 +121,30 @@ TEST_P(ZuptForms, UpdateEqualsTheDenseEkfUpdate) {
     Mat<3, 15> Hv, Hw;
     zupt_velocity_residual(form, x, rv, &Hv);
     zupt_gyro_residual(x, z.gyro_mean_rad_s, rw, &Hw);
-    Vec<D> dx_ref;
-    Mat<D, D> P_ref;
-    double gamma = 0.0;
+    const int m = gyro ? 6 : 3;
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, D);
+    Eigen::VectorXd r(m), sig(m);
+    H.block<3, 15>(0, 0) = Hv;  // fixed-size blocks: GCC 12 -Warray-bounds on AVX-512 otherwise
+    r.head<3>() = rv;
+    sig.head<3>().setConstant(z.sigma_velocity_m_s);
     if (gyro) {
-      Mat<6, D> H = Mat<6, D>::Zero();
-      H.template block<3, 15>(0, 0) = Hv;
-      H.template block<3, 15>(3, 0) = Hw;
-      Vec<6> r, sig;
-      r << rv, rw;
-      sig << Vec3::Constant(z.sigma_velocity_m_s), Vec3::Constant(z.sigma_gyro_rad_s);
-      dense_ekf<6, D>(P0, H, r, sig, dx_ref, P_ref, gamma);
-    } else {
-      Mat<3, D> H = Mat<3, D>::Zero();
-      H.template block<3, 15>(0, 0) = Hv;
-      dense_ekf<3, D>(P0, H, rv, Vec3::Constant(z.sigma_velocity_m_s), dx_ref, P_ref, gamma);
+      H.block<3, 15>(3, 0) = Hw;
+      r.tail<3>() = rw;
+      sig.tail<3>().setConstant(z.sigma_gyro_rad_s);
     }
-    EXPECT_LT((dx - dx_ref).norm(), 1e-12 * (1.0 + dx_ref.norm()));
-    EXPECT_LT((P - P_ref).cwiseAbs().maxCoeff(), 1e-12);
+    Eigen::VectorXd dx_ref;
+    Eigen::MatrixXd P_ref;
+    double gamma = 0.0;
+    dense_ekf(P0, H, r, sig, dx_ref, P_ref, gamma);
+    EXPECT_LT((Eigen::VectorXd(dx) - dx_ref).norm(), 1e-12 * (1.0 + dx_ref.norm()));
+    EXPECT_LT((Eigen::MatrixXd(P) - P_ref).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_NEAR(res.chi2, gamma, 1e-9 * (1.0 + gamma));
     EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0);
   }
 }
 
 TEST_P(ZuptForms, GateRejectsAMovingPlatformAndBadInput) {
-  constexpr int D = 21;
+  constexpr int D = kZuptTestDim;     // the gate does not depend on the dimension: the update's one instantiation
   const ImuState x = moving_state();  // 0.85 m/s against a 1 cm/s ZUPT
   Mat<D, D> P = 1e-4 * Mat<D, D>::Identity();
   const Mat<D, D> P0 = P;
