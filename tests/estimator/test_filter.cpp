@@ -2,13 +2,13 @@
 // bad input handling, and both error forms on the same code path.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <memory>
 #include <random>
 #include <vector>
 
 #include "circle_scenario.hpp"
+#include "common/ref_math.hpp"  // symmetric_eigenvalues, compiled once in plv_test_math
 
 namespace plv {
 namespace {
@@ -33,8 +33,7 @@ TEST_P(FilterForms, TracksTheCircleWithAHealthyCovariance) {
     if (frames % 25 == 0) {
       const auto P = filt.covariance();
       EXPECT_LT((P - P.transpose()).cwiseAbs().maxCoeff(), 1e-12);
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(P);
-      EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-10) << "frame " << frames;
+      EXPECT_GT(test::symmetric_eigenvalues(P).minCoeff(), -1e-10) << "frame " << frames;
     }
   });
   EXPECT_EQ(frames, 400);

@@ -2,9 +2,8 @@
 // both clone error forms and both line error forms (eq. 31), and Proposition 2.
 #include <gtest/gtest.h>
 
-#include <Eigen/QR>
-
-#include "jacobian_check.hpp"
+#include "common/jacobian_check.hpp"
+#include "common/ref_math.hpp"  // householder_q, compiled once in plv_test_math
 #include "plv/estimator/line_model.hpp"
 #include "plv/estimator/vp_model.hpp"
 
@@ -138,10 +137,9 @@ TEST(LineModel, Proposition2GlobalAndLocalLineErrorsAreEquivalent) {
   }
   EXPECT_GT((Hg - Hl).norm(), 1e-3);
   // H_local = H_global T for an invertible 4x4 T: the column spaces, hence the left null spaces, agree.
-  Eigen::HouseholderQR<Eigen::MatrixXd> qg(Hg), ql(Hl);
-  const Eigen::MatrixXd Ag = Eigen::MatrixXd(qg.householderQ()).rightCols(2 * n - 4);
+  const Eigen::MatrixXd Ag = test::householder_q(Hg).rightCols(2 * n - 4);
   EXPECT_LT((Ag.transpose() * Hl).norm(), 1e-9 * Hl.norm());
-  const Eigen::MatrixXd Al = Eigen::MatrixXd(ql.householderQ()).rightCols(2 * n - 4);
+  const Eigen::MatrixXd Al = test::householder_q(Hl).rightCols(2 * n - 4);
   // Same projector => same projected Jacobian up to an orthogonal change of basis of the rows.
   EXPECT_LT((Ag * Ag.transpose() - Al * Al.transpose()).norm(), 1e-9);
   EXPECT_LT(((Ag * Ag.transpose()) * Hx - (Al * Al.transpose()) * Hx).norm(), 1e-9 * Hx.norm());

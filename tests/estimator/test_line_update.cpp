@@ -4,13 +4,12 @@
 // with a mismatched endpoint or a wrong vanishing point, and accepts the clean track.
 #include <gtest/gtest.h>
 
-#include <Eigen/Cholesky>
-#include <Eigen/QR>
 #include <random>
 #include <tuple>
 #include <vector>
 
-#include "msckf_update_8.hpp"  // MsckfUpdate<8, 63>, compiled once in plv_test_update8
+#include "common/ref_math.hpp"  // the dense decompositions, compiled once in plv_test_math
+#include "msckf_update_8.hpp"   // MsckfUpdate<8, 63>, compiled once in plv_test_update8
 
 namespace plv {
 namespace {
@@ -112,8 +111,7 @@ void reference_rows(const LineSetup& su, ErrorForm form, LineErrorForm line_form
     }
   }
   ASSERT_EQ(row, m);
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Hl);
-  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(m, m);
+  const Eigen::MatrixXd Q = test::householder_q(Hl);
   const Eigen::MatrixXd A = Q.rightCols(m - 4);  // orthonormal, A^T Hl = 0
   ASSERT_LT((A.transpose() * Hl).norm(), 1e-9 * Hl.norm());
   ref.Ho = A.transpose() * Hx;
@@ -171,7 +169,7 @@ TEST_P(LineUpdateForms, GateRejectsAMismatchedEndpointAndAWrongVanishingPoint) {
     const Eigen::MatrixXd Pc = su.P.m().block(idx::clone(0), idx::clone(0), 6 * N, 6 * N);
     const Eigen::MatrixXd S =
         ref.Ho * Pc * ref.Ho.transpose() + Eigen::MatrixXd::Identity(ref.Ho.rows(), ref.Ho.rows());
-    const double gamma_ref = ref.ro.dot(S.llt().solve(ref.ro));
+    const double gamma_ref = test::llt_quadratic_form(S, ref.ro);
     if (res.gate_full) {
       EXPECT_NEAR(res.gamma, gamma_ref, 1e-9 * gamma_ref) << "case " << which;
     } else {

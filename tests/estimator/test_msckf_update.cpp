@@ -9,11 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include <random>
 
+#include "common/ref_math.hpp"  // the dense decompositions, compiled once in plv_test_math
 #include "householder_reference.hpp"
 #include "msckf_update_8.hpp"  // MsckfUpdate<8, 63>, compiled once in plv_test_update8
 
@@ -135,9 +133,9 @@ TEST_P(UpdateForms, GateRejectsAnOutlierTrack) {
   ProjectedRows ref;
   reference_rows(su, su.track, form, ref);
   ASSERT_TRUE(ref.ok);
-  const Eigen::MatrixXd S = ref.Ho * su.P.m().block<6 * N, 6 * N>(idx::clone(0), idx::clone(0)) * ref.Ho.transpose() +
-                            Eigen::MatrixXd::Identity(ref.Ho.rows(), ref.Ho.rows());
-  const double gamma_ref = ref.ro.dot(S.llt().solve(ref.ro));
+  const Eigen::MatrixXd Pc = su.P.m().block(idx::clone(0), idx::clone(0), 6 * N, 6 * N);
+  const Eigen::MatrixXd S = ref.Ho * Pc * ref.Ho.transpose() + Eigen::MatrixXd::Identity(ref.Ho.rows(), ref.Ho.rows());
+  const double gamma_ref = test::llt_quadratic_form(S, ref.ro);
   ASSERT_TRUE(res.gate_full);
   EXPECT_NEAR(res.gamma, gamma_ref, 1e-9 * gamma_ref);
 }
@@ -174,9 +172,11 @@ TEST_P(UpdateForms, CompressionEqualsHouseholderQrAndTheUpdateWithEveryRow) {
   EXPECT_GT(rank, 0);
   EXPECT_LE(rank, 6 * (N - 1));
 
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(H);
-  const Eigen::MatrixXd R = qr.matrixQR().topRows(6 * N).triangularView<Eigen::Upper>();
-  const Eigen::VectorXd qtr = (qr.householderQ().transpose() * r).head(6 * N);
+  Eigen::MatrixXd R_full;
+  Eigen::VectorXd qtr_full;
+  test::householder_r_and_qtb(H, r, R_full, qtr_full);
+  const Eigen::MatrixXd R = R_full.topRows(6 * N);
+  const Eigen::VectorXd qtr = qtr_full.head(6 * N);
   const Eigen::MatrixXd Hc = up->compressed_H().topRows(rank);
   const Eigen::VectorXd rc = up->compressed_r().head(rank);
   EXPECT_LT((Hc.transpose() * Hc - R.transpose() * R).norm(), 1e-9 * (R.transpose() * R).norm());
@@ -187,7 +187,7 @@ TEST_P(UpdateForms, CompressionEqualsHouseholderQrAndTheUpdateWithEveryRow) {
   Eigen::MatrixXd Hfull = Eigen::MatrixXd::Zero(H.rows(), kDim);
   Hfull.rightCols(6 * N) = H;
   const Eigen::MatrixXd S = Hfull * P * Hfull.transpose() + Eigen::MatrixXd::Identity(H.rows(), H.rows());
-  const Eigen::MatrixXd K = P * Hfull.transpose() * S.inverse();
+  const Eigen::MatrixXd K = P * Hfull.transpose() * test::inverse(S);
   const Eigen::VectorXd dx_ref = K * r;
   const Eigen::MatrixXd P_ref = P - K * S * K.transpose();
   Vec<kDim> dx;

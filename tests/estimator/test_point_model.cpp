@@ -4,7 +4,7 @@
 
 #include <Eigen/LU>
 
-#include "jacobian_check.hpp"
+#include "common/jacobian_check.hpp"
 #include "plv/estimator/point_model.hpp"
 
 namespace plv {

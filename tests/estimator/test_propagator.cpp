@@ -2,9 +2,8 @@
 // propagation, for both error forms; Qd symmetric positive semi-definite.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
-
-#include "jacobian_check.hpp"
+#include "common/jacobian_check.hpp"
+#include "common/ref_math.hpp"  // symmetric_eigenvalues, compiled once in plv_test_math
 #include "plv/estimator/imu_propagator.hpp"
 
 namespace plv {
@@ -45,8 +44,7 @@ TEST_P(PropagatorForms, PhiMatchesFiniteDifferencesOfTheMean) {
         // RK4 over the interval: a tight tolerance at 200 Hz, a looser one at 20 Hz.
         dt < 0.01 ? 1e-6 : 2e-4, "Phi dt=" + std::to_string(dt), 1e-6);
     EXPECT_LT((Qd - Qd.transpose()).norm(), 1e-18);
-    Eigen::SelfAdjointEigenSolver<Mat15> eig(Qd);
-    EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-18);
+    EXPECT_GE(test::symmetric_eigenvalues(Qd).minCoeff(), -1e-18);
   }
 }
 

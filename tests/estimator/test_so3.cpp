@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "jacobian_check.hpp"
+#include "common/jacobian_check.hpp"
 #include "plv/estimator/so3.hpp"
 
 namespace plv {

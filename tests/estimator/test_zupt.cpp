@@ -2,11 +2,11 @@
 // gated update against a dense textbook EKF update, the gate, and a filter at rest with and without ZUPT.
 #include <gtest/gtest.h>
 
-#include <Eigen/LU>  // the dense reference's inverse
 #include <memory>
 #include <random>
 
-#include "jacobian_check.hpp"
+#include "common/jacobian_check.hpp"
+#include "common/ref_math.hpp"       // inverse, compiled once in plv_test_math
 #include "plv/estimator/filter.hpp"  // Filter<kRobotWindow>, compiled once in plv::filter
 #include "plv/estimator/zupt_model.hpp"
 #include "plv/estimator/zupt_update.hpp"
@@ -89,10 +89,10 @@ Eigen::MatrixXd random_spd(int d, unsigned seed) {
 void dense_ekf(const Eigen::MatrixXd& P0, const Eigen::MatrixXd& H, const Eigen::VectorXd& r,
                const Eigen::VectorXd& sigma, Eigen::VectorXd& dx, Eigen::MatrixXd& P, double& gamma) {
   const Eigen::MatrixXd S = H * P0 * H.transpose() + Eigen::MatrixXd(sigma.cwiseProduct(sigma).asDiagonal());
-  const Eigen::MatrixXd K = P0 * H.transpose() * S.inverse();
+  const Eigen::MatrixXd K = P0 * H.transpose() * test::inverse(S);
   dx = K * r;
   P = P0 - K * H * P0;
-  gamma = r.dot(S.inverse() * r);
+  gamma = r.dot(test::inverse(S) * r);
 }
 
 // One instantiation of the update for the tests below (IMU + two clones).

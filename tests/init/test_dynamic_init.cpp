@@ -3,9 +3,9 @@
 // chi-square band), both error forms.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <cstdio>
 
+#include "common/ref_math.hpp"  // symmetric_eigenvalues, compiled once in plv_test_math
 #include "dynamic_init_test_util.hpp"
 #include "plv/estimator/chi2.hpp"
 
@@ -124,8 +124,7 @@ TEST(DynamicInit, P0IsSymmetricPositiveDefiniteAndTheFormsAgreeOnTheRotationBloc
   ASSERT_TRUE(run_seed(7, ErrorForm::kRightInvariant, e, r));
   for (const auto* P : {&r.P0_invariant, &r.P0_standard}) {
     EXPECT_LT((*P - P->transpose()).cwiseAbs().maxCoeff(), 1e-15);
-    Eigen::SelfAdjointEigenSolver<Mat<15, 15>> eig(*P, Eigen::EigenvaluesOnly);
-    EXPECT_GT(eig.eigenvalues()(0), 0.0);
+    EXPECT_GT(test::symmetric_eigenvalues(*P)(0), 0.0);
   }
   EXPECT_EQ(r.P0, r.P0_invariant);
   // Both forms share th (left rotation error) and the biases; they differ in v by the [v]x th coupling:
