@@ -8,9 +8,9 @@
 #include <string>
 
 #include "common/temp_dir.hpp"
+#include "plv/camera/euroc_cam0.hpp"
 #include "plv/drivers/euroc/dataset.hpp"
 #include "plv/frontend/camera_yaml.hpp"
-#include "plv/camera/euroc_cam0.hpp"
 #include "plv/render/sequence.hpp"
 
 namespace plv::render {

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "plv/estimator/types.hpp"
 #include "plv/camera/euroc_cam0.hpp"
+#include "plv/estimator/types.hpp"
 #include "plv/render/scene.hpp"
 
 namespace plv::render {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "plv/camera/euroc_cam0.hpp"
 #include "plv/estimator/imu.hpp"
 #include "plv/estimator/types.hpp"
-#include "plv/camera/euroc_cam0.hpp"
 #include "plv/render/room_trajectory.hpp"
 #include "plv/sim/imu_sim.hpp"
 
