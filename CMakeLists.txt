@@ -74,18 +74,21 @@ if(PLV_BUILD_TESTS)
   endif()
   include(GoogleTest)
   
-  # plv_add_test(NAME SOURCES... LIBS ... [TIMEOUT s] [COST s] [LABELS l...] [RUN_SERIAL]): one GoogleTest
-  # executable, registered test by test. Label "threads" marks the tests the ThreadSanitizer preset runs.
-  # RUN_SERIAL: ctest runs these tests alone. For tests whose sources are paced on the monotonic clock and
-  # that assert a live policy's outcome (drop-newest must not drop while the consumer keeps up): a test
-  # running beside them that takes both cores (the QEMU guest's multi-threaded TCG) starves their
-  # threads for longer than the rings' slack and they fail for a reason outside the code under test.
+  # plv_add_test(NAME SOURCES... LIBS ... [TIMEOUT s] [COST s] [LABELS l...] [RESOURCE_LOCK r...]): one
+  # GoogleTest executable, registered test by test. Label "threads" marks the tests the ThreadSanitizer
+  # preset runs.
+  # RESOURCE_LOCK: ctest never runs two tests holding the same lock at once (others run beside them).
+  # Lock "both_cores" is held by the tests that keep both cores busy (the QEMU guests' multi-threaded TCG)
+  # and by the tests whose sources are paced on the monotonic clock and that assert a live policy's
+  # outcome (drop-newest must not drop while the consumer keeps up): beside a QEMU guest their threads
+  # starve for longer than the rings' slack and they fail for a reason outside the code under test.
+  # (Not RUN_SERIAL: a serial test waits for every running test, e.g. a 3-minute one under ASan.)
   # COST: the longest test's run time in the slowest preset, in seconds (ctest's COST property). With
   # no timing history (a fresh clone, i.e. CI) ctest -j runs tests in descending COST, so a test that
   # takes minutes under the sanitizers or the emulator starts first and overlaps the short ones instead
   # of running alone at the end; afterwards ctest's own measured costs (Testing/Temporary) take over.
   function(plv_add_test name)
-    cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT;COST" "SOURCES;LIBS;LABELS" ${ARGN})
+    cmake_parse_arguments(ARG "" "TIMEOUT;COST" "SOURCES;LIBS;LABELS;RESOURCE_LOCK" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     set_target_properties(${name} PROPERTIES PLV_IS_TEST ON)  # the tests' precompiled header (cmake/pch.cmake)
     plv_set_warnings(${name})
@@ -107,8 +110,8 @@ if(PLV_BUILD_TESTS)
     if(ARG_COST)
       list(APPEND _props COST ${ARG_COST})
     endif()
-    if(ARG_RUN_SERIAL)
-      list(APPEND _props RUN_SERIAL TRUE)
+    if(ARG_RESOURCE_LOCK)
+      list(APPEND _props RESOURCE_LOCK "${ARG_RESOURCE_LOCK}")
     endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES ${_props})
   endfunction()

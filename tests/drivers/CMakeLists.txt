@@ -146,8 +146,10 @@ if(_plv_qemu_arch)
   add_test(NAME drivers_qemu_${_plv_qemu_arch}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu/run_qemu.sh ${_plv_qemu_arch}
                    ${CMAKE_BINARY_DIR}/qemu-${_plv_qemu_arch} $<TARGET_FILE:test_drivers_kernel> ${_plv_guest_args})
-  # COST: ~20 s (boot + tests in the guest); started early in a fresh clone (plv_add_test's COST).
-  set_tests_properties(drivers_qemu_${_plv_qemu_arch} PROPERTIES LABELS qemu SKIP_RETURN_CODE 77 TIMEOUT 240 COST 25)
+  # COST: ~20-35 s (boot + tests in the guest); started early in a fresh clone. RESOURCE_LOCK both_cores:
+  # the guest's multi-threaded TCG keeps both cores busy (plv_add_test's RESOURCE_LOCK).
+  set_tests_properties(drivers_qemu_${_plv_qemu_arch} PROPERTIES LABELS qemu SKIP_RETURN_CODE 77 TIMEOUT 240 COST 25
+                                                    RESOURCE_LOCK both_cores)
 endif()
 
 # Drivers (drivers/). The EuRoC replay driver and its PNG decoder, on every target. The decoder's test
