@@ -39,6 +39,14 @@ endif()
 if(PLV_SANITIZE)
   add_compile_options(-fsanitize=${PLV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${PLV_SANITIZE})
+  # One spelling for the code whatever the compiler (GCC defines __SANITIZE_ADDRESS__, Clang has
+  # __has_feature(address_sanitizer)): PLV_SANITIZE_ADDRESS / PLV_SANITIZE_THREAD.
+  if(PLV_SANITIZE MATCHES "address")
+    add_compile_definitions(PLV_SANITIZE_ADDRESS=1)
+  endif()
+  if(PLV_SANITIZE MATCHES "thread")
+    add_compile_definitions(PLV_SANITIZE_THREAD=1)
+  endif()
 endif()
 
 # Eigen is header-only: the host's headers serve the cross build too.

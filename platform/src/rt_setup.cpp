@@ -35,7 +35,7 @@ using detail::set_step;
 bool is_permission_error(int e) { return e == EPERM || e == EACCES; }
 
 void do_lock_memory(StepReport& r) {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(PLV_SANITIZE_ADDRESS) || defined(PLV_SANITIZE_THREAD)
   // The sanitizer runtimes intercept mlockall and return 0 without locking anything: say so instead of
   // reporting a lock that did not happen.
   r.error = ENOSYS;
@@ -70,7 +70,7 @@ void do_prefault_heap(StepReport& r, std::size_t bytes) {
   const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
   for (std::size_t i = 0; i < bytes; i += page) p[i] = 0;
   std::free(const_cast<unsigned char*>(p));
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(PLV_SANITIZE_ADDRESS) || defined(PLV_SANITIZE_THREAD)
   constexpr bool kOwnAllocator = true;  // the sanitizer's allocator serves malloc, not glibc's
 #else
   constexpr bool kOwnAllocator = false;

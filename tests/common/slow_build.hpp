@@ -3,7 +3,7 @@
 // on), AddressSanitizer or ThreadSanitizer instrumented, or under the qemu-aarch64 emulator. Tests that
 // replay real clips run fewer frames there, or skip replays that take minutes, and say so.
 namespace plv::test {
-#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(PLV_UNDER_EMULATOR) || !defined(NDEBUG) || defined(PLV_SANITIZE_ADDRESS) || defined(PLV_SANITIZE_THREAD)
 inline constexpr bool kSlowBuild = true;
 #else
 inline constexpr bool kSlowBuild = false;

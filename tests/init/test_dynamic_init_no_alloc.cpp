@@ -51,7 +51,7 @@ void* thread_main(void* arg) {
 }
 
 TEST(DynamicInitSmallStack, RunsOnA256KiBThreadStack) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(PLV_SANITIZE_ADDRESS)
   constexpr std::size_t kStack = 1024 * 1024;  // ASan's redzones inflate frames; the bound is checked in release
 #else
   constexpr std::size_t kStack = 256 * 1024;

@@ -5,7 +5,7 @@
 #include <cstddef>
 
 namespace plv::platform::test {
-#if defined(PLV_UNDER_EMULATOR) || defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+#if defined(PLV_UNDER_EMULATOR) || defined(PLV_SANITIZE_THREAD) || defined(PLV_SANITIZE_ADDRESS)
 inline constexpr std::size_t kStressScale = 1;
 #else
 inline constexpr std::size_t kStressScale = 10;

@@ -25,7 +25,7 @@ namespace {
 using namespace plv::platform;
 
 bool sanitized() {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(PLV_SANITIZE_ADDRESS) || defined(PLV_SANITIZE_THREAD)
   return true;
 #else
   return false;

@@ -53,7 +53,7 @@ void print(const char* what, const VariantResult& v) {
 
 /// Empty if the study can run here; otherwise why not.
 const char* skip_reason() {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(PLV_SANITIZE_ADDRESS) || defined(PLV_SANITIZE_THREAD)
   return "a 30,000-frame study is too slow under sanitizers; it runs in the host preset";
 #elif defined(PLV_UNDER_EMULATOR)
   return "a 30,000-frame study takes tens of minutes under qemu; it is a statistic of the algorithm, run in the "
