@@ -5,7 +5,9 @@
 #include <new>
 
 // These are the replacement allocation functions themselves: free() is the matching deallocator.
+#if defined(__GNUC__) && !defined(__clang__)  // a GCC warning (the sanitizer presets build with Clang)
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -54,7 +56,7 @@ void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && defined(__GLIBC__)
+#if !defined(PLV_SANITIZE_ADDRESS) && !defined(PLV_SANITIZE_THREAD) && defined(__GLIBC__)
 // glibc exports its allocator as __libc_*; defining malloc & co. in the program interposes them.
 // The parameters carry glibc's own (reserved) names: clang-tidy checks a definition's parameter
 // names against the declaration in <stdlib.h>.

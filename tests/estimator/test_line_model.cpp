@@ -52,7 +52,9 @@ struct Forms {
 class LineModelForms : public ::testing::TestWithParam<Forms> {};
 
 TEST_P(LineModelForms, LineJacobiansMatchFiniteDifferences) {
-  const auto [cf, lf] = GetParam();
+  // Named copies: a lambda may not capture a structured binding before C++20.
+  const ErrorForm cf = GetParam().clone;
+  const LineErrorForm lf = GetParam().line;
   const CameraClone C = clone_at(Vec3(0.1, -0.2, 0.3), Vec3(0.4, 0.1, -0.3));
   const OrthonormalLine o = to_orthonormal(line_from_points(kA, kB));
   // Endpoints near (not on) the projected line.
@@ -82,7 +84,9 @@ TEST_P(LineModelForms, LineJacobiansMatchFiniteDifferences) {
 }
 
 TEST_P(LineModelForms, VanishingPointJacobiansMatchFiniteDifferences) {
-  const auto [cf, lf] = GetParam();
+  // Named copies: a lambda may not capture a structured binding before C++20.
+  const ErrorForm cf = GetParam().clone;
+  const LineErrorForm lf = GetParam().line;
   const CameraClone C = clone_at(Vec3(0.1, -0.2, 0.3), Vec3(0.4, 0.1, -0.3));
   const OrthonormalLine o = to_orthonormal(line_from_points(kA, kB));
   const Vec2 pv(0.3, -0.8);

@@ -1,6 +1,7 @@
 // Gyro against a visual rotation estimate: deg/s, wrong scale and a consistent gyro.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "plv/health/gyro_vision.hpp"
@@ -53,7 +54,7 @@ TEST(GyroVision, SmallAndInvalidIntervalsAreSkipped) {
   for (int i = 0; i < 100; ++i) {
     m.feed(i, 57.0 * 1e-4, 1e-4);  // below the visual resolution
     m.feed(i, std::nan(""), 0.1);
-    m.feed(i, 0.1, INFINITY);
+    m.feed(i, 0.1, std::numeric_limits<double>::infinity());
   }
   EXPECT_EQ(m.intervals(), 0);
   EXPECT_EQ(m.evaluate(), 0.0);

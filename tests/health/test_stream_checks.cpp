@@ -2,6 +2,7 @@
 // stays quiet on a clean stream. Batch (check_streams) and the live monitors share the rules.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <memory>
 
 #include "plv/health/report.hpp"
@@ -63,7 +64,7 @@ TEST(StreamChecks, NonFiniteAndNonMonotonicSamplesAreCounted) {
   const SyntheticSpec s;
   auto imu = test::synthetic_imu(s);
   imu[100].gyro_rad_s.x() = std::nan("");
-  imu[200].accel_m_s2.z() = INFINITY;
+  imu[200].accel_m_s2.z() = std::numeric_limits<double>::infinity();
   StreamRun a = run(imu, test::synthetic_frames(s));
   expect_only(a, Code::kImuNonFinite, Severity::kWarning);
   EXPECT_EQ(a.reg->count(Code::kImuNonFinite), 2u);

@@ -40,7 +40,7 @@ struct WindowSpec {
 /// The IMU states along the motion (R, p, v, a, w_I).
 class WindowMotion {
  public:
-  WindowMotion(Motion m, sim::Rng& rng) : m_(m) {
+  WindowMotion(Motion m, sim::Rng& rng) {
     yaw0_ = rng.uniform(-M_PI, M_PI);
     for (int a = 0; a < 3; ++a) {
       amp_[a] = (m == Motion::kRandom) ? rng.uniform(0.2, 0.6) * (a == 2 ? 0.5 : 1.0) : 0.0;
@@ -93,7 +93,6 @@ class WindowMotion {
   }
 
  private:
-  Motion m_;
   double yaw0_ = 0.0;
   std::array<double, 3> amp_{}, om_{}, ph_{}, rot_amp_{}, rot_om_{}, rot_ph_{};
   Vec3 v_c_ = Vec3::Zero(), a_c_ = Vec3::Zero(), p0_ = Vec3::Zero();

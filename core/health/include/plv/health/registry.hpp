@@ -21,7 +21,7 @@ class Registry {
   const Finding* record(Code code, Severity severity, const char* source, TimeNs t_ns, const char* fmt, ...)
       __attribute__((format(printf, 6, 7)));
   const Finding* vrecord(Code code, Severity severity, const char* source, TimeNs t_ns, const char* fmt,
-                         std::va_list args);
+                         std::va_list args) __attribute__((format(printf, 6, 0)));
 
   /// Add all of other's findings (counts and time ranges combine).
   void merge(const Registry& other);
