@@ -45,12 +45,26 @@ void error_dynamics(ErrorForm form, const Mat3& R, const Vec3& v, const Vec3& p,
   }
 }
 
+ImuIncrement imu_increment(const Vec3& w, double s) {
+  const Vec3 phi = w * s;
+  ImuIncrement inc;
+  inc.R_Ia_Ib = so3::Exp(phi);
+  inc.Jl = so3::Jl(phi);
+  inc.Gamma2 = so3::Gamma2(phi);
+  return inc;
+}
+
+void apply_imu_increment(const ImuState& x0, const ImuIncrement& inc, const Vec3& a, const Vec3& g, double s, Mat3& R,
+                         Vec3& v, Vec3& p) {
+  // R first, as before the split: a caller whose R aliases x0.R_G_I gets the same (updated) R in v and p.
+  R = x0.R_G_I * inc.R_Ia_Ib;
+  v = x0.v_I_in_G + g * s + x0.R_G_I * (inc.Jl * a) * s;
+  p = x0.p_I_in_G + x0.v_I_in_G * s + 0.5 * g * s * s + x0.R_G_I * (inc.Gamma2 * a) * (s * s);
+}
+
 void integrate_mean(const ImuState& x0, const Vec3& w, const Vec3& a, const Vec3& g, double s, Mat3& R, Vec3& v,
                     Vec3& p) {
-  const Vec3 phi = w * s;
-  R = x0.R_G_I * so3::Exp(phi);
-  v = x0.v_I_in_G + g * s + x0.R_G_I * (so3::Jl(phi) * a) * s;
-  p = x0.p_I_in_G + x0.v_I_in_G * s + 0.5 * g * s * s + x0.R_G_I * (so3::Gamma2(phi) * a) * (s * s);
+  apply_imu_increment(x0, imu_increment(w, s), a, g, s, R, v, p);
 }
 
 void propagate_imu_interval(ErrorForm form, const ImuNoise& noise, const Vec3& g, const Vec3& gyro, const Vec3& accel,

@@ -25,6 +25,21 @@ struct ErrorDynamics {
 void error_dynamics(ErrorForm form, const Mat3& R_G_I, const Vec3& v_I_in_G, const Vec3& p_I_in_G, const Vec3& a_hat,
                     const Vec3& gravity_in_G, ErrorDynamics& out);
 
+/// The rotation-only part of the closed-form mean over s seconds at the constant bias-corrected rate w_hat
+/// (phi = w_hat s): it does not depend on the state or the specific force, so a caller that integrates the
+/// same readings from several states (the dynamic initializer's Jacobians) computes it once.
+struct ImuIncrement {
+  Mat3 R_Ia_Ib = Mat3::Identity();  ///< Exp(phi): interval end b in interval start a
+  Mat3 Jl = Mat3::Identity();       ///< J_l(phi)
+  Mat3 Gamma2 = Mat3::Identity();   ///< Gamma2(phi)
+};
+ImuIncrement imu_increment(const Vec3& w_hat, double s);
+
+/// The mean state s seconds into the interval from x0 with the increment of (w_hat, s) and constant a_hat.
+/// integrate_mean(x0, w, a, g, s, ...) = apply_imu_increment(x0, imu_increment(w, s), a, g, s, ...), bit for bit.
+void apply_imu_increment(const ImuState& x0, const ImuIncrement& inc, const Vec3& a_hat, const Vec3& gravity_in_G,
+                         double s, Mat3& R, Vec3& v, Vec3& p);
+
 /// The mean state s seconds into an interval with constant bias-corrected inputs (w_hat, a_hat).
 void integrate_mean(const ImuState& x0, const Vec3& w_hat, const Vec3& a_hat, const Vec3& gravity_in_G, double s,
                     Mat3& R, Vec3& v, Vec3& p);
