@@ -140,6 +140,7 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
   DynamicInitResult r;
   DynamicInitDiagnostics& dg = r.diag;
   DynamicInitWorkspace& ws = *ws_;
+  ws.steps.valid = false;  // a new window
   const double G = filter_.gravity_in_G.norm();
   const double sigma = filter_.pixel_sigma_norm;
 
@@ -357,7 +358,12 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
 
   // 6. The state at the newest frame and its covariance in each error form: P = J Sigma J^T with J the
   // derivative of imu_error(form, x_N(y + d), x_N(y)) (central differences); the position is the gauge.
-  if (!detail::integrate_window(ws, x_first, filter_.gravity_in_G, ws.xs.data())) return r;
+  // (Through the window's cached rotation increments: the b_g columns integrate in full.)
+  ws.steps.valid = false;
+  if (!detail::prepare_window_steps(ws, x_first.b_g) ||
+      !detail::integrate_window(ws, x_first, filter_.gravity_in_G, ws.xs.data())) {
+    return r;
+  }
   const ImuState xN = ws.xs[ws.nf - 1];
   std::array<Mat<15, kParams>, 2> J;
   std::array<Mat<15, 15>, 2> P;

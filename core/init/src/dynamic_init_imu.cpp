@@ -21,8 +21,8 @@ ImuSample interpolate(const ImuSample& a, const ImuSample& b, TimeNs t) {
   return s;
 }
 
-bool integrate_window(const DynamicInitWorkspace& ws, const ImuState& x_first, const Vec3& gravity_in_G, ImuState* out,
-                      const ReadingOffset& offset) {
+bool integrate_window_full(const DynamicInitWorkspace& ws, const ImuState& x_first, const Vec3& gravity_in_G,
+                           ImuState* out, const ReadingOffset& offset) {
   const int nf = ws.nf, n = ws.nimu;
   if (nf < 1 || n < 2) return false;
   const TimeNs t0 = ws.t_ns[0];

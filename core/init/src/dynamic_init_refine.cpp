@@ -5,7 +5,8 @@
 // reprojection errors plus the priors (first frame's heading: the yaw gauge; b_g and b_a turn-on priors).
 // Levenberg-Marquardt on the Gauss-Newton normal equations; each feature's 3x3 block is eliminated by a
 // Schur complement, so the reduced system is 12x12. The camera poses' Jacobians w.r.t. y are central
-// differences of the integration; the reprojection Jacobians are the estimator's (point_model.hpp).
+// differences of the integration (through the window's cached rotation increments where b_g is nominal,
+// dynamic_init_steps.cpp); the reprojection Jacobians are the estimator's (point_model.hpp).
 #include <cmath>
 #include <limits>
 
@@ -45,7 +46,7 @@ double prior_cost(const ImuState& x, const Priors& p) {
 double window_cost(DynamicInitWorkspace& ws, const RefineInput& in, const Priors& pr, const ImuState& x_first,
                    const Vec3* p_f, double* chi2_out, int* observations) {
   const FilterConfig& fc = *in.filter;
-  if (!integrate_window(ws, x_first, fc.gravity_in_G, ws.xs_pert.data()))
+  if (!prepare_window_steps(ws, x_first.b_g) || !integrate_window(ws, x_first, fc.gravity_in_G, ws.xs_pert.data()))
     return std::numeric_limits<double>::infinity();
   for (int k = 0; k < ws.nf; ++k) ws.cam[k] = camera_of(ws.xs_pert[k], fc.T_I_C);
   const double inv_s2 = 1.0 / (fc.pixel_sigma_norm * fc.pixel_sigma_norm);
@@ -76,9 +77,11 @@ double window_cost(DynamicInitWorkspace& ws, const RefineInput& in, const Priors
 bool linearize(DynamicInitWorkspace& ws, const RefineInput& in, const Priors& pr, const ImuState& x_first, Mat12& C,
                Vec12& c) {
   const FilterConfig& fc = *in.filter;
-  if (!integrate_window(ws, x_first, fc.gravity_in_G, ws.xs.data())) return false;
+  if (!prepare_window_steps(ws, x_first.b_g) || !integrate_window(ws, x_first, fc.gravity_in_G, ws.xs.data()))
+    return false;
   for (int k = 0; k < ws.nf; ++k) ws.cam[k] = camera_of(ws.xs[k], fc.T_I_C);
-  // Camera pose Jacobians (standard-form pose error of the perturbed pose w.r.t. the nominal one).
+  // Camera pose Jacobians (standard-form pose error of the perturbed pose w.r.t. the nominal one). The
+  // steps' increments serve the perturbations of R_G_I0, v0 and b_a; those of b_g integrate in full.
   for (int j = 0; j < kParams; ++j) {
     for (int sgn = 0; sgn < 2; ++sgn) {
       const double e = sgn == 0 ? kEpsJ : -kEpsJ;
@@ -164,6 +167,7 @@ void reduce(const DynamicInitWorkspace& ws, const Mat12& C, const Vec12& c, doub
 
 RefineResult refine(DynamicInitWorkspace& ws, const RefineInput& in, ImuState& x_first) {
   RefineResult res;
+  ws.steps.valid = false;  // a new window
   const DynamicInitConfig& cfg = *in.cfg;
   const Priors pr{cfg.sigma_yaw_rad, cfg.sigma_gyro_bias_prior_rad_s, cfg.sigma_accel_bias_prior_m_s2,
                   cfg.gyro_bias_prior, in.yaw_axis};

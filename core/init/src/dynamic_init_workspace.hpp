@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "plv/estimator/imu_propagator.hpp"
 #include "plv/estimator/point_tracks.hpp"
 #include "plv/init/dynamic_init.hpp"
 
@@ -14,6 +15,25 @@ inline constexpr int kParams = 12;  ///< refinement parameters [dth (left, G), v
 using Mat12 = Mat<kParams, kParams>;
 using Vec12 = Vec<kParams>;
 using CandidateStore = TrackStore<PointTrack<DI::kMaxFrames>, DI::kMaxCandidates>;
+
+/// One step of the window's IMU integration: an IMU sample interval, cut at the frame times. The readings
+/// at its ends (interpolated where a frame cuts it) and the rotation increment for the bias b_g of
+/// WindowSteps (so the steps serve every integration of the window with that b_g, docs/init.md).
+struct WindowStep {
+  TimeNs t_end_ns = 0;
+  double dt = 0.0;
+  int interval = 0;  ///< frame interval: frames interval to interval + 1
+  int frame = -1;    ///< the frame at the step's end, or -1
+  Vec3 gyro_start = Vec3::Zero(), gyro_end = Vec3::Zero(), accel_start = Vec3::Zero(), accel_end = Vec3::Zero();
+  ImuIncrement inc;  ///< imu_increment(mean gyro - b_g, dt); identity when dt <= 0
+};
+inline constexpr int kMaxWindowSteps = DI::kImuCapacity + DI::kMaxFrames;  ///< samples - 1 + frames - 1 at most
+struct WindowSteps {
+  bool valid = false;  ///< false: to be rebuilt (new window)
+  Vec3 b_g = Vec3::Zero();
+  int n = 0;
+  std::array<WindowStep, kMaxWindowSteps> step{};
+};
 
 /// A track used in the solve: its views are the set bits of store[index].slot_mask (frame indices).
 struct WindowTrack {
@@ -49,6 +69,7 @@ struct DynamicInitWorkspace {
   std::array<CameraClone, DI::kMaxFrames> cam{};
   std::array<Mat<6, kParams>, DI::kMaxFrames> J_cam{};
   std::array<std::array<Mat3, DI::kMaxFrames>, 7> rot{};  ///< gyro rotations R_I0_Ik: nominal, +-3 axes
+  detail::WindowSteps steps;  ///< integration steps and rotation increments (prepare_window_steps)
 
   // Per-track Schur blocks (linear step uses the first 6 columns of B).
   std::array<Mat3, DI::kMaxTracks> A_inv{};
@@ -76,8 +97,18 @@ struct ReadingOffset {
   int interval = -1;
   Vec3 d_gyro = Vec3::Zero(), d_accel = Vec3::Zero();
 };
+/// Through ws.steps when they are valid for x_first.b_g (bitwise): the increments are reused unless the
+/// offset moves a step's gyro reading; otherwise integrate_window_full. The same bits either way.
 bool integrate_window(const DynamicInitWorkspace& ws, const ImuState& x_first, const Vec3& gravity_in_G, ImuState* out,
                       const ReadingOffset& offset = {});
+/// The integration step by step from the samples (every rotation increment computed).
+bool integrate_window_full(const DynamicInitWorkspace& ws, const ImuState& x_first, const Vec3& gravity_in_G,
+                           ImuState* out, const ReadingOffset& offset = {});
+
+/// The window's integration steps with their rotation increments for b_g, into ws.steps: kept if they are
+/// valid for this b_g (bitwise), else rebuilt. ws.steps.valid = false when the window changes
+/// (try_initialize, refine). False (and ws.steps invalid) if the samples do not cover the window.
+bool prepare_window_steps(DynamicInitWorkspace& ws, const Vec3& b_g);
 
 /// The IMU white noise's share of P0 (docs/init.md, "Covariance"): the refinement treats the IMU as exact, so
 /// the readings' noise moves the solution by -Sigma G H_u n and the newest state by -J_u n besides. With the
