@@ -358,7 +358,8 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
 
   // 6. The state at the newest frame and its covariance in each error form: P = J Sigma J^T with J the
   // derivative of imu_error(form, x_N(y + d), x_N(y)) (central differences); the position is the gauge.
-  // (Through the window's cached rotation increments: the b_g columns integrate in full.)
+  // (Steps rebuilt for x_first.b_g, then through their cached rotation increments: the b_g columns integrate
+  // in full.)
   ws.steps.valid = false;
   if (!detail::prepare_window_steps(ws, x_first.b_g) ||
       !detail::integrate_window(ws, x_first, filter_.gravity_in_G, ws.xs.data())) {
