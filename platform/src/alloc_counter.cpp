@@ -5,7 +5,7 @@
 #include <new>
 
 // These are the replacement allocation functions themselves: free() is the matching deallocator.
-#if defined(__GNUC__) && !defined(__clang__)  // a GCC warning (the sanitizer presets build with Clang)
+#if defined(__GNUC__) && !defined(__clang__)  // a GCC warning (host-debug builds with Clang)
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
 

@@ -2,7 +2,7 @@
 // GCC 12 at -O3 reports "iteration 2305843009213693951 invokes undefined behavior" inside Eigen's
 // row-major matrix-vector product (BlasUtil.h) once these fixed sizes are propagated into it: a false
 // positive of -Waggressive-loop-optimizations (the loop runs to the matrix's column count).
-#if defined(__GNUC__) && !defined(__clang__)  // a GCC warning (the sanitizer presets build with Clang)
+#if defined(__GNUC__) && !defined(__clang__)  // a GCC warning (host-debug builds with Clang)
 #pragma GCC diagnostic ignored "-Waggressive-loop-optimizations"
 #endif
 
