@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 // These are the replacement allocation functions themselves: free() is the matching deallocator.
 #if defined(__GNUC__) && !defined(__clang__)  // a GCC warning (host-debug builds with Clang)
@@ -32,8 +33,28 @@ long stop() {
 }
 long count() { return g_allocations.load(); }
 long thread_total() { return t_allocations; }
+long probe() {
+  start();
+  std::vector<int>* volatile v = new std::vector<int>(100);
+  const long n = stop();
+  delete v;
+  return n;
+}
 }  // namespace plv::platform::alloc_counter
 
+#if defined(PLV_SANITIZE_THREAD) && defined(__clang__)
+// Clang links ThreadSanitizer's runtime statically and whole, operator new/delete included, so the
+// program cannot replace them (duplicate symbols). Count through the sanitizer's allocation hooks
+// instead: its allocator calls them for every allocation, C and C++ alike, from the first one after
+// static initialisation (each C++ allocation is counted once here, not twice).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void on_malloc(const volatile void* /*p*/, std::size_t /*n*/) { note_allocation(); }
+void on_free(const volatile void* /*p*/) {}
+const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
+}  // namespace
+#else
 void* operator new(std::size_t n) {
   note_allocation();
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -55,6 +76,8 @@ void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+#endif
 
 #if !defined(PLV_SANITIZE_ADDRESS) && !defined(PLV_SANITIZE_THREAD) && defined(__GLIBC__)
 // glibc exports its allocator as __libc_*; defining malloc & co. in the program interposes them.
@@ -91,6 +114,10 @@ int posix_memalign(void** __memptr, std::size_t __alignment, std::size_t __size)
 }
 namespace plv::platform::alloc_counter {
 bool hooks_malloc() { return true; }
+}  // namespace plv::platform::alloc_counter
+#elif defined(PLV_SANITIZE_THREAD) && defined(__clang__)
+namespace plv::platform::alloc_counter {
+bool hooks_malloc() { return g_hooks_installed > 0; }  // the sanitizer's hooks see malloc & co. too
 }  // namespace plv::platform::alloc_counter
 #else
 namespace plv::platform::alloc_counter {

@@ -7,6 +7,7 @@
 #include <tuple>
 #include <vector>
 
+#include "common/random.hpp"
 #include "plv/estimator/linalg/dense_kernels.hpp"
 #include "plv/estimator/linalg/gemm.hpp"
 
@@ -17,7 +18,7 @@ using linalg::Op;
 
 Eigen::MatrixXd random_matrix(int r, int c, unsigned seed) {
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n;
+  test::NormalDistribution n;
   Eigen::MatrixXd m(r, c);
   for (int j = 0; j < c; ++j)
     for (int i = 0; i < r; ++i) m(i, j) = n(rng);

@@ -51,11 +51,7 @@ RunResult run_counted(ErrorForm form, double seconds) {
 
 TEST(NoAllocation, CounterSeesAllocations) {
   // The counter must be live, or the tests below could not fail.
-  alloc_counter::start();
-  auto* v = new std::vector<int>(100);
-  const long cxx = alloc_counter::stop();
-  delete v;
-  EXPECT_GE(cxx, 2);
+  EXPECT_GE(alloc_counter::probe(), 2);
   if (alloc_counter::hooks_malloc()) {
     alloc_counter::start();
     void* volatile p = std::malloc(64);  // volatile: the malloc/free pair must not be elided

@@ -23,13 +23,7 @@ using namespace plv::frontend;
 using plv::CameraModel;
 namespace alloc_counter = plv::platform::alloc_counter;
 
-TEST(NoAlloc, CountersWork) {
-  alloc_counter::start();
-  auto* v = new std::vector<int>(100);
-  const long n = alloc_counter::stop();
-  delete v;
-  EXPECT_GE(n, 2);
-}
+TEST(NoAlloc, CountersWork) { EXPECT_GE(alloc_counter::probe(), 2); }
 
 TEST(NoAlloc, DescriptorMatcherTrackerMergeAndVpsAllocateNothing) {
   const cv::Mat img = test::textured_image(640, 480, 21);

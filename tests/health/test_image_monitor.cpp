@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "common/random.hpp"
 #include "plv/health/image_monitor.hpp"
 #include "plv/health/report.hpp"
 
@@ -17,7 +18,7 @@ struct Camera {
   std::mt19937 rng{3};
   std::vector<std::uint8_t> frame() {
     std::vector<std::uint8_t> img(static_cast<std::size_t>(w) * h);
-    std::normal_distribution<double> noise(0.0, 2.0);
+    plv::test::NormalDistribution noise(0.0, 2.0);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const double v = 128.0 + 60.0 * ((x / 16 + y / 16) % 2 == 0 ? 1.0 : -1.0) + noise(rng);

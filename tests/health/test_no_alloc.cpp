@@ -18,13 +18,7 @@ namespace {
 
 namespace alloc_counter = platform::alloc_counter;
 
-TEST(HealthNoAlloc, CounterSeesAllocations) {
-  alloc_counter::start();
-  auto* v = new std::vector<int>(100);
-  const long n = alloc_counter::stop();
-  delete v;
-  EXPECT_GE(n, 1);
-}
+TEST(HealthNoAlloc, CounterSeesAllocations) { EXPECT_GE(alloc_counter::probe(), 2); }
 
 TEST(HealthNoAlloc, MonitorsAndRegistryAllocateNothing) {
   test::SyntheticSpec spec;

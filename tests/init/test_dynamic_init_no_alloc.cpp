@@ -16,13 +16,7 @@ namespace alloc_counter = platform::alloc_counter;
 using init::DynamicInitializer;
 using init::DynamicInitStatus;
 
-TEST(DynamicInitNoAlloc, CounterSeesAllocations) {
-  alloc_counter::start();
-  auto* v = new std::vector<int>(100);
-  const long n = alloc_counter::stop();
-  delete v;
-  EXPECT_GE(n, 2);
-}
+TEST(DynamicInitNoAlloc, CounterSeesAllocations) { EXPECT_GE(alloc_counter::probe(), 2); }
 
 TEST(DynamicInitNoAlloc, FeedingAndInitializingAllocateNothing) {
   const test::SimWindow w = test::simulate_window(test::WindowSpec{});

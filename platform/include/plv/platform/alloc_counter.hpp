@@ -3,7 +3,9 @@
 // library allocates (benchmarks). Linking plv::alloc_counter replaces the program's global operator
 // new / delete (plain, array, aligned) and, outside sanitizer builds on glibc, interposes malloc,
 // calloc, realloc, aligned_alloc and posix_memalign, so C-level and library-internal allocations
-// (Eigen's aligned_malloc, OpenCV's fastMalloc) are seen too. Opt-in: only programs that link the
+// (Eigen's aligned_malloc, OpenCV's fastMalloc) are seen too. Under Clang's ThreadSanitizer, whose
+// runtime owns operator new, it counts through the sanitizer's allocation hooks (every C and C++
+// allocation, once). Opt-in: only programs that link the
 // library get the replacements. start() / stop() count process-wide (all threads) while enabled;
 // thread_total() counts the calling thread's own allocations since it began, always (take two
 // readings on that thread and subtract).
@@ -25,5 +27,10 @@ long count();
 long thread_total();
 /// True if malloc & co. are interposed (false in sanitizer builds, which own the C allocator).
 bool hooks_malloc();
+/// The count of one known allocation, `new std::vector<int>(100)` (two C++ allocations, each counted
+/// again by malloc where it is hooked), made between start() and stop() and kept through a volatile
+/// pointer, so that no compiler may elide it (Clang drops an unobserved new/delete pair): a test that
+/// expects zero allocations first checks that this is at least 2, i.e. that the counter is live.
+long probe();
 
 }  // namespace plv::platform::alloc_counter
