@@ -36,6 +36,19 @@ if(PLV_NATIVE AND NOT CMAKE_CROSSCOMPILING)
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
 endif()
+# Linker: LLVM's lld (Debian package lld) when it is installed. It links the test programs in about a
+# quarter of GNU ld's CPU time (a 24 MB ASan+UBSan test program: 1.4 -> 0.4 CPU-s) and ~170 programs are
+# linked per CI run. Code generation is the compiler's: the same machine code, laid out by another linker.
+option(PLV_LLD "Link with lld where it is installed (else the compiler's default linker)" ON)
+if(PLV_LLD)
+  find_program(PLV_LLD_PROGRAM NAMES ld.lld)
+  if(PLV_LLD_PROGRAM)
+    add_link_options(-fuse-ld=lld)
+  else()
+    message(STATUS "lld not found (package lld): linking with the compiler's default linker")
+  endif()
+endif()
+
 if(PLV_SANITIZE)
   add_compile_options(-fsanitize=${PLV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${PLV_SANITIZE})

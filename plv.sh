@@ -17,7 +17,7 @@ PKGS=(
   libopencv-dev libopencv-contrib-dev zlib1g-dev libpng-dev
   libgtest-dev googletest libbenchmark-dev
   g++-aarch64-linux-gnu qemu-user
-  clang-format clang-tidy clang-14 libclang-rt-14-dev
+  clang-format clang-tidy clang-14 libclang-rt-14-dev lld
   qemu-system-x86 qemu-system-arm busybox-static kmod cpio
 )
 
