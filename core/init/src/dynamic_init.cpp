@@ -312,6 +312,12 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
   dg.iterations = ref.iterations;
   dg.outlier_tracks = ref.outliers;
   dg.tracks = ref.tracks;
+  // Many outliers first: the model does not fit (a wrong local minimum, or bad data), whatever is left.
+  // The refinement stops as soon as that holds (after a gating round), so the chi-square is not computed.
+  if (ref.too_many_outliers) {
+    r.status = DynamicInitStatus::kLargeResidual;
+    return r;
+  }
   if (!ref.ok) {
     r.status = DynamicInitStatus::kIllConditioned;
     return r;
@@ -320,11 +326,6 @@ DynamicInitResult DynamicInitializer::try_initialize(TimeNs t) {
   dg.chi2 = ref.chi2;
   dg.chi2_dof = 2 * ref.observations - 3 * ref.tracks - (kParams - 1);
   dg.residual_rms_sigmas = ref.observations > 0 ? std::sqrt(ref.chi2 / (2.0 * ref.observations)) : 0.0;
-  // Many outliers first: the model does not fit (a wrong local minimum, or bad data), whatever is left.
-  if (ref.outliers > cfg_.max_outlier_fraction * active) {
-    r.status = DynamicInitStatus::kLargeResidual;
-    return r;
-  }
   if (ref.tracks < cfg_.min_tracks) {
     r.status = DynamicInitStatus::kTooFewTracks;
     return r;

@@ -172,6 +172,8 @@ RefineResult refine(DynamicInitWorkspace& ws, const RefineInput& in, ImuState& x
   const Priors pr{cfg.sigma_yaw_rad, cfg.sigma_gyro_bias_prior_rad_s, cfg.sigma_accel_bias_prior_m_s2,
                   cfg.gyro_bias_prior, in.yaw_axis};
   std::array<Vec3, DI::kMaxTracks> p_f{};
+  int tracks_in = 0;
+  for (int i = 0; i < ws.ntr; ++i) tracks_in += ws.tr[i].active ? 1 : 0;
   double mu = 1e-4;
   Mat12 C, S;
   Vec12 c, s;
@@ -225,6 +227,13 @@ RefineResult refine(DynamicInitWorkspace& ws, const RefineInput& in, ImuState& x
     }
     res.outliers += removed;
     if (removed == 0) break;
+    // Outliers only accumulate, and try_initialize refuses a window with more than this share of them
+    // (kLargeResidual) before anything else it computes from the solution: stop here.
+    if (res.outliers > cfg.max_outlier_fraction * tracks_in) {
+      res.too_many_outliers = true;
+      res.tracks = tracks_in - res.outliers;
+      return res;
+    }
   }
   // The information at the solution (undamped).
   if (!linearize(ws, in, pr, x_first, C, c)) return res;

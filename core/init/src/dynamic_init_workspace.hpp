@@ -181,6 +181,9 @@ struct RefineInput {
 };
 struct RefineResult {
   bool ok = false;
+  /// Stopped after a gating round: more than max_outlier_fraction of the tracks it began with are
+  /// outliers, which refuses the window whatever later rounds would give (chi2 and information unset).
+  bool too_many_outliers = false;
   int iterations = 0, outliers = 0, tracks = 0, observations = 0;
   double chi2 = 0.0;
   Mat12 information = Mat12::Zero();  ///< reduced (features eliminated), priors included
