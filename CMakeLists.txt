@@ -39,13 +39,16 @@ endif()
 # Linker: LLVM's lld (Debian package lld) when it is installed. It links the test programs in about a
 # quarter of GNU ld's CPU time (a 24 MB ASan+UBSan test program: 1.4 -> 0.4 CPU-s) and ~170 programs are
 # linked per CI run. Code generation is the compiler's: the same machine code, laid out by another linker.
+# Used where the compiler can link with it (checked: the GNU cross compiler, preset aarch64-gcc, looks
+# for a target-prefixed linker and cannot).
 option(PLV_LLD "Link with lld where it is installed (else the compiler's default linker)" ON)
 if(PLV_LLD)
-  find_program(PLV_LLD_PROGRAM NAMES ld.lld)
-  if(PLV_LLD_PROGRAM)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld PLV_LINKS_WITH_LLD)
+  if(PLV_LINKS_WITH_LLD)
     add_link_options(-fuse-ld=lld)
   else()
-    message(STATUS "lld not found (package lld): linking with the compiler's default linker")
+    message(STATUS "lld not usable with ${CMAKE_CXX_COMPILER} (package lld): the compiler's default linker")
   endif()
 endif()
 
