@@ -1,4 +1,4 @@
-plv_add_test(test_estimator_math SOURCES test_so3.cpp test_chi2.cpp test_dense_kernels.cpp LIBS plv::estimator plv_test_math)
+plv_add_test(test_estimator_math SOURCES test_so3.cpp test_chi2.cpp test_dense_kernels.cpp LIBS plv::estimator plv::sim_core plv_test_math)
 # The update tests' 8-clone MsckfUpdate, instantiated once for both test programs (msckf_update_8.hpp).
 add_library(plv_test_update8 STATIC msckf_update_8.cpp)
 target_link_libraries(plv_test_update8 PUBLIC plv::estimator)

@@ -3,13 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-#include <random>
 #include <tuple>
 #include <vector>
 
-#include "common/random.hpp"
 #include "plv/estimator/linalg/dense_kernels.hpp"
 #include "plv/estimator/linalg/gemm.hpp"
+#include "plv/sim/rng.hpp"
 
 namespace plv {
 namespace {
@@ -17,11 +16,10 @@ namespace {
 using linalg::Op;
 
 Eigen::MatrixXd random_matrix(int r, int c, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  test::NormalDistribution n;
+  sim::Rng rng(seed);
   Eigen::MatrixXd m(r, c);
   for (int j = 0; j < c; ++j)
-    for (int i = 0; i < r; ++i) m(i, j) = n(rng);
+    for (int i = 0; i < r; ++i) m(i, j) = rng.normal();
   return m;
 }
 

@@ -8,7 +8,6 @@
 #include <random>
 #include <vector>
 
-#include "common/random.hpp"
 #include "plv/health/calibration_checks.hpp"
 #include "plv/health/health_monitor.hpp"
 #include "plv/health/image_monitor.hpp"
@@ -34,7 +33,7 @@ double garbage(std::mt19937& rng) {
   std::uniform_int_distribution<int> pick(0, 12);
   const int k = pick(rng);
   if (k < 10) return special[k];
-  plv::test::NormalDistribution n(0.0, k == 10 ? 1.0 : 1e6);
+  std::normal_distribution<double> n(0.0, k == 10 ? 1.0 : 1e6);
   return n(rng);
 }
 

@@ -2,12 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <random>
 #include <vector>
 
-#include "common/random.hpp"
 #include "plv/health/image_monitor.hpp"
 #include "plv/health/report.hpp"
+#include "plv/sim/rng.hpp"
 
 namespace plv::health {
 namespace {
@@ -15,13 +14,12 @@ namespace {
 /// A textured mono8 frame with fresh sensor noise (each call differs, like a real exposure).
 struct Camera {
   int w = 752, h = 480;
-  std::mt19937 rng{3};
+  sim::Rng rng{3};  // not std::normal_distribution: see plv/sim/rng.hpp (and docs/results.md, "CI")
   std::vector<std::uint8_t> frame() {
     std::vector<std::uint8_t> img(static_cast<std::size_t>(w) * h);
-    plv::test::NormalDistribution noise(0.0, 2.0);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
-        const double v = 128.0 + 60.0 * ((x / 16 + y / 16) % 2 == 0 ? 1.0 : -1.0) + noise(rng);
+        const double v = 128.0 + 60.0 * ((x / 16 + y / 16) % 2 == 0 ? 1.0 : -1.0) + 2.0 * rng.normal();
         img[static_cast<std::size_t>(y) * w + x] = static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0));
       }
     }

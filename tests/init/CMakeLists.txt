@@ -1,7 +1,7 @@
 plv_add_test(test_init SOURCES test_static_init.cpp test_standstill.cpp LIBS plv::init)
 # COST (plv_add_test): DynamicInitRefusals.RefusedWhileStaticThenInitializesOnALaterWindow tries the
 # initializer at every frame like the engine, ~30 failing tries of the whole window: 2.5 s on the host,
-# ~127 s under ASan+UBSan (host-debug: Clang -O2) and ~105 s under qemu-aarch64; the allocation test ~14-20 s.
+# ~118 s under ASan+UBSan (host-debug: Clang -O2) and ~105 s under qemu-aarch64; the allocation test ~14-20 s.
 plv_add_test(test_init_dynamic SOURCES test_dynamic_init.cpp test_dynamic_init_refusals.cpp
              LIBS plv::init plv::sim_core plv_test_math COST 130)
 plv_add_test(test_init_dynamic_no_alloc SOURCES test_dynamic_init_no_alloc.cpp

@@ -13,7 +13,8 @@
 //   plv::platform::alloc_counter::start();   ... code under test ...
 //   const long n = plv::platform::alloc_counter::stop();
 //
-// A C++ allocation is counted by operator new and, where malloc is hooked, again by malloc: compare
+// A C++ allocation is counted by operator new and, where malloc is interposed, again by malloc (once
+// under the sanitizer's hooks): compare
 // counts against zero or against each other, not against an exact number of C++ allocations.
 namespace plv::platform::alloc_counter {
 
@@ -25,10 +26,11 @@ long stop();
 long count();
 /// Allocations made by the calling thread since it started (independent of start / stop).
 long thread_total();
-/// True if malloc & co. are interposed (false in sanitizer builds, which own the C allocator).
+/// True if malloc & co. are counted: interposed, or seen by Clang ThreadSanitizer's allocation hooks
+/// (false in the other sanitizer builds, which own the C allocator).
 bool hooks_malloc();
 /// The count of one known allocation, `new std::vector<int>(100)` (two C++ allocations, each counted
-/// again by malloc where it is hooked), made between start() and stop() and kept through a volatile
+/// again by malloc where it is interposed), made between start() and stop() and kept through a volatile
 /// pointer, so that no compiler may elide it (Clang drops an unobserved new/delete pair): a test that
 /// expects zero allocations first checks that this is at least 2, i.e. that the counter is live.
 long probe();
