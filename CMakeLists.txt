@@ -11,6 +11,7 @@ option(PLV_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
 option(PLV_BUILD_APPS "Build the command-line programs" ON)
 option(PLV_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 set(PLV_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined or thread")
+set(PLV_NO_SANITIZE "" CACHE STRING "Comma-separated checks left out of PLV_SANITIZE's groups (-fno-sanitize=)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
@@ -55,6 +56,11 @@ endif()
 if(PLV_SANITIZE)
   add_compile_options(-fsanitize=${PLV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${PLV_SANITIZE})
+  # Checks of a group (e.g. undefined) that a preset leaves out, each for a reason in its description.
+  if(PLV_NO_SANITIZE)
+    add_compile_options(-fno-sanitize=${PLV_NO_SANITIZE})
+    add_link_options(-fno-sanitize=${PLV_NO_SANITIZE})
+  endif()
   # One spelling for the code whatever the compiler (GCC defines __SANITIZE_ADDRESS__, Clang has
   # __has_feature(address_sanitizer)): PLV_SANITIZE_ADDRESS / PLV_SANITIZE_THREAD.
   if(PLV_SANITIZE MATCHES "address")
