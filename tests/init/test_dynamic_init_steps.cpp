@@ -6,13 +6,17 @@
 #include <memory>
 #include <random>
 
+#include "common/jacobian_check.hpp"
 #include "dynamic_init_workspace.hpp"
 #include "plv/estimator/so3.hpp"
+#include "plv/estimator/state.hpp"
 
 namespace plv {
 namespace {
 
 using init::DynamicInitWorkspace;
+using init::detail::camera_jacobians;
+using init::detail::camera_of;
 using init::detail::integrate_window;
 using init::detail::integrate_window_full;
 using init::detail::perturb;
@@ -173,6 +177,42 @@ TEST(DynamicInitSteps, TheCacheIsUsedAndFollowsBgAndTheWindow) {
   EXPECT_FALSE(prepare_window_steps(*ws, x.b_g));
   std::array<ImuState, init::DynamicInitializer::kMaxFrames> out{};
   EXPECT_FALSE(integrate_window(*ws, x, Vec3(0.0, 0.0, -9.81), out.data()));
+}
+
+TEST(DynamicInitJacobians, CameraPoseJacobiansMatchCentralDifferencesOfTheFullIntegration) {
+  // The refinement's camera Jacobians (R_G_I0 and v0 in closed form, b_g and b_a by differences through the
+  // cached steps) against central differences of integrate_window_full in every parameter, with a lever arm,
+  // p0 != 0 and gravity (the closed form's terms).
+  auto ws = make_window(kFrames, 14);
+  ImuState x = first_state();
+  x.p_I_in_G = Vec3(1.5, -2.0, 0.7);
+  const Vec3 g(0.0, 0.0, -9.81);
+  Extrinsics T;
+  T.R_I_C = so3::Exp(Vec3(1.2, -0.4, 0.3));
+  T.p_C_in_I = Vec3(-0.02, -0.065, 0.01);
+  ASSERT_TRUE(camera_jacobians(*ws, g, T, x));
+  int checked = 0;
+  for (int k : {0, 1, 9, kFrames / 2, kFrames - 1}) {
+    const CameraClone nominal = ws->cam[k];
+    const Mat<6, init::detail::kParams> J = ws->J_cam[k];
+    test::expect_jacobian_near(
+        J,
+        [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
+          std::array<ImuState, init::DynamicInitializer::kMaxFrames> out{};
+          EXPECT_TRUE(integrate_window_full(*ws, perturb(x, Vec12(d)), g, out.data()));
+          const CameraClone c = camera_of(out[k], T);
+          return pose_error(ErrorForm::kStandard, c.R_G_C, c.p_C_in_G, nominal.R_G_C, nominal.p_C_in_G);
+        },
+        1e-6, "camera " + std::to_string(k));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
+  // The first camera does not move with v0, b_g or b_a, and turns with R_G_I0 about the first IMU position.
+  EXPECT_EQ(ws->J_cam[0].rightCols<9>().cwiseAbs().maxCoeff(), 0.0);
+  // A window the samples do not cover is refused.
+  ws->nimu = 20;
+  ws->steps.valid = false;
+  EXPECT_FALSE(camera_jacobians(*ws, g, T, x));
 }
 
 }  // namespace

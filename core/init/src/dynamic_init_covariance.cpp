@@ -11,16 +11,6 @@
 #include "plv/estimator/point_model.hpp"
 
 namespace plv::init::detail {
-namespace {
-
-CameraClone camera_of(const ImuState& x, const Extrinsics& T) {
-  CameraClone c;
-  c.R_G_C = x.R_G_I * T.R_I_C;
-  c.p_C_in_G = x.p_I_in_G + x.R_G_I * T.p_C_in_I;
-  return c;
-}
-
-}  // namespace
 
 void add_imu_noise_covariance(DynamicInitWorkspace& ws, const FilterConfig& filter, const ImuState& x_first,
                               const Mat12& Sigma, const Mat<15, kParams>* J, Mat<15, 15>* P) {

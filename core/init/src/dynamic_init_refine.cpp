@@ -4,9 +4,9 @@
 // generates every frame's pose from y (integrate_window); the cost is the sum of the whitened
 // reprojection errors plus the priors (first frame's heading: the yaw gauge; b_g and b_a turn-on priors).
 // Levenberg-Marquardt on the Gauss-Newton normal equations; each feature's 3x3 block is eliminated by a
-// Schur complement, so the reduced system is 12x12. The camera poses' Jacobians w.r.t. y are central
-// differences of the integration (through the window's cached rotation increments where b_g is nominal,
-// dynamic_init_steps.cpp); the reprojection Jacobians are the estimator's (point_model.hpp).
+// Schur complement, so the reduced system is 12x12. The camera poses' Jacobians w.r.t. y are in
+// the closed form for R_G_I0 and v0 and central differences of the integration for b_g and b_a
+// (dynamic_init_jacobians.cpp); the reprojection Jacobians are the estimator's (point_model.hpp).
 #include <cmath>
 #include <limits>
 
@@ -17,16 +17,6 @@
 
 namespace plv::init::detail {
 namespace {
-
-constexpr double kEpsJ = 1e-6;  ///< differentiation step (rad, m/s, rad/s, m/s^2): truncation ~1e-12
-
-CameraClone camera_of(const ImuState& x, const Extrinsics& T) {
-  CameraClone c;
-  c.t_ns = x.t_ns;
-  c.R_G_C = x.R_G_I * T.R_I_C;
-  c.p_C_in_G = x.p_I_in_G + x.R_G_I * T.p_C_in_I;
-  return c;
-}
 
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
@@ -77,28 +67,7 @@ double window_cost(DynamicInitWorkspace& ws, const RefineInput& in, const Priors
 bool linearize(DynamicInitWorkspace& ws, const RefineInput& in, const Priors& pr, const ImuState& x_first, Mat12& C,
                Vec12& c) {
   const FilterConfig& fc = *in.filter;
-  if (!prepare_window_steps(ws, x_first.b_g) || !integrate_window(ws, x_first, fc.gravity_in_G, ws.xs.data()))
-    return false;
-  for (int k = 0; k < ws.nf; ++k) ws.cam[k] = camera_of(ws.xs[k], fc.T_I_C);
-  // Camera pose Jacobians (standard-form pose error of the perturbed pose w.r.t. the nominal one). The
-  // steps' increments serve the perturbations of R_G_I0, v0 and b_a; those of b_g integrate in full.
-  for (int j = 0; j < kParams; ++j) {
-    for (int sgn = 0; sgn < 2; ++sgn) {
-      const double e = sgn == 0 ? kEpsJ : -kEpsJ;
-      if (!integrate_window(ws, perturb(x_first, e * Vec12::Unit(j)), fc.gravity_in_G, ws.xs_pert.data())) {
-        return false;
-      }
-      for (int k = 0; k < ws.nf; ++k) {
-        const CameraClone cp = camera_of(ws.xs_pert[k], fc.T_I_C);
-        const Vec6 d = pose_error(ErrorForm::kStandard, cp.R_G_C, cp.p_C_in_G, ws.cam[k].R_G_C, ws.cam[k].p_C_in_G);
-        if (sgn == 0) {
-          ws.J_cam[k].col(j) = d;
-        } else {
-          ws.J_cam[k].col(j) = (ws.J_cam[k].col(j) - d) / (2.0 * kEpsJ);
-        }
-      }
-    }
-  }
+  if (!camera_jacobians(ws, fc.gravity_in_G, fc.T_I_C, x_first)) return false;
   const double inv_s = 1.0 / fc.pixel_sigma_norm;
   C.setZero();
   c.setZero();
@@ -116,11 +85,12 @@ bool linearize(DynamicInitWorkspace& ws, const RefineInput& in, const Priors& pr
       if (!point_residual(ErrorForm::kStandard, ws.cam[k], ws.tr[i].p_f, tr.obs[k], r, &Hc, &Hf)) return false;
       r *= inv_s;
       Hf *= inv_s;
-      const Mat<2, kParams> Hy = inv_s * Hc * ws.J_cam[k];
+      Mat<2, kParams> Hy;
+      Hy.noalias() = (inv_s * Hc).lazyProduct(ws.J_cam[k]);
       A += Hf.transpose() * Hf;
       B += Hf.transpose() * Hy;
       bf += Hf.transpose() * r;
-      C += Hy.transpose() * Hy;
+      C.noalias() += Hy.transpose().lazyProduct(Hy);
       c += Hy.transpose() * r;
     }
     ws.A_inv[i] = A;
@@ -158,7 +128,7 @@ void reduce(const DynamicInitWorkspace& ws, const Mat12& C, const Vec12& c, doub
     if (!ws.tr[i].active) continue;
     const Mat3 Ai = damped_inverse(ws.A_inv[i], mu);
     const Mat<kParams, 3> BtAi = ws.B[i].transpose() * Ai;
-    S.noalias() -= BtAi * ws.B[i];
+    S.noalias() -= BtAi.lazyProduct(ws.B[i]);
     s.noalias() -= BtAi * ws.bf[i];
   }
 }

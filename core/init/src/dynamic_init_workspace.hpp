@@ -110,6 +110,15 @@ bool integrate_window_full(const DynamicInitWorkspace& ws, const ImuState& x_fir
 /// (try_initialize, refine). False (and ws.steps invalid) if the samples do not cover the window.
 bool prepare_window_steps(DynamicInitWorkspace& ws, const Vec3& b_g);
 
+/// Camera pose of IMU state x (the IMU-to-camera extrinsics T).
+CameraClone camera_of(const ImuState& x, const Extrinsics& T);
+
+/// The window integrated from x_first (ws.xs), its cameras (ws.cam) and each camera's standard-form pose error
+/// Jacobian w.r.t. the parameters (ws.J_cam, 6 x kParams): R_G_I0 and v0 in closed form, b_g and b_a by central
+/// differences of the integration. False if the samples do not cover the window.
+bool camera_jacobians(DynamicInitWorkspace& ws, const Vec3& gravity_in_G, const Extrinsics& T_I_C,
+                      const ImuState& x_first);
+
 /// The IMU white noise's share of P0 (docs/init.md, "Covariance"): the refinement treats the IMU as exact, so
 /// the readings' noise moves the solution by -Sigma G H_u n and the newest state by -J_u n besides. With the
 /// refinement's final linearization in ws, Sigma its inverse information and J[f] the parameter-to-error
