@@ -2,11 +2,13 @@
 // A small closed-form scenario for functional filter tests (the consistency study uses the
 // measurement-level simulator in core/sim): the IMU drives a circle of radius v/w at constant speed
 // and yaw rate, with a forward-looking camera and points on a cylinder wall around the circle.
+// Its noise comes from plv::sim::Rng, not the std distributions: under Clang they evaluate two `logl` per
+// draw, a 128-bit software type on aarch64 (docs/results.md, CI), and their bits differ between libraries.
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "plv/estimator/filter.hpp"
+#include "plv/sim/rng.hpp"
 
 namespace plv::test {
 
@@ -31,12 +33,12 @@ struct CircleScenario {
     // Camera optical axis z along body x, camera x along -body y, camera y along -body z.
     T_I_C.R_I_C << 0, 0, 1, -1, 0, 0, 0, -1, 0;
     T_I_C.p_C_in_I = Vec3(0.05, -0.02, 0.01);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> ang(0.0, 2 * kPi), h(-1.5, 2.5);
+    sim::Rng rng(seed);
     const Vec3 c = center();
     for (int i = 0; i < num_points; ++i) {
-      const double a = ang(rng);
-      points.push_back(c + Vec3(wall_radius * std::cos(a), wall_radius * std::sin(a), h(rng)));
+      const double a = rng.uniform(0.0, 2 * kPi);
+      const double h = rng.uniform(-1.5, 2.5);
+      points.push_back(c + Vec3(wall_radius * std::cos(a), wall_radius * std::sin(a), h));
     }
     for (int i = 0; i < 60; ++i) {
       const double a = 2 * kPi * i / 60.0;
@@ -63,46 +65,41 @@ struct CircleScenario {
     return x;
   }
 
-  ImuSample imu(double t, std::mt19937_64* rng) const {
+  ImuSample imu(double t, sim::Rng* rng) const {
     ImuSample s;
     s.t_ns = s_to_ns(t);
     s.gyro_rad_s = Vec3(0, 0, yaw_rate);
     s.accel_m_s2 = Vec3(0, speed * yaw_rate, 9.81);  // centripetal minus gravity, body frame
     if (rng != nullptr) {
-      std::normal_distribution<double> n(0.0, 1.0);
-      const double sg = noise.gyro_noise_density * std::sqrt(imu_rate);
-      const double sa = noise.accel_noise_density * std::sqrt(imu_rate);
-      s.gyro_rad_s += sg * Vec3(n(*rng), n(*rng), n(*rng));
-      s.accel_m_s2 += sa * Vec3(n(*rng), n(*rng), n(*rng));
+      s.gyro_rad_s += rng->normal3(noise.gyro_noise_density * std::sqrt(imu_rate));
+      s.accel_m_s2 += rng->normal3(noise.accel_noise_density * std::sqrt(imu_rate));
     }
     return s;
   }
 
   /// Observations of the points visible from the truth at time t.
-  int observe(double t, std::mt19937_64* rng, std::vector<PointObservation>& out) const {
+  int observe(double t, sim::Rng* rng, std::vector<PointObservation>& out) const {
     out.clear();
     const ImuState x = truth(t);
     const Mat3 R_G_C = x.R_G_I * T_I_C.R_I_C;
     const Vec3 p_C = x.p_I_in_G + x.R_G_I * T_I_C.p_C_in_I;
-    std::normal_distribution<double> n(0.0, 1.0);
     for (int i = 0; i < static_cast<int>(points.size()); ++i) {
       const Vec3 pc = R_G_C.transpose() * (points[i] - p_C);
       if (pc.z() < 0.3 || pc.z() > 20.0) continue;
       Vec2 uv = pc.head<2>() / pc.z();
       if (std::abs(uv.x()) > 0.8 || std::abs(uv.y()) > 0.5) continue;
-      if (rng != nullptr) uv += pixel_sigma * Vec2(n(*rng), n(*rng));
+      if (rng != nullptr) uv += rng->normal2(pixel_sigma);
       out.push_back(PointObservation{static_cast<std::uint64_t>(i), uv});
     }
     return static_cast<int>(out.size());
   }
 
   /// Line observations (endpoints clipped to the field of view, VP of vertical lines).
-  int observe_lines(double t, std::mt19937_64* rng, std::vector<LineObservation>& out) const {
+  int observe_lines(double t, sim::Rng* rng, std::vector<LineObservation>& out) const {
     out.clear();
     const ImuState x = truth(t);
     const Mat3 R_G_C = x.R_G_I * T_I_C.R_I_C;
     const Vec3 p_C = x.p_I_in_G + x.R_G_I * T_I_C.p_C_in_I;
-    std::normal_distribution<double> n(0.0, 1.0);
     for (int i = 0; i < static_cast<int>(lines.size()); ++i) {
       const Vec3 a = R_G_C.transpose() * (lines[i].a - p_C), b = R_G_C.transpose() * (lines[i].b - p_C);
       if (a.z() < 0.5 || b.z() < 0.5 || a.z() > 20.0 || b.z() > 20.0) continue;
@@ -115,15 +112,15 @@ struct CircleScenario {
       o.uv_s = ua;
       o.uv_e = ub;
       if (rng != nullptr) {
-        o.uv_s += pixel_sigma * Vec2(n(*rng), n(*rng));
-        o.uv_e += pixel_sigma * Vec2(n(*rng), n(*rng));
+        o.uv_s += rng->normal2(pixel_sigma);
+        o.uv_e += rng->normal2(pixel_sigma);
       }
       Vec3 dC = R_G_C.transpose() * (lines[i].b - lines[i].a);
       if (dC.z() < 0) dC = -dC;
       if (dC.z() > 0.2 * dC.norm()) {
         // A VP with an angular error of vp_sigma_rad, as a front end measures it on the sphere.
         const double vp_sigma_rad = 2.0 * pixel_sigma;
-        if (rng != nullptr) dC = so3::Exp(vp_sigma_rad * Vec3(n(*rng), n(*rng), n(*rng))) * dC.normalized();
+        if (rng != nullptr) dC = so3::Exp(rng->normal3(vp_sigma_rad)) * dC.normalized();
         o.has_vp = true;
         o.vp_uv = dC.head<2>() / dC.z();
         o.vp_sigma = vp_sigma_rad * (1.0 + o.vp_uv.squaredNorm());
@@ -157,7 +154,7 @@ struct CircleScenario {
 template <typename FilterT, typename OnFrame, typename OnStart>
 void run_circle(const CircleScenario& sc, FilterT& f, double seconds, unsigned seed, OnFrame&& on_frame,
                 OnStart&& on_start) {
-  std::mt19937_64 rng(seed);
+  sim::Rng rng(seed);
   f.initialize(sc.truth(0.0), CircleScenario::initial_covariance());
   const int imu_per_cam = static_cast<int>(std::lround(sc.imu_rate / sc.cam_rate));
   const int steps = static_cast<int>(seconds * sc.imu_rate);

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <memory>
-#include <random>
 #include <vector>
 
 #include "circle_scenario.hpp"
@@ -173,7 +172,7 @@ TEST_P(FilterForms, LineWithAWrongVanishingPointIsUsedWithoutIt) {
   cfg.use_lines = true;
   cfg.use_vps = true;
   auto f = std::make_unique<RobotFilter>(cfg);
-  std::mt19937_64 rng(11);
+  sim::Rng rng(11);
   f->initialize(sc.truth(0.0), test::CircleScenario::initial_covariance());
   const int imu_per_cam = static_cast<int>(std::lround(sc.imu_rate / sc.cam_rate));
   std::vector<PointObservation> obs;
