@@ -7,6 +7,9 @@
 // Motion: p(t) = p0 + v_c t + sum of one sinusoid per axis; attitude Rz(yaw) Ry(pitch) Rx(roll) R_base
 // (IMU x up, z forward, as EuRoC's MAV) with sinusoidal angles. Landmarks are drawn in the views of the
 // first, middle and last frame at depths 2.5-8 m (WindowSpec); a landmark is observed in every frame that sees it.
+// A start from rest (WindowSpec::start_s > 0) runs the motion on a warped clock tau(t) with tau' = e(t), e the
+// quintic smoothstep from 0 at start_s to 1 at start_s + ramp_s: at rest before, every derivative continuous.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -35,6 +38,8 @@ struct WindowSpec {
   double accel_bias_sigma = 0.1;                ///< [m/s^2]
   Vec3 gyro_bias_offset = Vec3::Zero();         ///< added to the drawn turn-on gyro bias [rad/s]
   double min_depth_m = 2.5, max_depth_m = 8.0;  ///< landmark depths in the views they are drawn in
+  double start_s = 0.0;                         ///< > 0: at rest until start_s, then the motion ramps in
+  double ramp_s = 0.5;                          ///< over ramp_s (see the header)
 };
 
 /// The IMU states along the motion (R, p, v, a, w_I).
@@ -98,6 +103,23 @@ class WindowMotion {
   Vec3 v_c_ = Vec3::Zero(), a_c_ = Vec3::Zero(), p0_ = Vec3::Zero();
 };
 
+/// The motion started from rest at start_s (the header): p(t) = P(tau), v = e V(tau), a = e^2 A(tau) + e' V(tau),
+/// w_I = e W(tau), with tau = integral of e, e(u) = 10u^3 - 15u^4 + 6u^5, u = (t - start_s) / ramp_s in [0, 1].
+inline sim::TrajectoryState started_at(const WindowMotion& m, double t, double start_s, double ramp_s) {
+  if (start_s <= 0.0) return m.at(t);
+  const double u = std::clamp((t - start_s) / ramp_s, 0.0, 1.0);
+  const double e = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+  const double de = 30.0 * u * u * (1.0 - u) * (1.0 - u) / ramp_s;
+  const double tau = t <= start_s ? 0.0
+                     : u < 1.0    ? ramp_s * u * u * u * u * (2.5 - 3.0 * u + u * u)
+                                  : 0.5 * ramp_s + (t - start_s - ramp_s);
+  sim::TrajectoryState s = m.at(tau);
+  s.a_I_in_G = e * e * s.a_I_in_G + de * s.v_I_in_G;
+  s.v_I_in_G *= e;
+  s.w_I *= e;
+  return s;
+}
+
 /// MH_05 cam0's T_BS (EuRoC): camera to IMU.
 inline Extrinsics euroc_cam0_extrinsics() {
   Extrinsics T;
@@ -131,14 +153,15 @@ inline SimWindow simulate_window(const WindowSpec& spec) {
   sim::Rng noise(spec.seed, 0, sim::Stream::kImuNoise), walk(spec.seed, 0, sim::Stream::kImuBiasWalk);
   const int n_imu = static_cast<int>(std::lround(spec.duration_s * spec.imu_rate_hz)) + 1;
   std::vector<sim::ImuBias> biases;
-  w.imu = sim::simulate_imu([&](double t) { return motion.at(t); }, ic, t0, n_imu, noise, walk, &biases);
+  auto state = [&](double t) { return started_at(motion, t, spec.start_s, spec.ramp_s); };
+  w.imu = sim::simulate_imu(state, ic, t0, n_imu, noise, walk, &biases);
 
   const int n_frames = static_cast<int>(std::lround(spec.duration_s * spec.cam_rate_hz)) + 1;
   const TimeNs imu_dt = ic.dt_ns();
   for (int k = 0; k < n_frames; ++k) {
     const TimeNs t = t0 + s_to_ns(k / spec.cam_rate_hz);
     w.frame_t.push_back(t);
-    w.truth.push_back(motion.at(ns_to_s(t - t0)));
+    w.truth.push_back(state(ns_to_s(t - t0)));
     const auto j = static_cast<std::size_t>(std::min<TimeNs>((t - t0) / imu_dt, n_imu - 1));
     w.bias.push_back(biases[j]);
   }

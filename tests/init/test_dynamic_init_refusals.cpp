@@ -141,41 +141,77 @@ TEST(DynamicInitRefusals, NotEnoughDataBeforeTheWindowIsCovered) {
   EXPECT_EQ(di2->try_initialize(w.frame_t.back()).status, DynamicInitStatus::kNotEnoughData);
 }
 
-TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnALaterWindow) {
-  // 1.6 s standing still followed by motion: the first windows are refused, a later one initializes.
+TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnceMoving) {
+  // At rest for 1.6 s, then the motion ramps in (smoothly, over 0.5 s), tried at every frame like the engine:
+  // the windows at rest are refused for their parallax, a window after the start initializes.
   test::WindowSpec spec;
   spec.duration_s = 3.6;
-  test::SimWindow still = test::simulate_window([] {
-    test::WindowSpec s;
-    s.motion = test::Motion::kStatic;
-    s.duration_s = 3.6;
-    return s;
-  }());
-  const test::SimWindow moving = test::simulate_window(spec);
-  auto di = std::make_unique<DynamicInitializer>(moving.filter);
-  // Stitch (one clock): the static sequence's data up to 1.6 s, the moving sequence's after it. Windows that
-  // straddle the switch see a discontinuous motion; the first window wholly after it can initialize.
-  const TimeNs t_switch = still.frame_t[32];
+  spec.start_s = 1.6;
+  const test::SimWindow w = test::simulate_window(spec);
+  auto di = std::make_unique<DynamicInitializer>(w.filter);
   std::size_t j = 0;
+  int tries = 0;
   bool refused_static = false, initialized = false;
   double t_init = 0.0;
-  for (std::size_t k = 0; k < still.frame_t.size(); ++k) {
+  for (std::size_t k = 0; k < w.frame_t.size(); ++k) {
+    const TimeNs t = w.frame_t[k];
+    while (j < w.imu.size() && w.imu[j].t_ns <= t + 10'000'000) di->add_imu(w.imu[j++]);
+    di->add_frame(t, w.obs[k].data(), static_cast<int>(w.obs[k].size()));
+    const auto r = di->try_initialize(t);
+    const double t_s = ns_to_s(t - w.frame_t[0]);
+    if (r.status != DynamicInitStatus::kNotEnoughData) ++tries;
+    if (t_s <= spec.start_s) {
+      EXPECT_NE(r.status, DynamicInitStatus::kOk) << "at rest, " << t_s << " s";
+      if (r.status == DynamicInitStatus::kLowParallax) refused_static = true;
+    }
+    if (r.status == DynamicInitStatus::kOk) {
+      initialized = true;
+      t_init = t_s - spec.start_s;
+      // The start is right to the noise: tilt and speed (both free of the yaw gauge) against the truth.
+      const std::size_t k0 = test::frame_index(w, r.t_first_ns);
+      const ImuState truth = test::truth_in_gauge(w, k0, k, r.yaw_axis, 0.0);
+      const Vec3 up_true = truth.R_G_I.transpose() * Vec3::UnitZ(), up = r.x0.R_G_I.transpose() * Vec3::UnitZ();
+      const double tilt = std::atan2(up_true.cross(up).norm(), up_true.dot(up));
+      const double dspeed = std::abs(r.x0.v_I_in_G.norm() - truth.v_I_in_G.norm());
+      std::printf("tilt %.3f deg (sigma %.3f), speed %.3f m/s off by %.4f (sigma %.4f)\n", tilt * 180.0 / M_PI,
+                  r.diag.sigma_tilt_rad * 180.0 / M_PI, truth.v_I_in_G.norm(), dspeed, r.diag.sigma_velocity_m_s);
+      EXPECT_LT(tilt, 5.0 * r.diag.sigma_tilt_rad);
+      EXPECT_LT(dspeed, 5.0 * r.diag.sigma_velocity_m_s);
+      break;
+    }
+  }
+  std::printf("initialized %.2f s after the motion began (%d tries)\n", t_init, tries);
+  EXPECT_TRUE(refused_static);
+  EXPECT_TRUE(initialized);
+  EXPECT_GT(t_init, 0.0);
+}
+
+TEST(DynamicInitRefusals, AWindowOverTwoUnrelatedMotionsIsRefusedForItsResiduals) {
+  // One clock, two simulations: a static one's data up to 1.6 s, a moving one's after it (the track ids of
+  // both are the same numbers). The window over the switch fits no single motion: the per-track gate rejects
+  // more than max_outlier_fraction of the tracks and the window is refused for its residuals.
+  test::WindowSpec spec;
+  spec.duration_s = 3.6;
+  test::WindowSpec still_spec = spec;
+  still_spec.motion = test::Motion::kStatic;
+  const test::SimWindow still = test::simulate_window(still_spec);
+  const test::SimWindow moving = test::simulate_window(spec);
+  auto di = std::make_unique<DynamicInitializer>(moving.filter);
+  const TimeNs t_switch = still.frame_t[32];
+  const std::size_t k_try = 45;  // the window (1.5 s, 30 frames) from frame 15 to 45 straddles frame 32
+  std::size_t j = 0;
+  for (std::size_t k = 0; k <= k_try; ++k) {
     const bool is_still = still.frame_t[k] <= t_switch;
     const test::SimWindow& src = is_still ? still : moving;
     const TimeNs t = still.frame_t[k];
     while (j < src.imu.size() && src.imu[j].t_ns <= t + 10'000'000) di->add_imu(src.imu[j++]);
     di->add_frame(t, src.obs[k].data(), static_cast<int>(src.obs[k].size()));
-    const auto r = di->try_initialize(t);
-    if (is_still && r.status == DynamicInitStatus::kLowParallax) refused_static = true;
-    if (r.status == DynamicInitStatus::kOk) {
-      initialized = true;
-      t_init = ns_to_s(t - t_switch);
-      break;
-    }
   }
-  std::printf("initialized %.2f s after the motion began\n", t_init);
-  EXPECT_TRUE(refused_static);
-  EXPECT_TRUE(initialized);
+  const auto r = di->try_initialize(still.frame_t[k_try]);
+  std::printf("%s: %d of %d tracks outliers\n", init::to_string(r.status), r.diag.outlier_tracks,
+              r.diag.candidate_tracks);
+  EXPECT_EQ(r.status, DynamicInitStatus::kLargeResidual) << init::to_string(r.status);
+  EXPECT_GT(r.diag.outlier_tracks, 0);
 }
 
 TEST(DynamicInitInput, BadInputIsCountedNotUsed) {
