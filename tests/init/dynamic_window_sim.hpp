@@ -8,7 +8,8 @@
 // (IMU x up, z forward, as EuRoC's MAV) with sinusoidal angles. Landmarks are drawn in the views of the
 // first, middle and last frame at depths 2.5-8 m (WindowSpec); a landmark is observed in every frame that sees it.
 // A start from rest (WindowSpec::start_s > 0) runs the motion on a warped clock tau(t) with tau' = e(t), e the
-// quintic smoothstep from 0 at start_s to 1 at start_s + ramp_s: at rest before, every derivative continuous.
+// quintic smoothstep from 0 at start_s to 1 at start_s + ramp_s (> 0): at rest before; position C3 (velocity,
+// acceleration and jerk continuous), so the IMU sees a continuous specific force and a C2 angular rate.
 #include <algorithm>
 #include <cmath>
 #include <vector>

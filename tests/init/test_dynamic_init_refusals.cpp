@@ -91,6 +91,7 @@ TEST_P(Seeds, SlowTranslationWithABiasedGyroInitializes) {
   EXPECT_LT(d.compensated_parallax_rad, d.min_parallax_rad);
   EXPECT_LE(d.depth_rel_sigma, d.max_depth_rel_sigma);
   const std::size_t k0 = test::frame_index(w, r.t_first_ns), k = w.frame_t.size() - 1;
+  ASSERT_LT(k0, w.frame_t.size());
   const ImuState truth = test::truth_in_gauge(w, k0, k, r.yaw_axis, 0.0);
   const Vec3 up_true = truth.R_G_I.transpose() * Vec3::UnitZ(), up_est = r.x0.R_G_I.transpose() * Vec3::UnitZ();
   const double tilt = std::atan2(up_true.cross(up_est).norm(), up_true.dot(up_est));
@@ -143,7 +144,7 @@ TEST(DynamicInitRefusals, NotEnoughDataBeforeTheWindowIsCovered) {
 
 TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnceMoving) {
   // At rest for 1.6 s, then the motion ramps in (smoothly, over 0.5 s), tried at every frame like the engine:
-  // the windows at rest are refused for their parallax, a window after the start initializes.
+  // the windows at rest are refused for their parallax or excitation, a window after the start initializes.
   test::WindowSpec spec;
   spec.duration_s = 3.6;
   spec.start_s = 1.6;
@@ -160,23 +161,26 @@ TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnceMoving) {
     const auto r = di->try_initialize(t);
     const double t_s = ns_to_s(t - w.frame_t[0]);
     if (r.status != DynamicInitStatus::kNotEnoughData) ++tries;
-    if (t_s <= spec.start_s) {
-      EXPECT_NE(r.status, DynamicInitStatus::kOk) << "at rest, " << t_s << " s";
-      if (r.status == DynamicInitStatus::kLowParallax) refused_static = true;
+    if (t_s <= spec.start_s) {  // refused for what a platform at rest lacks: parallax or excitation
+      const bool at_rest = r.status == DynamicInitStatus::kLowParallax || r.status == DynamicInitStatus::kNoExcitation;
+      EXPECT_TRUE(at_rest || r.status == DynamicInitStatus::kNotEnoughData)
+          << "at rest, " << t_s << " s: " << init::to_string(r.status);
+      refused_static = refused_static || at_rest;
     }
     if (r.status == DynamicInitStatus::kOk) {
       initialized = true;
       t_init = t_s - spec.start_s;
-      // The start is right to the noise: tilt and speed (both free of the yaw gauge) against the truth.
+      // The start is right to the noise: tilt and velocity against the truth in the estimate's yaw gauge.
       const std::size_t k0 = test::frame_index(w, r.t_first_ns);
+      ASSERT_LT(k0, w.frame_t.size());
       const ImuState truth = test::truth_in_gauge(w, k0, k, r.yaw_axis, 0.0);
       const Vec3 up_true = truth.R_G_I.transpose() * Vec3::UnitZ(), up = r.x0.R_G_I.transpose() * Vec3::UnitZ();
       const double tilt = std::atan2(up_true.cross(up).norm(), up_true.dot(up));
-      const double dspeed = std::abs(r.x0.v_I_in_G.norm() - truth.v_I_in_G.norm());
-      std::printf("tilt %.3f deg (sigma %.3f), speed %.3f m/s off by %.4f (sigma %.4f)\n", tilt * 180.0 / M_PI,
-                  r.diag.sigma_tilt_rad * 180.0 / M_PI, truth.v_I_in_G.norm(), dspeed, r.diag.sigma_velocity_m_s);
+      const double dv = (r.x0.v_I_in_G - truth.v_I_in_G).norm();
+      std::printf("tilt %.3f deg (sigma %.3f), velocity %.3f m/s off by %.4f (sigma %.4f)\n", tilt * 180.0 / M_PI,
+                  r.diag.sigma_tilt_rad * 180.0 / M_PI, truth.v_I_in_G.norm(), dv, r.diag.sigma_velocity_m_s);
       EXPECT_LT(tilt, 5.0 * r.diag.sigma_tilt_rad);
-      EXPECT_LT(dspeed, 5.0 * r.diag.sigma_velocity_m_s);
+      EXPECT_LT(dv, 5.0 * r.diag.sigma_velocity_m_s);
       break;
     }
   }
@@ -186,10 +190,11 @@ TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnceMoving) {
   EXPECT_GT(t_init, 0.0);
 }
 
-TEST(DynamicInitRefusals, AWindowOverTwoUnrelatedMotionsIsRefusedForItsResiduals) {
+TEST(DynamicInitRefusals, AWindowOverTwoUnrelatedMotionsIsRefusedForItsResidualsAndALaterOneInitializes) {
   // One clock, two simulations: a static one's data up to 1.6 s, a moving one's after it (the track ids of
   // both are the same numbers). The window over the switch fits no single motion: the per-track gate rejects
-  // more than max_outlier_fraction of the tracks and the window is refused for its residuals.
+  // more than max_outlier_fraction of the tracks and the window is refused for its residuals. The first
+  // window wholly after the switch initializes (a refusal in the refinement leaves nothing behind).
   test::WindowSpec spec;
   spec.duration_s = 3.6;
   test::WindowSpec still_spec = spec;
@@ -198,20 +203,26 @@ TEST(DynamicInitRefusals, AWindowOverTwoUnrelatedMotionsIsRefusedForItsResiduals
   const test::SimWindow moving = test::simulate_window(spec);
   auto di = std::make_unique<DynamicInitializer>(moving.filter);
   const TimeNs t_switch = still.frame_t[32];
-  const std::size_t k_try = 45;  // the window (1.5 s, 30 frames) from frame 15 to 45 straddles frame 32
+  const std::size_t k_try = 45;    // the window (1.5 s, 30 frames) from frame 15 to 45 straddles frame 32
+  const std::size_t k_after = 63;  // the window from frame 33 to 63: wholly after the switch
+  ASSERT_GT(still.frame_t.size(), k_after);
   std::size_t j = 0;
-  for (std::size_t k = 0; k <= k_try; ++k) {
+  for (std::size_t k = 0; k <= k_after; ++k) {
     const bool is_still = still.frame_t[k] <= t_switch;
     const test::SimWindow& src = is_still ? still : moving;
     const TimeNs t = still.frame_t[k];
     while (j < src.imu.size() && src.imu[j].t_ns <= t + 10'000'000) di->add_imu(src.imu[j++]);
     di->add_frame(t, src.obs[k].data(), static_cast<int>(src.obs[k].size()));
+    if (k == k_try) {
+      const auto r = di->try_initialize(t);
+      std::printf("%s: %d of %d tracks outliers\n", init::to_string(r.status), r.diag.outlier_tracks,
+                  r.diag.candidate_tracks);
+      EXPECT_EQ(r.status, DynamicInitStatus::kLargeResidual) << init::to_string(r.status);
+      EXPECT_GT(r.diag.outlier_tracks, di->config().max_outlier_fraction * r.diag.candidate_tracks);
+    }
   }
-  const auto r = di->try_initialize(still.frame_t[k_try]);
-  std::printf("%s: %d of %d tracks outliers\n", init::to_string(r.status), r.diag.outlier_tracks,
-              r.diag.candidate_tracks);
-  EXPECT_EQ(r.status, DynamicInitStatus::kLargeResidual) << init::to_string(r.status);
-  EXPECT_GT(r.diag.outlier_tracks, 0);
+  const auto r = di->try_initialize(still.frame_t[k_after]);
+  EXPECT_EQ(r.status, DynamicInitStatus::kOk) << init::to_string(r.status);
 }
 
 TEST(DynamicInitInput, BadInputIsCountedNotUsed) {
