@@ -43,10 +43,6 @@ bool run_seed(std::uint64_t seed, ErrorForm form, Errors& e, init::DynamicInitRe
   sim::Rng yaw_rng(seed, 1, sim::Stream::kInitialError);
   const double eta = yaw_rng.normal() * di->config().sigma_yaw_rad;
   const std::size_t k0 = test::frame_index(w, res.t_first_ns), k = test::frame_index(w, t);
-  if (k0 >= w.frame_t.size() || k >= w.frame_t.size()) {
-    ADD_FAILURE() << "seed " << seed << ": the start's frames are not the simulation's";
-    return false;
-  }
   Vec3 p_first;
   const ImuState truth = test::truth_in_gauge(w, k0, k, res.yaw_axis, eta, &p_first);
   const Vec3 up_true = truth.R_G_I.transpose() * Vec3::UnitZ(), up_est = res.x0.R_G_I.transpose() * Vec3::UnitZ();

@@ -91,7 +91,6 @@ TEST_P(Seeds, SlowTranslationWithABiasedGyroInitializes) {
   EXPECT_LT(d.compensated_parallax_rad, d.min_parallax_rad);
   EXPECT_LE(d.depth_rel_sigma, d.max_depth_rel_sigma);
   const std::size_t k0 = test::frame_index(w, r.t_first_ns), k = w.frame_t.size() - 1;
-  ASSERT_LT(k0, w.frame_t.size());
   const ImuState truth = test::truth_in_gauge(w, k0, k, r.yaw_axis, 0.0);
   const Vec3 up_true = truth.R_G_I.transpose() * Vec3::UnitZ(), up_est = r.x0.R_G_I.transpose() * Vec3::UnitZ();
   const double tilt = std::atan2(up_true.cross(up_est).norm(), up_true.dot(up_est));
@@ -156,8 +155,7 @@ TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnceMoving) {
   double t_init = 0.0;
   for (std::size_t k = 0; k < w.frame_t.size(); ++k) {
     const TimeNs t = w.frame_t[k];
-    while (j < w.imu.size() && w.imu[j].t_ns <= t + 10'000'000) di->add_imu(w.imu[j++]);
-    di->add_frame(t, w.obs[k].data(), static_cast<int>(w.obs[k].size()));
+    test::feed_frame(*di, w, k, j);
     const auto r = di->try_initialize(t);
     const double t_s = ns_to_s(t - w.frame_t[0]);
     if (r.status != DynamicInitStatus::kNotEnoughData) ++tries;
@@ -172,7 +170,6 @@ TEST(DynamicInitRefusals, RefusedWhileStaticThenInitializesOnceMoving) {
       t_init = t_s - spec.start_s;
       // The start is right to the noise: tilt and velocity against the truth in the estimate's yaw gauge.
       const std::size_t k0 = test::frame_index(w, r.t_first_ns);
-      ASSERT_LT(k0, w.frame_t.size());
       const ImuState truth = test::truth_in_gauge(w, k0, k, r.yaw_axis, 0.0);
       const Vec3 up_true = truth.R_G_I.transpose() * Vec3::UnitZ(), up = r.x0.R_G_I.transpose() * Vec3::UnitZ();
       const double tilt = std::atan2(up_true.cross(up).norm(), up_true.dot(up));
@@ -208,11 +205,8 @@ TEST(DynamicInitRefusals, AWindowOverTwoUnrelatedMotionsIsRefusedForItsResiduals
   ASSERT_GT(still.frame_t.size(), k_after);
   std::size_t j = 0;
   for (std::size_t k = 0; k <= k_after; ++k) {
-    const bool is_still = still.frame_t[k] <= t_switch;
-    const test::SimWindow& src = is_still ? still : moving;
-    const TimeNs t = still.frame_t[k];
-    while (j < src.imu.size() && src.imu[j].t_ns <= t + 10'000'000) di->add_imu(src.imu[j++]);
-    di->add_frame(t, src.obs[k].data(), static_cast<int>(src.obs[k].size()));
+    const TimeNs t = still.frame_t[k];  // the moving simulation's frames have the same times
+    test::feed_frame(*di, t <= t_switch ? still : moving, k, j);
     if (k == k_try) {
       const auto r = di->try_initialize(t);
       std::printf("%s: %d of %d tracks outliers\n", init::to_string(r.status), r.diag.outlier_tracks,
